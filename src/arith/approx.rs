@@ -1,0 +1,223 @@
+//! `f64` evaluation with a rigorous, dynamically tracked error bound.
+//!
+//! # The bound
+//!
+//! An [`Approx`] holds the computed value `v`, the computed *permanent* `m` (the same
+//! expression evaluated on absolute values with every `-` replaced by `+`) and an
+//! *error count* `k`. Writing `u = 2^-53` (unit roundoff, round to nearest) and `P`
+//! for the exact permanent, standard forward error analysis (Higham, *Accuracy and
+//! Stability of Numerical Algorithms*, section 3.1) gives, when no product underflows,
+//!
+//! ```text
+//! |v - exact| <= gamma_k * P,   gamma_k = k u / (1 - k u),
+//! ```
+//!
+//! where `k` counts the rounding factors `(1 + delta)` that can accumulate on one
+//! monomial of the expanded expression: leaves have `k = 0`, a sum has
+//! `max(k_a, k_b) + 1` and a product `k_a + k_b + 1`. The computed permanent rounds
+//! too: `m >= P (1 - u)^k`, so `|v - exact| <= k u / (1 - 2 k u) * m <= k u (1 + 4 k u) m`
+//! for `2 k u <= 1/2`. [`Approx::certain_sign`] evaluates `(k u * m) * (1 + 8 k u)`; its
+//! own three roundings lose at most a factor `(1 - u)^3 >= 1 - 3u`, and
+//! `(1 + 8ku)(1 - 3u) >= 1 + 4ku` for `k >= 1`, so the bound is rigorous.
+//!
+//! # Underflow and overflow
+//!
+//! Sums never underflow inexactly (a subnormal sum is exact). A product can: its
+//! error is then at most `2^-1075` in absolute value. Products whose computed permanent
+//! is below `2^-969` (and not exactly zero) poison the bound (it becomes infinite, so
+//! the sign is uncertain and the exact stage decides). Above that threshold
+//! `2^-1075 <= u^2 m`, which is covered by counting every product as two roundings
+//! (`k_a + k_b + 2`). A permanent of exactly zero means every leaf below it was zero,
+//! so the value is exactly zero. Overflow makes `m` infinite (rounding is monotone, so
+//! `|v| <= m` holds throughout) and a NaN value fails every comparison: both give
+//! "uncertain", never a sign.
+
+use super::{Scalar, Sign};
+
+/// Unit roundoff of `f64` with round to nearest: `2^-53`.
+pub const UNIT_ROUNDOFF: f64 = f64::EPSILON / 2.0;
+
+/// Products whose permanent is smaller than this (and nonzero) make the bound infinite:
+/// `2^-969 = 2^-1022 * 2^53`, so that an underflowed product's absolute error
+/// `2^-1075` is at most `u^2` times its permanent.
+pub const MIN_PRODUCT_PERMANENT: f64 = f64::from_bits((1023 - 969) << 52);
+
+/// An `f64` value with a rigorous bound on its distance to the exact value of the
+/// expression that produced it. See the module docs for the derivation.
+#[derive(Clone, Copy, Debug)]
+pub struct Approx {
+    value: f64,
+    permanent: f64,
+    count: u32,
+}
+
+impl Approx {
+    /// The computed (rounded) value.
+    pub fn value(&self) -> f64 {
+        self.value
+    }
+
+    /// A rigorous upper bound on `|computed - exact|`, or `None` when the bound is not
+    /// available (overflow, or a product too close to underflow).
+    pub fn error_bound(&self) -> Option<f64> {
+        if self.permanent == 0.0 {
+            return Some(0.0);
+        }
+        if !self.permanent.is_finite() || self.permanent < MIN_PRODUCT_PERMANENT {
+            return None;
+        }
+        let ku = self.count as f64 * UNIT_ROUNDOFF;
+        let bound = (ku * self.permanent) * (1.0 + 8.0 * ku);
+        bound.is_finite().then_some(bound)
+    }
+
+    /// The sign of the exact value if the bound certifies it, `None` otherwise.
+    ///
+    /// Never returns `Some(Sign::Zero)` unless the value is zero with no possible
+    /// error (every leaf of the expression was zero).
+    pub fn certain_sign(&self) -> Option<Sign> {
+        if self.permanent == 0.0 {
+            return Some(Sign::Zero);
+        }
+        let bound = self.error_bound()?;
+        if self.value > bound {
+            Some(Sign::Positive)
+        } else if self.value < -bound {
+            Some(Sign::Negative)
+        } else {
+            None
+        }
+    }
+
+    /// A rigorous upper bound of the exact value, if available.
+    pub fn upper(&self) -> Option<f64> {
+        let e = self.error_bound()?;
+        let up = (self.value + e).next_up();
+        up.is_finite().then_some(up)
+    }
+
+    /// A rigorous lower bound of the exact value, if available.
+    pub fn lower(&self) -> Option<f64> {
+        let e = self.error_bound()?;
+        let lo = (self.value - e).next_down();
+        lo.is_finite().then_some(lo)
+    }
+
+    /// The error count `k` (tests read it to check the bookkeeping).
+    pub fn error_count(&self) -> u32 {
+        self.count
+    }
+}
+
+impl Scalar for Approx {
+    #[inline]
+    fn from_f64(x: f64) -> Self {
+        Approx {
+            value: x,
+            permanent: x.abs(),
+            count: 0,
+        }
+    }
+
+    #[inline]
+    fn add(&self, rhs: &Self) -> Self {
+        Approx {
+            value: self.value + rhs.value,
+            permanent: self.permanent + rhs.permanent,
+            count: self.count.max(rhs.count) + 1,
+        }
+    }
+
+    #[inline]
+    fn sub(&self, rhs: &Self) -> Self {
+        Approx {
+            value: self.value - rhs.value,
+            permanent: self.permanent + rhs.permanent,
+            count: self.count.max(rhs.count) + 1,
+        }
+    }
+
+    #[inline]
+    fn mul(&self, rhs: &Self) -> Self {
+        let mut permanent = self.permanent * rhs.permanent;
+        if permanent < MIN_PRODUCT_PERMANENT && self.permanent != 0.0 && rhs.permanent != 0.0 {
+            permanent = f64::INFINITY;
+        }
+        Approx {
+            value: self.value * rhs.value,
+            permanent,
+            count: self.count + rhs.count + 2,
+        }
+    }
+
+    #[inline]
+    fn neg(&self) -> Self {
+        Approx {
+            value: -self.value,
+            ..*self
+        }
+    }
+
+    #[inline]
+    fn double(&self) -> Self {
+        Approx {
+            value: 2.0 * self.value,
+            permanent: 2.0 * self.permanent,
+            count: self.count,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn min_product_permanent_is_two_to_minus_969() {
+        assert_eq!(MIN_PRODUCT_PERMANENT, 2f64.powi(-969));
+        // an underflowed product errs by at most half the smallest subnormal, which is
+        // u^2 times the threshold
+        assert_eq!(
+            2f64.powi(-1074) / 2.0,
+            UNIT_ROUNDOFF * UNIT_ROUNDOFF * MIN_PRODUCT_PERMANENT
+        );
+    }
+
+    #[test]
+    fn unit_roundoff_is_two_to_minus_53() {
+        assert_eq!(UNIT_ROUNDOFF, 2f64.powi(-53));
+        assert_eq!(1.0 + UNIT_ROUNDOFF, 1.0);
+        assert!(1.0 + 2.0 * UNIT_ROUNDOFF > 1.0);
+    }
+
+    #[test]
+    fn cancellation_is_uncertain_not_zero() {
+        let a = Approx::from_f64(0.1);
+        let b = Approx::from_f64(0.3);
+        let three = Approx::from_f64(3.0);
+        // 3 * 0.1 - 0.3 is a tiny nonzero number in exact arithmetic; the filter
+        // must not claim its sign is zero
+        let d = three.mul(&a).sub(&b);
+        assert_ne!(d.certain_sign(), Some(Sign::Zero));
+    }
+
+    #[test]
+    fn exact_zero_leaves_are_certain_zero() {
+        let z = Approx::from_f64(0.0);
+        let x = Approx::from_f64(1e300);
+        assert_eq!(z.mul(&x).add(&z).certain_sign(), Some(Sign::Zero));
+    }
+
+    #[test]
+    fn underflowing_product_is_uncertain() {
+        let t = Approx::from_f64(1e-200);
+        assert_eq!(t.mul(&t).certain_sign(), None);
+    }
+
+    #[test]
+    fn overflow_is_uncertain() {
+        let t = Approx::from_f64(1e200);
+        assert_eq!(t.mul(&t).certain_sign(), None);
+        assert_eq!(t.mul(&t).sub(&t.mul(&t)).certain_sign(), None);
+    }
+}

@@ -1,0 +1,125 @@
+//! The filter-then-exact cascade, with per-stage counters.
+//!
+//! [`decide`] is the only function in the crate that turns a polynomial into a sign.
+//! Callers pass the *same* generic formula twice, instantiated at [`Approx`] and at
+//! [`Exact`]; the exact closure runs only when the filter cannot certify the sign.
+//!
+//! Counters are per thread (no atomics on the hot path); [`stage_counts`] reads the
+//! current thread's totals and [`reset_stage_counts`] clears them.
+
+use super::{Approx, Exact, Sign};
+use std::cell::Cell;
+
+/// Which stage of the cascade decided a sign.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// The `f64` filter with its rigorous error bound.
+    Filter,
+    /// Exact rational arithmetic.
+    Exact,
+}
+
+/// How many signs each stage has decided on this thread.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct StageCounts {
+    /// Signs certified by the floating-point filter.
+    pub filter: u64,
+    /// Signs that needed exact arithmetic.
+    pub exact: u64,
+}
+
+impl StageCounts {
+    /// Total number of decisions.
+    pub fn total(&self) -> u64 {
+        self.filter + self.exact
+    }
+}
+
+thread_local! {
+    static COUNTS: Cell<StageCounts> = const { Cell::new(StageCounts { filter: 0, exact: 0 }) };
+    static EXACT_ONLY: Cell<bool> = const { Cell::new(false) };
+}
+
+/// The counters of the current thread.
+pub fn stage_counts() -> StageCounts {
+    COUNTS.with(|c| c.get())
+}
+
+/// Clears the counters of the current thread.
+pub fn reset_stage_counts() {
+    COUNTS.with(|c| c.set(StageCounts::default()));
+}
+
+/// Runs `f` with the filter switched off on this thread, so that every sign is computed
+/// exactly. Tests use it as the oracle for the fast path; it is never needed for
+/// correctness.
+pub fn with_exact_only<R>(f: impl FnOnce() -> R) -> R {
+    struct Restore(bool);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            EXACT_ONLY.with(|e| e.set(self.0));
+        }
+    }
+    let _restore = Restore(EXACT_ONLY.with(|e| e.replace(true)));
+    f()
+}
+
+/// The exact sign of a polynomial, with the stage that decided it.
+///
+/// `fast` and `exact` must evaluate the same formula; `fast` is tried first and `exact`
+/// only runs when the filter's bound does not exclude zero.
+#[inline]
+pub fn decide_traced(fast: impl FnOnce() -> Approx, exact: impl FnOnce() -> Exact) -> (Sign, Stage) {
+    if !EXACT_ONLY.with(|e| e.get()) {
+        if let Some(sign) = fast().certain_sign() {
+            COUNTS.with(|c| {
+                let mut s = c.get();
+                s.filter += 1;
+                c.set(s)
+            });
+            return (sign, Stage::Filter);
+        }
+    }
+    COUNTS.with(|c| {
+        let mut s = c.get();
+        s.exact += 1;
+        c.set(s)
+    });
+    (exact().sign(), Stage::Exact)
+}
+
+/// The exact sign of a polynomial: [`decide_traced`] without the stage.
+#[inline]
+pub fn decide(fast: impl FnOnce() -> Approx, exact: impl FnOnce() -> Exact) -> Sign {
+    decide_traced(fast, exact).0
+}
+
+/// The exact signs of several polynomials that share their inputs.
+///
+/// `fast` evaluates all of them in the filter; `exact` runs at most once, and only if
+/// at least one filter sign is uncertain; it then supplies the uncertain signs. Each
+/// sign is counted under the stage that decided it.
+pub fn decide_all<const N: usize>(fast: impl FnOnce() -> [Approx; N], exact: impl FnOnce() -> [Exact; N]) -> [Sign; N] {
+    let exact_only = EXACT_ONLY.with(|e| e.get());
+    let certain: [Option<Sign>; N] = if exact_only {
+        [None; N]
+    } else {
+        fast().map(|x| x.certain_sign())
+    };
+    let uncertain = certain.iter().filter(|s| s.is_none()).count() as u64;
+    COUNTS.with(|c| {
+        let mut s = c.get();
+        s.filter += N as u64 - uncertain;
+        s.exact += uncertain;
+        c.set(s)
+    });
+    if uncertain == 0 {
+        return certain.map(|s| s.expect("checked above"));
+    }
+    let exact = exact();
+    let mut out = [Sign::Zero; N];
+    for i in 0..N {
+        out[i] = certain[i].unwrap_or_else(|| exact[i].sign());
+    }
+    out
+}

@@ -1,0 +1,470 @@
+//! The segment walk: for each sample `q` and each nearest site `v` of `q`, decide
+//! exactly whether `[v, q]` lies in the closed region `R_v` (DESIGN.md section 4).
+//!
+//! A region that is star-shaped from its site contains every such segment, so a
+//! violation proves the region is not star-shaped; it does not by itself prove an
+//! orphan. No violation on a set of samples proves nothing about other points.
+
+use super::witness::Witness;
+use crate::arith::{stage_counts, Sign, StageCounts};
+use crate::diagram::{Diagram, Distance};
+use crate::error::InputError;
+use crate::metric::MetricField;
+use crate::predicates::{
+    clip_to_triangle, compare_param_value, dw_piece, dw_quadratic_approx, dw_quadratic_exact, dw_sign_at,
+    ls_quadratic_approx, ls_segment, ls_sign_at, ls_vertex_exact, param_approx, param_exact,
+    point_on_segment_in_triangle, Along, AlongSource, AlongTensor, DipAt, ParamSource, ParamValue,
+};
+use std::cmp::Ordering;
+
+/// One violating sample.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Violation {
+    /// Index of the sample in the list given to [`walk`].
+    pub sample: usize,
+    /// The exact witness (already re-verified).
+    pub witness: Witness,
+}
+
+/// The outcome of [`walk`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct WalkReport {
+    /// How many samples were walked.
+    pub samples: usize,
+    /// How many segments `[v, q]` were decided (one per owner of each sample, up to
+    /// the first violation).
+    pub segments: u64,
+    /// Every violating sample once, in sample order (for the first owner whose segment
+    /// fails).
+    pub violations: Vec<Violation>,
+    /// How many signs the filter and the exact stage decided.
+    pub stages: StageCounts,
+}
+
+impl WalkReport {
+    /// `true` when no sample produced a violation.
+    pub fn no_violation(&self) -> bool {
+        self.violations.is_empty()
+    }
+}
+
+/// A piece of `[v, q]` inside one mesh element (or the whole segment).
+struct Piece {
+    tensor: AlongTensor,
+    lo: ParamSource,
+    hi: ParamSource,
+    /// Closed triangle containing the piece (`None` for a uniform metric).
+    triangle: Option<usize>,
+    on_edge: bool,
+}
+
+/// Walks every sample (see the module docs). Samples must lie in the domain.
+///
+/// ```
+/// use orphanfree::{walk, Diagram, Distance, Domain, MetricField, Tensor};
+/// // crossing anisotropy under Labelle/Shewchuk: regions are not star-shaped
+/// let sites = vec![[0.45, 0.5], [0.55, 0.5]];
+/// let metric = MetricField::PerSite(vec![Tensor::new(1.0, 0.0, 50.0)?, Tensor::new(50.0, 0.0, 1.0)?]);
+/// let diagram = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, metric)?;
+/// let samples = orphanfree::jittered_grid(diagram.domain(), 20, 1);
+/// let report = walk(&diagram, &samples, |_| {})?;
+/// assert!(!report.no_violation());
+/// for v in &report.violations {
+///     assert!(orphanfree::verify_witness(&diagram, &v.witness));
+/// }
+/// # Ok::<(), orphanfree::InputError>(())
+/// ```
+pub fn walk(
+    diagram: &Diagram,
+    samples: &[[f64; 2]],
+    mut progress: impl FnMut(usize),
+) -> Result<WalkReport, InputError> {
+    for (k, &q) in samples.iter().enumerate() {
+        diagram.check_point(|| format!("sample {k}"), q)?;
+    }
+    let before = stage_counts();
+    let mut violations = Vec::new();
+    let mut segments = 0;
+    for (k, &q) in samples.iter().enumerate() {
+        for v in diagram.nearest_unchecked(q) {
+            segments += 1;
+            if let SegmentVerdict::Leaves(witness) = segment_verdict(diagram, v, q) {
+                violations.push(Violation { sample: k, witness });
+                break;
+            }
+        }
+        if k % 1024 == 1023 {
+            progress(k + 1);
+        }
+    }
+    progress(samples.len());
+    let after = stage_counts();
+    let stages = StageCounts {
+        filter: after.filter - before.filter,
+        exact: after.exact - before.exact,
+    };
+    Ok(WalkReport {
+        samples: samples.len(),
+        segments,
+        violations,
+        stages,
+    })
+}
+
+/// Whether a segment from a site stays in its closed region.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SegmentVerdict {
+    /// `[v, q]` lies in `R_v` (proven).
+    Inside,
+    /// `[v, q]` leaves `R_v`; the witness is verified.
+    Leaves(Witness),
+}
+
+/// Decides exactly whether `[v, q]` lies in the closed region of site `v`, for a sample
+/// `q` owned by `v` (one of its nearest sites) that passed [`Diagram::check_point`].
+///
+/// Panics if `q` is not owned by `v` (the witness would not verify).
+pub fn segment_verdict(diagram: &Diagram, v: usize, q: [f64; 2]) -> SegmentVerdict {
+    let vp = diagram.sites()[v];
+    if vp == q {
+        return SegmentVerdict::Inside;
+    }
+    let competitors = competitors(diagram, v, q);
+    match diagram.distance() {
+        Distance::LabelleShewchuk => {
+            let tv = diagram.site_tensor(v);
+            for &w in &competitors {
+                let tw = diagram.site_tensor(w);
+                if let Along::Dips(_) = ls_segment(vp, q, tv, diagram.sites()[w], tw) {
+                    let witness = ls_witness(diagram, v, q, w);
+                    return SegmentVerdict::Leaves(checked(diagram, witness));
+                }
+            }
+            SegmentVerdict::Inside
+        }
+        Distance::DuWang => {
+            let pieces = pieces(diagram, vp, q);
+            let edge_union = matches!(diagram.metric(), MetricField::PiecewiseConstant(_));
+            for &w in &competitors {
+                let wp = diagram.sites()[w];
+                for piece in &pieces {
+                    if edge_union && piece.on_edge {
+                        // handled below with closure semantics across the edge
+                        continue;
+                    }
+                    if let Along::Dips(at) = dw_piece(vp, q, wp, &piece.tensor, &piece.lo, &piece.hi) {
+                        let witness = dw_witness(v, q, w, wp, vp, piece, at);
+                        return SegmentVerdict::Leaves(checked(diagram, witness));
+                    }
+                }
+            }
+            if edge_union {
+                if let Some(witness) =
+                    super::edge::edge_pieces_leave(diagram, v, q, &competitors, &pieces_on_edges(&pieces))
+                {
+                    return SegmentVerdict::Leaves(checked(diagram, witness));
+                }
+            }
+            SegmentVerdict::Inside
+        }
+    }
+}
+
+fn pieces_on_edges(pieces: &[Piece]) -> Vec<super::edge::EdgePiece> {
+    pieces
+        .iter()
+        .filter(|p| p.on_edge)
+        .map(|p| super::edge::EdgePiece {
+            triangle: p
+                .triangle
+                .expect("edge pieces lie on mesh triangles: this is a bug in orphanfree"),
+            lo: p.lo,
+            hi: p.hi,
+        })
+        .collect()
+}
+
+fn checked(diagram: &Diagram, w: Witness) -> Witness {
+    assert!(
+        verify_witness(diagram, &w),
+        "a witness failed exact re-verification: this is a bug in orphanfree ({w:?})"
+    );
+    w
+}
+
+/// Sites that can be strictly closer than `v` somewhere on `[v, q]`, in increasing
+/// index order, `v` excluded. Every other site is proven farther by eigenvalue bounds.
+pub(crate) fn competitors(diagram: &Diagram, v: usize, q: [f64; 2]) -> Vec<usize> {
+    let vp = diagram.sites()[v];
+    let radius = match diagram.distance() {
+        Distance::LabelleShewchuk => {
+            // d_v(p(t)) = t^2 d_v(q) <= d_v(q) <= U, and d_w(p) >= lambda_lo |p - w|^2
+            let view = crate::diagram::View::PerSite;
+            match diagram.distance_upper(&view, q, v) {
+                Some(u) if diagram.site_lambda_lo() > 0.0 => (u / diagram.site_lambda_lo()).next_up().sqrt().next_up(),
+                _ => f64::INFINITY,
+            }
+        }
+        Distance::DuWang => {
+            // d_v(p(t)) <= lambda_hi |e|^2 and d_w(p) >= lambda_lo |p - w|^2
+            let (lo, hi) = diagram.field_eigenvalue_bounds();
+            let (ex, ey) = (q[0] - vp[0], q[1] - vp[1]);
+            let e2 = (ex * ex + ey * ey) * (1.0 + 1e-9);
+            if lo > 0.0 {
+                (e2 * hi / lo).next_up().sqrt().next_up()
+            } else {
+                f64::INFINITY
+            }
+        }
+    } * (1.0 + 1e-9);
+    let mut out = Vec::new();
+    if radius.is_finite() {
+        let lo = [vp[0].min(q[0]) - radius, vp[1].min(q[1]) - radius];
+        let hi = [vp[0].max(q[0]) + radius, vp[1].max(q[1]) + radius];
+        diagram.grid().for_each_in_box(lo, hi, |w| {
+            if w != v {
+                out.push(w)
+            }
+        });
+        out.sort_unstable();
+    } else {
+        out.extend((0..diagram.sites().len()).filter(|&w| w != v));
+    }
+    out
+}
+
+/// The pieces of `[v, q]` on which the Du/Wang metric is a single polynomial.
+fn pieces(diagram: &Diagram, v: [f64; 2], q: [f64; 2]) -> Vec<Piece> {
+    match diagram.metric() {
+        MetricField::Uniform(t) => vec![Piece {
+            tensor: AlongTensor::new(AlongSource::Constant(*t)),
+            lo: ParamSource::Zero,
+            hi: ParamSource::One,
+            triangle: None,
+            on_edge: false,
+        }],
+        MetricField::PiecewiseConstant(f) => f
+            .mesh()
+            .triangles_along(v, q)
+            .into_iter()
+            .filter_map(|t| {
+                clip_to_triangle(v, q, &f.mesh().triangle_corners(t)).map(|c| Piece {
+                    tensor: AlongTensor::new(AlongSource::Constant(*f.tensor(t))),
+                    lo: c.lo,
+                    hi: c.hi,
+                    triangle: Some(t),
+                    on_edge: c.on_edge,
+                })
+            })
+            .collect(),
+        MetricField::PiecewiseLinear(f) => f
+            .mesh()
+            .triangles_along(v, q)
+            .into_iter()
+            .filter_map(|t| {
+                let corners = f.mesh().triangle_corners(t);
+                clip_to_triangle(v, q, &corners).map(|c| Piece {
+                    tensor: AlongTensor::new(AlongSource::Linear {
+                        corners,
+                        tensors: f.corner_tensors(t),
+                        v,
+                        q,
+                    }),
+                    lo: c.lo,
+                    hi: c.hi,
+                    triangle: Some(t),
+                    on_edge: c.on_edge,
+                })
+            })
+            .collect(),
+        MetricField::PerSite(_) => {
+            unreachable!("per-site metrics are rejected for Du/Wang: this is a bug in orphanfree")
+        }
+    }
+}
+
+/// `f64` parameters to try, starting at `t0` and moving towards `toward`.
+pub(crate) fn candidates(t0: f64, toward: f64) -> Vec<f64> {
+    let mut out = vec![t0];
+    let (mut up, mut down) = (t0, t0);
+    for _ in 0..4 {
+        up = up.next_up();
+        down = down.next_down();
+        out.push(up);
+        out.push(down);
+    }
+    for k in (1..=60).rev() {
+        out.push(t0 + (toward - t0) * 0.5f64.powi(k));
+    }
+    out.retain(|t| t.is_finite());
+    out
+}
+
+fn ls_witness(diagram: &Diagram, v: usize, q: [f64; 2], w: usize) -> Witness {
+    let (vp, wp) = (diagram.sites()[v], diagram.sites()[w]);
+    let (tv, tw) = (diagram.site_tensor(v), diagram.site_tensor(w));
+    let [a, b, _] = ls_quadratic_approx(vp, q, tv, wp, tw);
+    let t0 = (-b / (2.0 * a)).clamp(0.0, 1.0);
+    let t0 = if t0.is_finite() { t0 } else { 0.5 };
+    for t in candidates(t0, 0.5) {
+        if (0.0..=1.0).contains(&t) && ls_sign_at(vp, q, tv, wp, tw, &ParamValue::Float(t)) == Sign::Negative {
+            return Witness {
+                site: v,
+                point: q,
+                t,
+                t_exact: None,
+                competitor: w,
+            };
+        }
+    }
+    // the dip is narrower than the f64 spacing: the exact vertex is in it
+    let exact = ls_vertex_exact(vp, q, tv, wp, tw);
+    Witness {
+        site: v,
+        point: q,
+        t: exact.to_f64(),
+        t_exact: Some(exact),
+        competitor: w,
+    }
+}
+
+fn dw_witness(v: usize, q: [f64; 2], w: usize, wp: [f64; 2], vp: [f64; 2], piece: &Piece, at: DipAt) -> Witness {
+    let lo = param_approx(vp, q, &piece.lo);
+    let hi = param_approx(vp, q, &piece.hi);
+    let [a, b, _] = dw_quadratic_approx(vp, q, wp, &piece.tensor);
+    let t0 = match at {
+        DipAt::Lower => lo,
+        DipAt::Upper => hi,
+        DipAt::Vertex => -b / (2.0 * a),
+    };
+    let mid = 0.5 * (lo + hi);
+    let t0 = if t0.is_finite() { t0 } else { mid };
+    let inside = |t: &ParamValue| {
+        compare_param_value(vp, q, &piece.lo, t) == Ordering::Less
+            && compare_param_value(vp, q, &piece.hi, t) == Ordering::Greater
+            && dw_sign_at(vp, q, wp, &piece.tensor, t) == Sign::Negative
+    };
+    for t in candidates(t0, mid) {
+        if inside(&ParamValue::Float(t)) {
+            return Witness {
+                site: v,
+                point: q,
+                t,
+                t_exact: None,
+                competitor: w,
+            };
+        }
+    }
+    // exact fallback: the vertex, or points approaching the negative end
+    let (elo, ehi) = (param_exact(vp, q, &piece.lo), param_exact(vp, q, &piece.hi));
+    let start = match at {
+        DipAt::Lower => elo.clone(),
+        DipAt::Upper => ehi.clone(),
+        DipAt::Vertex => {
+            let h = dw_quadratic_exact(vp, q, wp, &piece.tensor);
+            rug::Rational::from(-h.b.0) / (h.a.0 * 2u32)
+        }
+    };
+    let emid = rug::Rational::from(&elo + &ehi) / 2u32;
+    let mut step = rug::Rational::from(&emid - &start);
+    let mut t = start.clone();
+    for _ in 0..2000 {
+        let cand = ParamValue::Rational(t.clone());
+        if inside(&cand) {
+            return Witness {
+                site: v,
+                point: q,
+                t: t.to_f64(),
+                t_exact: Some(t),
+                competitor: w,
+            };
+        }
+        step /= 2u32;
+        t = rug::Rational::from(&start + &step);
+    }
+    unreachable!("no witness inside a proven dip: this is a bug in orphanfree")
+}
+
+/// Re-verifies a witness exactly, from the diagram's inputs only: the sample is a valid
+/// point owned by `site`, the parameter lies in `[0, 1]`, and the point
+/// `site + t (point - site)` is strictly closer to `competitor` than to `site` (under
+/// the first tensor that applies there, and, on a boundary between piecewise-constant
+/// elements, some site is strictly closer under each other tensor too, so the point is
+/// outside the closed region).
+pub fn verify_witness(diagram: &Diagram, w: &Witness) -> bool {
+    let n = diagram.sites().len();
+    if w.site >= n || w.competitor >= n || w.site == w.competitor {
+        return false;
+    }
+    if diagram.check_point(String::new, w.point).is_err() || !diagram.nearest_unchecked(w.point).contains(&w.site) {
+        return false;
+    }
+    let t = match &w.t_exact {
+        Some(r) => ParamValue::Rational(r.clone()),
+        None => ParamValue::Float(w.t),
+    };
+    let in_unit = match &t {
+        ParamValue::Float(x) => (0.0..=1.0).contains(x),
+        ParamValue::Rational(r) => *r >= 0 && *r <= 1,
+    };
+    if !in_unit {
+        return false;
+    }
+    let (vp, wp, q) = (diagram.sites()[w.site], diagram.sites()[w.competitor], w.point);
+    match diagram.distance() {
+        Distance::LabelleShewchuk => {
+            ls_sign_at(
+                vp,
+                q,
+                diagram.site_tensor(w.site),
+                wp,
+                diagram.site_tensor(w.competitor),
+                &t,
+            ) == Sign::Negative
+        }
+        Distance::DuWang => {
+            let tensors: Vec<AlongTensor> = match diagram.metric() {
+                MetricField::Uniform(t) => vec![AlongTensor::new(AlongSource::Constant(*t))],
+                MetricField::PiecewiseConstant(f) => containing_triangles(f.mesh(), vp, q, &t)
+                    .into_iter()
+                    .map(|tri| AlongTensor::new(AlongSource::Constant(*f.tensor(tri))))
+                    .collect(),
+                MetricField::PiecewiseLinear(f) => containing_triangles(f.mesh(), vp, q, &t)
+                    .into_iter()
+                    .map(|tri| {
+                        AlongTensor::new(AlongSource::Linear {
+                            corners: f.mesh().triangle_corners(tri),
+                            tensors: f.corner_tensors(tri),
+                            v: vp,
+                            q,
+                        })
+                    })
+                    .collect(),
+                MetricField::PerSite(_) => return false,
+            };
+            // under every applicable tensor some site must be strictly closer than v; on
+            // the interior of an element that is the competitor itself, and only on a
+            // piecewise-constant element boundary may another site be the one
+            let beats =
+                |tensor: &AlongTensor, s: usize| dw_sign_at(vp, q, diagram.sites()[s], tensor, &t) == Sign::Negative;
+            !tensors.is_empty()
+                && beats(&tensors[0], w.competitor)
+                && tensors
+                    .iter()
+                    .all(|tensor| beats(tensor, w.competitor) || (0..n).any(|s| s != w.site && beats(tensor, s)))
+        }
+    }
+}
+
+/// The closed triangles containing `v + t (q - v)`, decided exactly.
+fn containing_triangles(mesh: &crate::Mesh, v: [f64; 2], q: [f64; 2], t: &ParamValue) -> Vec<usize> {
+    let cands = if v == q {
+        mesh.locate(v).triangles()
+    } else {
+        mesh.triangles_along(v, q)
+    };
+    cands
+        .into_iter()
+        .filter(|&tri| point_on_segment_in_triangle(v, q, t, &mesh.triangle_corners(tri)))
+        .collect()
+}

@@ -1,0 +1,521 @@
+//! Sites, a metric field and a distance kind: the anisotropic Voronoi diagram, queried
+//! exactly.
+
+use crate::arith::{Approx, Sign};
+use crate::error::{check_finite, InputError};
+use crate::index::SiteGrid;
+use crate::metric::{check_mesh_range, lift2, Location, MetricField, Tensor, TensorAt, TensorSource};
+use crate::predicates::forms::{diff, quad};
+use crate::predicates::{gap_sign, gap_sign_shared, Lift};
+use std::cmp::Ordering;
+
+/// How the distance from a site to a point is measured (squared, site first).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Distance {
+    /// Labelle/Shewchuk: `d_v(p) = (p - v)^T Q_v (p - v)`, the metric at the site.
+    LabelleShewchuk,
+    /// Du/Wang: `d_v(p) = (p - v)^T Q_p (p - v)`, the metric at the point.
+    DuWang,
+}
+
+/// An axis-aligned box `[min, max]`, closed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Domain {
+    min: [f64; 2],
+    max: [f64; 2],
+}
+
+impl Domain {
+    /// Validates a box: finite, `min < max` in both coordinates.
+    pub fn new(min: [f64; 2], max: [f64; 2]) -> Result<Domain, InputError> {
+        check_finite(|| "domain".into(), &[min[0], min[1], max[0], max[1]])?;
+        for (k, name) in ["x", "y"].iter().enumerate() {
+            if min[k] >= max[k] {
+                return Err(InputError::BadDomain {
+                    reason: format!(
+                        "empty or inverted in {name}: min {} >= max {}; write [[xmin, ymin], [xmax, ymax]]",
+                        min[k], max[k]
+                    ),
+                });
+            }
+        }
+        Ok(Domain { min, max })
+    }
+
+    /// The unit square.
+    pub fn unit() -> Domain {
+        Domain {
+            min: [0.0, 0.0],
+            max: [1.0, 1.0],
+        }
+    }
+
+    /// Lower corner.
+    pub fn min(&self) -> [f64; 2] {
+        self.min
+    }
+
+    /// Upper corner.
+    pub fn max(&self) -> [f64; 2] {
+        self.max
+    }
+
+    /// Exact closed containment (f64 comparisons are exact).
+    pub fn contains(&self, p: [f64; 2]) -> bool {
+        (0..2).all(|k| self.min[k] <= p[k] && p[k] <= self.max[k])
+    }
+}
+
+/// How distances are compared at one point: per-site tensors (Labelle/Shewchuk) or one
+/// tensor shared by every site (Du/Wang; several on a piecewise-constant element
+/// boundary, one view each).
+#[derive(Clone, Debug)]
+pub(crate) enum View {
+    PerSite,
+    Shared { tensor: TensorAt, lambda_lo: f64 },
+}
+
+/// An anisotropic Voronoi diagram: `R_v = { p : d_v(p) <= d_w(p) for all w }`, closed,
+/// so points with tied nearest sites belong to every tied site.
+///
+/// ```
+/// use orphanfree::{Diagram, Distance, Domain, MetricField, Tensor};
+/// let diagram = Diagram::new(
+///     Distance::LabelleShewchuk,
+///     Domain::unit(),
+///     vec![[0.25, 0.5], [0.75, 0.5]],
+///     MetricField::Uniform(Tensor::new(1.0, 0.0, 4.0)?),
+/// )?;
+/// assert_eq!(diagram.nearest_sites([0.1, 0.9])?, vec![0]);
+/// // the bisector x = 0.5 is a tie: both sites own it
+/// assert_eq!(diagram.nearest_sites([0.5, 0.2])?, vec![0, 1]);
+/// # Ok::<(), orphanfree::InputError>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct Diagram {
+    distance: Distance,
+    domain: Domain,
+    sites: Vec<[f64; 2]>,
+    metric: MetricField,
+    /// Labelle/Shewchuk: the tensor of each site. Empty for Du/Wang.
+    site_tensors: Vec<TensorAt>,
+    /// Rigorous lower bound of `lambda_min` over the site tensors (Labelle/Shewchuk).
+    site_lambda_lo: f64,
+    /// Rigorous bounds over every tensor the field takes.
+    field_lambda: (f64, f64),
+    /// Per-triangle lower bounds of `lambda_min` for mesh fields.
+    triangle_lambda_lo: Vec<f64>,
+    grid: SiteGrid,
+}
+
+impl Diagram {
+    /// Validates and builds a diagram. Rejects, naming the item: no sites, non-finite
+    /// or duplicate sites, sites outside the domain, a per-site metric with the wrong
+    /// count or with Du/Wang, a mesh that does not cover the domain, coordinates outside
+    /// the exact range of mesh point location, and (Labelle/Shewchuk) a site on the
+    /// boundary between piecewise-constant triangles with different tensors.
+    pub fn new(
+        distance: Distance,
+        domain: Domain,
+        sites: Vec<[f64; 2]>,
+        metric: MetricField,
+    ) -> Result<Diagram, InputError> {
+        if sites.is_empty() {
+            return Err(InputError::NoSites);
+        }
+        for (i, s) in sites.iter().enumerate() {
+            check_finite(|| format!("site {i}"), s)?;
+            if !domain.contains(*s) {
+                return Err(InputError::OutsideDomain {
+                    item: format!("site {i}"),
+                    point: *s,
+                });
+            }
+        }
+        let mut order: Vec<usize> = (0..sites.len()).collect();
+        let key = |i: usize| ((sites[i][0] + 0.0).to_bits(), (sites[i][1] + 0.0).to_bits());
+        order.sort_by_key(|&i| (key(i), i));
+        for pair in order.windows(2) {
+            if key(pair[0]) == key(pair[1]) {
+                return Err(InputError::DuplicateSite {
+                    first: pair[0].min(pair[1]),
+                    second: pair[0].max(pair[1]),
+                });
+            }
+        }
+        if let Some(mesh) = metric.mesh() {
+            for (k, c) in [domain.min, domain.max].iter().enumerate() {
+                check_mesh_range(|| format!("domain corner {k}"), *c)?;
+            }
+            if !mesh.covers_box(domain.min, domain.max) {
+                return Err(InputError::BadMesh {
+                    reason: "the triangles do not cover the domain; the domain must lie inside the mesh".into(),
+                });
+            }
+            for (i, s) in sites.iter().enumerate() {
+                check_mesh_range(|| format!("site {i}"), *s)?;
+            }
+        }
+        let site_tensors = match (distance, &metric) {
+            (Distance::DuWang, MetricField::PerSite(_)) => return Err(InputError::PerSiteWithDuWang),
+            (Distance::DuWang, _) => Vec::new(),
+            (Distance::LabelleShewchuk, _) => ls_site_tensors(&sites, &metric)?,
+        };
+        let field_lambda = metric.eigenvalue_bounds();
+        let site_lambda_lo = match &metric {
+            MetricField::PerSite(ts) => ts.iter().map(|t| t.eigenvalue_bounds().0).fold(f64::INFINITY, f64::min),
+            _ => field_lambda.0,
+        };
+        let triangle_lambda_lo = triangle_lambda_lo(&metric);
+        let grid = SiteGrid::new(domain.min, domain.max, &sites);
+        Ok(Diagram {
+            distance,
+            domain,
+            sites,
+            metric,
+            site_tensors,
+            site_lambda_lo,
+            field_lambda,
+            triangle_lambda_lo,
+            grid,
+        })
+    }
+
+    /// The distance kind.
+    pub fn distance(&self) -> Distance {
+        self.distance
+    }
+
+    /// The domain.
+    pub fn domain(&self) -> &Domain {
+        &self.domain
+    }
+
+    /// The sites, in input order.
+    pub fn sites(&self) -> &[[f64; 2]] {
+        &self.sites
+    }
+
+    /// The metric field.
+    pub fn metric(&self) -> &MetricField {
+        &self.metric
+    }
+
+    /// Rigorous bounds on the eigenvalues of every tensor of the field.
+    pub fn field_eigenvalue_bounds(&self) -> (f64, f64) {
+        self.field_lambda
+    }
+
+    pub(crate) fn site_lambda_lo(&self) -> f64 {
+        self.site_lambda_lo
+    }
+
+    pub(crate) fn grid(&self) -> &SiteGrid {
+        &self.grid
+    }
+
+    /// The Labelle/Shewchuk tensor of site `v`.
+    pub(crate) fn site_tensor(&self, v: usize) -> &TensorAt {
+        &self.site_tensors[v]
+    }
+
+    /// Checks that a query point is usable: finite, in the domain and, for mesh fields,
+    /// in the exact point-location range.
+    pub fn check_point(&self, item: impl Fn() -> String, p: [f64; 2]) -> Result<(), InputError> {
+        check_finite(&item, &p)?;
+        if !self.domain.contains(p) {
+            return Err(InputError::OutsideDomain { item: item(), point: p });
+        }
+        if self.metric.mesh().is_some() {
+            check_mesh_range(&item, p)?;
+        }
+        Ok(())
+    }
+
+    /// The ways distances are compared at `p` (see [`View`]).
+    pub(crate) fn views_at(&self, p: [f64; 2]) -> Vec<View> {
+        match (self.distance, &self.metric) {
+            (Distance::LabelleShewchuk, _) => vec![View::PerSite],
+            (Distance::DuWang, MetricField::Uniform(t)) => vec![View::Shared {
+                tensor: TensorAt::new(TensorSource::Plain(*t)),
+                lambda_lo: self.field_lambda.0,
+            }],
+            (Distance::DuWang, MetricField::PiecewiseConstant(f)) => {
+                let mut views: Vec<View> = Vec::new();
+                let mut seen: Vec<Tensor> = Vec::new();
+                for t in containing(f.mesh().locate(p)) {
+                    let tensor = *f.tensor(t);
+                    if !seen.contains(&tensor) {
+                        seen.push(tensor);
+                        views.push(View::Shared {
+                            tensor: TensorAt::new(TensorSource::Plain(tensor)),
+                            lambda_lo: self.triangle_lambda_lo[t],
+                        });
+                    }
+                }
+                views
+            }
+            (Distance::DuWang, MetricField::PiecewiseLinear(f)) => {
+                // the field is continuous: any closed triangle containing p gives the
+                // same tensor
+                let t = containing(f.mesh().locate(p))[0];
+                vec![View::Shared {
+                    tensor: TensorAt::new(TensorSource::Interpolated {
+                        corners: f.mesh().triangle_corners(t),
+                        tensors: f.corner_tensors(t),
+                        at: p,
+                    }),
+                    lambda_lo: self.triangle_lambda_lo[t],
+                }]
+            }
+            (Distance::DuWang, MetricField::PerSite(_)) => {
+                unreachable!("rejected by Diagram::new: this is a bug in orphanfree")
+            }
+        }
+    }
+
+    /// The sign of `g_vw(p) = d_w(p) - d_v(p)` in one view.
+    pub(crate) fn gap_in_view(&self, view: &View, p: [f64; 2], v: usize, w: usize) -> Sign {
+        match view {
+            View::PerSite => gap_sign(
+                p,
+                self.sites[v],
+                &self.site_tensors[v],
+                self.sites[w],
+                &self.site_tensors[w],
+            ),
+            View::Shared { tensor, .. } => gap_sign_shared(p, self.sites[v], self.sites[w], tensor),
+        }
+    }
+
+    /// A rigorous upper bound of `d_s(p)` in a view, when the filter can give one.
+    pub(crate) fn distance_upper(&self, view: &View, p: [f64; 2], s: usize) -> Option<f64> {
+        let t = match view {
+            View::PerSite => &self.site_tensors[s],
+            View::Shared { tensor, .. } => tensor,
+        };
+        let [dx, dy] = diff(&lift2::<Approx>(p), &lift2(self.sites[s]));
+        let scaled = <Approx as Lift>::tensor(t);
+        let num = quad(&scaled.n, &dx, &dy).upper()?.max(0.0);
+        match &scaled.den {
+            None => Some(num),
+            Some(d) => {
+                let lo = d.lower()?;
+                (lo > 0.0).then(|| (num / lo).next_up())
+            }
+        }
+    }
+
+    /// `d_s(p)` in plain `f64`, for ordering candidates only (never for a decision).
+    fn distance_estimate(&self, view: &View, p: [f64; 2], s: usize) -> f64 {
+        let t = match view {
+            View::PerSite => &self.site_tensors[s],
+            View::Shared { tensor, .. } => tensor,
+        };
+        let [dx, dy] = [p[0] - self.sites[s][0], p[1] - self.sites[s][1]];
+        let n = t.fast.n.map(|x| x.value());
+        let d = n[0] * dx * dx + 2.0 * n[1] * dx * dy + n[2] * dy * dy;
+        match &t.fast.den {
+            None => d,
+            Some(den) => d / den.value(),
+        }
+    }
+
+    fn view_lambda_lo(&self, view: &View) -> f64 {
+        match view {
+            View::PerSite => self.site_lambda_lo,
+            View::Shared { lambda_lo, .. } => *lambda_lo,
+        }
+    }
+
+    /// Every nearest site of `p` (all exactly tied sites), in increasing index order.
+    ///
+    /// Errors when `p` is unusable (see [`Diagram::check_point`]). On a boundary between
+    /// piecewise-constant Du/Wang elements, every adjacent element's tensor applies and
+    /// the result is the union of their nearest sets (closure semantics). Cost: a grid
+    /// search pruned with rigorous eigenvalue bounds, then exact comparisons among the
+    /// surviving candidates; about O(1) comparisons for well-spread sites.
+    pub fn nearest_sites(&self, p: [f64; 2]) -> Result<Vec<usize>, InputError> {
+        self.check_point(|| "query point".into(), p)?;
+        Ok(self.nearest_unchecked(p))
+    }
+
+    pub(crate) fn nearest_unchecked(&self, p: [f64; 2]) -> Vec<usize> {
+        let mut out = Vec::new();
+        for view in self.views_at(p) {
+            out.extend(self.nearest_in_view(&view, p));
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// The candidates that can be nearest to `p` in `view`: every site not proven
+    /// strictly farther than some other site.
+    fn candidates(&self, view: &View, p: [f64; 2]) -> Vec<usize> {
+        let lambda_lo = self.view_lambda_lo(view);
+        // a first candidate from the nearest non-empty ring
+        let mut first: Option<(f64, usize)> = None;
+        let mut ring = 0;
+        while first.is_none() {
+            let more = self.grid.for_each_in_ring(p, ring, |s| {
+                let d = self.distance_estimate(view, p, s);
+                if first.is_none_or(|(bd, _)| d < bd) {
+                    first = Some((d, s));
+                }
+            });
+            if !more {
+                break;
+            }
+            ring += 1;
+        }
+        let (_, best) = first.expect("a diagram has at least one site: this is a bug in orphanfree");
+        // every site s with lambda_lo |p - s|^2 > U = upper(d_best(p)) is strictly
+        // farther than `best`; the margins absorb the few roundings below
+        let radius = match self.distance_upper(view, p, best) {
+            Some(u) if lambda_lo > 0.0 => ((u / lambda_lo).next_up().sqrt().next_up()) * (1.0 + 1e-9),
+            _ => f64::INFINITY,
+        };
+        let mut out = Vec::new();
+        if radius.is_finite() {
+            let lo = [p[0] - radius, p[1] - radius];
+            let hi = [p[0] + radius, p[1] + radius];
+            let r2 = radius * radius * (1.0 + 1e-9);
+            self.grid.for_each_in_box(lo, hi, |s| {
+                let dx = p[0] - self.sites[s][0];
+                let dy = p[1] - self.sites[s][1];
+                if dx * dx + dy * dy <= r2 {
+                    out.push(s);
+                }
+            });
+            if !out.contains(&best) {
+                out.push(best);
+            }
+        } else {
+            out.extend(0..self.sites.len());
+        }
+        out
+    }
+
+    fn nearest_in_view(&self, view: &View, p: [f64; 2]) -> Vec<usize> {
+        let mut cands = self.candidates(view, p);
+        cands.sort_by(|&a, &b| {
+            self.distance_estimate(view, p, a)
+                .total_cmp(&self.distance_estimate(view, p, b))
+                .then(a.cmp(&b))
+        });
+        self.argmin(view, p, cands.into_iter())
+    }
+
+    fn argmin(&self, view: &View, p: [f64; 2], mut cands: impl Iterator<Item = usize>) -> Vec<usize> {
+        let mut best = vec![cands
+            .next()
+            .expect("at least one candidate: this is a bug in orphanfree")];
+        for c in cands {
+            match self.gap_in_view(view, p, best[0], c) {
+                Sign::Positive => {}
+                Sign::Zero => best.push(c),
+                Sign::Negative => {
+                    best.clear();
+                    best.push(c);
+                }
+            }
+        }
+        best.sort_unstable();
+        best
+    }
+
+    /// [`Diagram::nearest_sites`] by brute force over every site: the test oracle.
+    pub fn nearest_sites_brute(&self, p: [f64; 2]) -> Result<Vec<usize>, InputError> {
+        self.check_point(|| "query point".into(), p)?;
+        let mut out = Vec::new();
+        for view in self.views_at(p) {
+            out.extend(self.argmin(&view, p, 0..self.sites.len()));
+        }
+        out.sort_unstable();
+        out.dedup();
+        Ok(out)
+    }
+
+    /// Compares the distances of sites `v` and `w` at `p`: `Less` when `v` is strictly
+    /// closer, `Equal` on an exact tie, `Greater` when `w` is strictly closer. For a
+    /// point on a boundary between piecewise-constant Du/Wang elements with different
+    /// tensors the answer may differ per element: this returns the comparison under the
+    /// first (lowest-index) element containing `p`.
+    pub fn compare(&self, p: [f64; 2], v: usize, w: usize) -> Result<Ordering, InputError> {
+        self.check_point(|| "query point".into(), p)?;
+        let view = &self.views_at(p)[0];
+        Ok(self.gap_in_view(view, p, v, w).flip().as_ordering())
+    }
+}
+
+/// The closed triangles containing a point that lies in the mesh.
+fn containing(loc: Location) -> Vec<usize> {
+    let t = loc.triangles();
+    assert!(
+        !t.is_empty(),
+        "point outside a mesh that covers the domain: this is a bug in orphanfree"
+    );
+    t
+}
+
+fn triangle_lambda_lo(metric: &MetricField) -> Vec<f64> {
+    match metric {
+        MetricField::PiecewiseConstant(f) => f.tensors().iter().map(|t| t.eigenvalue_bounds().0).collect(),
+        MetricField::PiecewiseLinear(f) => {
+            let per_vertex: Vec<f64> = f.tensors().iter().map(|t| t.eigenvalue_bounds().0).collect();
+            (0..f.mesh().num_triangles())
+                .map(|t| {
+                    f.mesh()
+                        .triangle(t)
+                        .iter()
+                        .map(|&i| per_vertex[i])
+                        .fold(f64::INFINITY, f64::min)
+                })
+                .collect()
+        }
+        _ => Vec::new(),
+    }
+}
+
+fn ls_site_tensors(sites: &[[f64; 2]], metric: &MetricField) -> Result<Vec<TensorAt>, InputError> {
+    let source = |i: usize, s: [f64; 2]| -> Result<TensorSource, InputError> {
+        Ok(match metric {
+            MetricField::Uniform(t) => TensorSource::Plain(*t),
+            MetricField::PerSite(ts) => TensorSource::Plain(ts[i]),
+            MetricField::PiecewiseConstant(f) => {
+                let tris = containing(f.mesh().locate(s));
+                let first = *f.tensor(tris[0]);
+                if tris.iter().any(|&t| *f.tensor(t) != first) {
+                    return Err(InputError::AmbiguousSiteMetric {
+                        site: i,
+                        triangles: tris,
+                    });
+                }
+                TensorSource::Plain(first)
+            }
+            MetricField::PiecewiseLinear(f) => {
+                let t = containing(f.mesh().locate(s))[0];
+                TensorSource::Interpolated {
+                    corners: f.mesh().triangle_corners(t),
+                    tensors: f.corner_tensors(t),
+                    at: s,
+                }
+            }
+        })
+    };
+    if let MetricField::PerSite(ts) = metric {
+        if ts.len() != sites.len() {
+            return Err(InputError::TensorCount {
+                attached_to: "sites",
+                expected: sites.len(),
+                found: ts.len(),
+            });
+        }
+    }
+    sites
+        .iter()
+        .enumerate()
+        .map(|(i, &s)| source(i, s).map(TensorAt::new))
+        .collect()
+}

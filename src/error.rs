@@ -1,0 +1,131 @@
+//! The typed error for bad input. Every variant names the offending item so that the
+//! message alone tells a user what to fix.
+
+use std::fmt;
+
+/// Why an input was rejected. Produced only at the door (constructors of
+/// [`crate::Tensor`], [`crate::Mesh`], [`crate::Diagram`] and the readers in `io`);
+/// inside the crate the invariants they establish are relied upon.
+#[derive(Clone, Debug, PartialEq)]
+pub enum InputError {
+    /// A number is NaN or infinite.
+    NonFinite {
+        /// The item, e.g. `"site 3"`.
+        item: String,
+    },
+    /// A tensor `[a, b, c]` is not positive definite (`a > 0` and `a c - b^2 > 0`,
+    /// decided exactly).
+    NotPositiveDefinite {
+        /// The item, e.g. `"tensor 2 (of triangle 2)"`.
+        item: String,
+        /// The entries as given.
+        entries: [f64; 3],
+    },
+    /// The domain box has `min >= max` in some coordinate.
+    BadDomain {
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A point lies outside the domain box.
+    OutsideDomain {
+        /// The item, e.g. `"sample 7"`.
+        item: String,
+        /// Its coordinates.
+        point: [f64; 2],
+    },
+    /// Two sites coincide.
+    DuplicateSite {
+        /// The earlier index.
+        first: usize,
+        /// The later index.
+        second: usize,
+    },
+    /// No sites were given.
+    NoSites,
+    /// The number of tensors does not match what the metric kind needs.
+    TensorCount {
+        /// What the tensors are attached to (`"sites"`, `"triangles"`, `"vertices"`).
+        attached_to: &'static str,
+        /// How many were needed.
+        expected: usize,
+        /// How many were given.
+        found: usize,
+    },
+    /// A per-site metric was combined with the Du/Wang distance, which evaluates the
+    /// metric at the point, not at the site.
+    PerSiteWithDuWang,
+    /// The mesh is unusable (index out of range, degenerate or overlapping triangles,
+    /// duplicate vertices, coordinates outside the exactly supported range, or it does
+    /// not cover the domain).
+    BadMesh {
+        /// The offending item and what is wrong with it.
+        reason: String,
+    },
+    /// Under Labelle/Shewchuk a site on an edge or vertex shared by piecewise-constant
+    /// elements with different tensors has no well-defined metric.
+    AmbiguousSiteMetric {
+        /// The site index.
+        site: usize,
+        /// Triangles whose closures contain the site.
+        triangles: Vec<usize>,
+    },
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            InputError::NonFinite { item } => {
+                write!(f, "{item}: every number must be finite (no NaN or infinity)")
+            }
+            InputError::NotPositiveDefinite {
+                item,
+                entries: [a, b, c],
+            } => write!(
+                f,
+                "{item}: tensor [{a}, {b}, {c}] is not positive definite \
+                 (need a > 0 and a*c - b*b > 0, decided exactly)"
+            ),
+            InputError::BadDomain { reason } => write!(f, "domain: {reason}"),
+            InputError::OutsideDomain { item, point: [x, y] } => {
+                write!(f, "{item}: point ({x}, {y}) lies outside the domain")
+            }
+            InputError::DuplicateSite { first, second } => {
+                write!(f, "site {second}: coincides with site {first}; remove one of them")
+            }
+            InputError::NoSites => write!(f, "sites: at least one site is required"),
+            InputError::TensorCount {
+                attached_to,
+                expected,
+                found,
+            } => write!(
+                f,
+                "metric tensors: expected one per {} ({expected}), found {found}",
+                attached_to.trim_end_matches('s')
+            ),
+            InputError::PerSiteWithDuWang => write!(
+                f,
+                "metric: a per_site metric is only meaningful for the Labelle/Shewchuk \
+                 distance (\"ls\"); Du/Wang (\"dw\") evaluates the metric at the point: \
+                 use a uniform, piecewise_constant or piecewise_linear metric"
+            ),
+            InputError::BadMesh { reason } => write!(f, "mesh: {reason}"),
+            InputError::AmbiguousSiteMetric { site, triangles } => write!(
+                f,
+                "site {site}: lies on the boundary between piecewise-constant triangles \
+                 {triangles:?} with different tensors, so its Labelle/Shewchuk metric is \
+                 ambiguous; move the site, or use a per_site or piecewise_linear metric"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for InputError {}
+
+/// Checks that every coordinate of `p` is finite.
+pub(crate) fn check_finite(item: impl FnOnce() -> String, values: &[f64]) -> Result<(), InputError> {
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(InputError::NonFinite { item: item() })
+    }
+}

@@ -1,0 +1,129 @@
+//! A uniform grid of site indices (compressed rows), used only for pruning: it never
+//! decides anything, it only proposes candidates, and every exclusion it makes is
+//! backed by a rigorous distance bound in the caller.
+
+/// Sites bucketed in a uniform grid over a box.
+#[derive(Clone, Debug)]
+pub struct SiteGrid {
+    min: [f64; 2],
+    cell: [f64; 2],
+    dims: [usize; 2],
+    offsets: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl SiteGrid {
+    /// Buckets `points` (all inside `[min, max]`) in about `points.len() / 2` cells.
+    pub fn new(min: [f64; 2], max: [f64; 2], points: &[[f64; 2]]) -> Self {
+        let w = (max[0] - min[0]).max(f64::MIN_POSITIVE);
+        let h = (max[1] - min[1]).max(f64::MIN_POSITIVE);
+        let target = (points.len() as f64 / 2.0).max(1.0);
+        // square-ish cells: nx / ny ~ w / h
+        let ratio = (w / h).clamp(1e-6, 1e6);
+        let nx = ((target * ratio).sqrt().round() as usize).clamp(1, 4096);
+        let ny = ((target / nx as f64).round() as usize).clamp(1, 4096);
+        let dims = [nx, ny];
+        let cell = [w / nx as f64, h / ny as f64];
+        let mut grid = SiteGrid {
+            min,
+            cell,
+            dims,
+            offsets: vec![0; nx * ny + 1],
+            items: vec![0; points.len()],
+        };
+        let ids: Vec<usize> = points.iter().map(|&p| grid.cell_id(grid.cell_of(p))).collect();
+        for &c in &ids {
+            grid.offsets[c + 1] += 1;
+        }
+        for c in 0..nx * ny {
+            grid.offsets[c + 1] += grid.offsets[c];
+        }
+        let mut fill = grid.offsets.clone();
+        for (i, &c) in ids.iter().enumerate() {
+            grid.items[fill[c] as usize] = i as u32;
+            fill[c] += 1;
+        }
+        grid
+    }
+
+    fn cell_of(&self, p: [f64; 2]) -> [usize; 2] {
+        let mut c = [0; 2];
+        for k in 0..2 {
+            let x = ((p[k] - self.min[k]) / self.cell[k]).floor();
+            c[k] = if x.is_nan() || x < 0.0 {
+                0
+            } else {
+                (x as usize).min(self.dims[k] - 1)
+            };
+        }
+        c
+    }
+
+    fn cell_id(&self, c: [usize; 2]) -> usize {
+        c[1] * self.dims[0] + c[0]
+    }
+
+    fn cell_items(&self, c: [usize; 2]) -> &[u32] {
+        let id = self.cell_id(c);
+        &self.items[self.offsets[id] as usize..self.offsets[id + 1] as usize]
+    }
+
+    /// Calls `f` for every point in cells that meet the box `[lo, hi]` (a superset of
+    /// the points inside it; cells are widened by a relative margin so rounding in the
+    /// cell computation never drops a point).
+    pub fn for_each_in_box(&self, lo: [f64; 2], hi: [f64; 2], mut f: impl FnMut(usize)) {
+        let mut a = [0usize; 2];
+        let mut b = [0usize; 2];
+        for k in 0..2 {
+            let slack = self.cell[k] * 1e-6;
+            a[k] = self.cell_of_coord(k, lo[k] - slack);
+            b[k] = self.cell_of_coord(k, hi[k] + slack);
+        }
+        for y in a[1]..=b[1] {
+            for x in a[0]..=b[0] {
+                for &i in self.cell_items([x, y]) {
+                    f(i as usize);
+                }
+            }
+        }
+    }
+
+    fn cell_of_coord(&self, k: usize, v: f64) -> usize {
+        let x = ((v - self.min[k]) / self.cell[k]).floor();
+        if x.is_nan() || x < 0.0 {
+            0
+        } else if x >= self.dims[k] as f64 {
+            self.dims[k] - 1
+        } else {
+            x as usize
+        }
+    }
+
+    /// Calls `f` for the points of the rings of cells at Chebyshev distance `ring`
+    /// around the cell of `p`; returns `false` once the ring lies wholly outside the grid.
+    pub fn for_each_in_ring(&self, p: [f64; 2], ring: usize, mut f: impl FnMut(usize)) -> bool {
+        let c = self.cell_of(p);
+        let r = ring as isize;
+        let (cx, cy) = (c[0] as isize, c[1] as isize);
+        let (nx, ny) = (self.dims[0] as isize, self.dims[1] as isize);
+        if cx - r < 0 && cy - r < 0 && cx + r >= nx && cy + r >= ny && ring > 0 {
+            return false;
+        }
+        for y in (cy - r)..=(cy + r) {
+            if y < 0 || y >= ny {
+                continue;
+            }
+            let full_row = y == cy - r || y == cy + r;
+            let mut x = cx - r;
+            while x <= cx + r {
+                if x >= 0 && x < nx {
+                    for &i in self.cell_items([x as usize, y as usize]) {
+                        f(i as usize);
+                    }
+                }
+                x += if full_row || r == 0 { 1 } else { 2 * r };
+            }
+        }
+        true
+    }
+}

@@ -1,0 +1,236 @@
+//! Metric fields: uniform, per-site, piecewise-constant and piecewise-linear.
+
+use super::{Location, Mesh, Tensor};
+use crate::arith::Scalar;
+use crate::error::InputError;
+
+/// A tensor as an exact expression `n / den`, with `den > 0` proven (or absent,
+/// meaning 1). Interpolated tensors carry the barycentric denominator `2 area(T)` here
+/// instead of dividing by it, so every predicate stays a polynomial.
+#[derive(Clone, Debug)]
+pub struct ScaledTensor<T> {
+    /// The numerator entries `[a, b, c]`.
+    pub n: [T; 3],
+    /// The positive denominator; `None` is 1.
+    pub den: Option<T>,
+}
+
+impl<T: Scalar> ScaledTensor<T> {
+    /// A tensor with denominator 1.
+    pub fn plain(t: &Tensor) -> Self {
+        ScaledTensor { n: t.lift(), den: None }
+    }
+}
+
+/// `(b - a) x (c - a)`: twice the signed area, positive when `a, b, c` turn
+/// counter-clockwise. Written once for every number type.
+pub fn orient<T: Scalar>(a: &[T; 2], b: &[T; 2], c: &[T; 2]) -> T {
+    let abx = b[0].sub(&a[0]);
+    let aby = b[1].sub(&a[1]);
+    let acx = c[0].sub(&a[0]);
+    let acy = c[1].sub(&a[1]);
+    abx.mul(&acy).sub(&aby.mul(&acx))
+}
+
+/// Lifts an `f64` point.
+pub fn lift2<T: Scalar>(p: [f64; 2]) -> [T; 2] {
+    [T::from_f64(p[0]), T::from_f64(p[1])]
+}
+
+/// The piecewise-linear tensor at `p` on the counter-clockwise triangle `corners`, scaled
+/// by `2 area`: `n = sum_i lambda_i(p) Q_i` with `lambda_i` the orientation
+/// determinants (affine in `p`, so `p` may lie outside the triangle: the formula is the
+/// affine extension), `den = orient(corners)`.
+pub fn interpolate<T: Scalar>(corners: &[[f64; 2]; 3], tensors: &[Tensor; 3], p: &[T; 2]) -> ScaledTensor<T> {
+    let [a, b, c] = corners.map(lift2::<T>);
+    let lambda = [orient(p, &b, &c), orient(&a, p, &c), orient(&a, &b, p)];
+    let q = tensors.map(|t| t.lift::<T>());
+    let entry = |k: usize| {
+        lambda[0]
+            .mul(&q[0][k])
+            .add(&lambda[1].mul(&q[1][k]))
+            .add(&lambda[2].mul(&q[2][k]))
+    };
+    ScaledTensor {
+        n: [entry(0), entry(1), entry(2)],
+        den: Some(orient(&a, &b, &c)),
+    }
+}
+
+/// A piecewise-constant metric: one tensor per triangle. On a shared edge or vertex
+/// every adjacent triangle's tensor applies (closure semantics).
+#[derive(Clone, Debug)]
+pub struct PiecewiseConstant {
+    mesh: Mesh,
+    tensors: Vec<Tensor>,
+}
+
+/// A piecewise-linear metric: one tensor per mesh vertex, interpolated component-wise
+/// with barycentric coordinates (a convex combination of positive definite matrices is
+/// positive definite, and the field is continuous).
+#[derive(Clone, Debug)]
+pub struct PiecewiseLinear {
+    mesh: Mesh,
+    tensors: Vec<Tensor>,
+}
+
+impl PiecewiseConstant {
+    /// One tensor per triangle of `mesh`, in triangle order.
+    pub fn new(mesh: Mesh, tensors: Vec<Tensor>) -> Result<Self, InputError> {
+        if tensors.len() != mesh.num_triangles() {
+            return Err(InputError::TensorCount {
+                attached_to: "triangles",
+                expected: mesh.num_triangles(),
+                found: tensors.len(),
+            });
+        }
+        Ok(PiecewiseConstant { mesh, tensors })
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// The tensor of triangle `t`.
+    pub fn tensor(&self, t: usize) -> &Tensor {
+        &self.tensors[t]
+    }
+
+    /// All tensors, by triangle.
+    pub fn tensors(&self) -> &[Tensor] {
+        &self.tensors
+    }
+}
+
+impl PiecewiseLinear {
+    /// One tensor per vertex of `mesh`, in vertex order.
+    pub fn new(mesh: Mesh, tensors: Vec<Tensor>) -> Result<Self, InputError> {
+        if tensors.len() != mesh.vertices().len() {
+            return Err(InputError::TensorCount {
+                attached_to: "vertices",
+                expected: mesh.vertices().len(),
+                found: tensors.len(),
+            });
+        }
+        Ok(PiecewiseLinear { mesh, tensors })
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// The vertex tensors of triangle `t`, counter-clockwise like its corners.
+    pub fn corner_tensors(&self, t: usize) -> [Tensor; 3] {
+        self.mesh.triangle(t).map(|i| self.tensors[i])
+    }
+
+    /// All tensors, by vertex.
+    pub fn tensors(&self) -> &[Tensor] {
+        &self.tensors
+    }
+
+    /// The tensor at `p` as an exact expression on triangle `t` (whose closure must
+    /// contain `p` for this to be the metric at `p`).
+    pub fn at<T: Scalar>(&self, t: usize, p: &[T; 2]) -> ScaledTensor<T> {
+        interpolate(&self.mesh.triangle_corners(t), &self.corner_tensors(t), p)
+    }
+}
+
+/// A field of metric tensors over the domain.
+#[derive(Clone, Debug)]
+pub enum MetricField {
+    /// The same tensor everywhere.
+    Uniform(Tensor),
+    /// One tensor per site (Labelle/Shewchuk only).
+    PerSite(Vec<Tensor>),
+    /// One tensor per triangle.
+    PiecewiseConstant(PiecewiseConstant),
+    /// One tensor per vertex, interpolated.
+    PiecewiseLinear(PiecewiseLinear),
+}
+
+impl MetricField {
+    /// The mesh of a mesh-based field.
+    pub fn mesh(&self) -> Option<&Mesh> {
+        match self {
+            MetricField::PiecewiseConstant(f) => Some(f.mesh()),
+            MetricField::PiecewiseLinear(f) => Some(f.mesh()),
+            _ => None,
+        }
+    }
+
+    /// Rigorous global eigenvalue bounds `(lo, hi)` over every tensor the field can
+    /// take (interpolation is a convex combination, and `lambda_min` is concave and
+    /// `lambda_max` convex, so vertex tensors bound a piecewise-linear field).
+    pub fn eigenvalue_bounds(&self) -> (f64, f64) {
+        let tensors: &[Tensor] = match self {
+            MetricField::Uniform(t) => std::slice::from_ref(t),
+            MetricField::PerSite(ts) => ts,
+            MetricField::PiecewiseConstant(f) => f.tensors(),
+            MetricField::PiecewiseLinear(f) => f.tensors(),
+        };
+        tensors
+            .iter()
+            .map(Tensor::eigenvalue_bounds)
+            .fold((f64::INFINITY, 0.0), |(lo, hi), (l, h)| (lo.min(l), hi.max(h)))
+    }
+
+    /// Where `p` lies on the field's mesh (`None` for mesh-free fields).
+    pub fn locate(&self, p: [f64; 2]) -> Option<Location> {
+        self.mesh().map(|m| m.locate(p))
+    }
+}
+
+/// Where a tensor used by a predicate comes from: a plain input tensor, or the
+/// piecewise-linear interpolation at an input point on a given triangle. It can be
+/// lifted to any number type, so the exact stage recomputes it from the inputs.
+#[derive(Clone, Debug)]
+pub enum TensorSource {
+    /// An input tensor.
+    Plain(Tensor),
+    /// The interpolated tensor at `at` on a triangle with these corners and tensors.
+    Interpolated {
+        /// Counter-clockwise corners.
+        corners: [[f64; 2]; 3],
+        /// Their tensors.
+        tensors: [Tensor; 3],
+        /// The point.
+        at: [f64; 2],
+    },
+}
+
+impl TensorSource {
+    /// The tensor as an exact expression over `T`.
+    pub fn lift<T: Scalar>(&self) -> ScaledTensor<T> {
+        match self {
+            TensorSource::Plain(t) => ScaledTensor::plain(t),
+            TensorSource::Interpolated { corners, tensors, at } => interpolate(corners, tensors, &lift2(*at)),
+        }
+    }
+}
+
+/// A tensor ready for predicates: its source plus the cached filter-stage value.
+#[derive(Clone, Debug)]
+pub struct TensorAt {
+    /// The filter-stage expression, computed once.
+    pub fast: ScaledTensor<crate::arith::Approx>,
+    /// How to recompute it exactly.
+    pub source: TensorSource,
+}
+
+impl TensorAt {
+    /// Prepares a source.
+    pub fn new(source: TensorSource) -> Self {
+        TensorAt {
+            fast: source.lift(),
+            source,
+        }
+    }
+
+    /// The exact expression.
+    pub fn exact(&self) -> ScaledTensor<crate::arith::Exact> {
+        self.source.lift()
+    }
+}

@@ -1,0 +1,278 @@
+//! A triangle mesh held in a spade constrained triangulation, with exact point location.
+//!
+//! The mesh is given explicitly (vertices and triangles). Every triangle edge becomes a
+//! constraint edge of a spade [`ConstrainedDelaunayTriangulation`]; the mesh is accepted
+//! only if the triangulation reproduces exactly the given triangles, so spade's exact
+//! point location (robust orientation tests) answers "which triangle" for us. Topology
+//! questions go through spade's handles; positions are read from `vertices`.
+
+use crate::error::{check_finite, InputError};
+use spade::handles::{FixedFaceHandle, InnerTag};
+use spade::{ConstrainedDelaunayTriangulation, Intersection, LineIntersectionIterator, Point2};
+use spade::{PositionInTriangulation, Triangulation};
+use std::collections::HashMap;
+
+/// Where a point lies relative to the mesh. Triangle indices are those of the input.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Location {
+    /// Strictly inside one triangle.
+    Triangle(usize),
+    /// On an edge: the one or two triangles sharing it.
+    Edge(Vec<usize>),
+    /// On a mesh vertex: every triangle around it.
+    Vertex(Vec<usize>),
+    /// Outside the union of the triangles.
+    Outside,
+}
+
+impl Location {
+    /// The triangles whose closures contain the point, in increasing order.
+    pub fn triangles(&self) -> Vec<usize> {
+        let mut t = match self {
+            Location::Triangle(t) => vec![*t],
+            Location::Edge(ts) | Location::Vertex(ts) => ts.clone(),
+            Location::Outside => Vec::new(),
+        };
+        t.sort_unstable();
+        t
+    }
+}
+
+/// A conforming triangle mesh whose union is convex.
+#[derive(Clone)]
+pub struct Mesh {
+    vertices: Vec<[f64; 2]>,
+    /// Counter-clockwise vertex indices.
+    triangles: Vec<[usize; 3]>,
+    cdt: ConstrainedDelaunayTriangulation<Point2<f64>>,
+    /// Spade face index to input triangle index.
+    face_triangle: Vec<usize>,
+}
+
+impl std::fmt::Debug for Mesh {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Mesh")
+            .field("vertices", &self.vertices.len())
+            .field("triangles", &self.triangles.len())
+            .finish()
+    }
+}
+
+/// Checks a coordinate against the range in which spade's (and robust's) orientation
+/// tests are exact: zero, or magnitude in `[spade::MIN_ALLOWED_VALUE, spade::MAX_ALLOWED_VALUE]`.
+pub(crate) fn check_mesh_range(item: impl Fn() -> String, p: [f64; 2]) -> Result<(), InputError> {
+    check_finite(&item, &p)?;
+    for v in p {
+        if spade::validate_coordinate(v).is_err() {
+            return Err(InputError::BadMesh {
+                reason: format!(
+                    "{}: coordinate {v} is outside the range where point location is exact \
+                     (0 or magnitude between {:e} and {:e}); rescale the input",
+                    item(),
+                    spade::MIN_ALLOWED_VALUE,
+                    spade::MAX_ALLOWED_VALUE
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
+    let p = |q: [f64; 2]| robust::Coord { x: q[0], y: q[1] };
+    robust::orient2d(p(a), p(b), p(c))
+}
+
+impl Mesh {
+    /// Builds and validates a mesh. Errors name the offending vertex or triangle:
+    /// non-finite or out-of-range coordinates, duplicate vertices, indices out of range,
+    /// degenerate triangles (decided exactly), overlapping triangles, and triangle sets
+    /// whose union is not convex (holes, concavities, a vertex inside a triangle).
+    pub fn new(vertices: Vec<[f64; 2]>, triangles: Vec<[usize; 3]>) -> Result<Mesh, InputError> {
+        let bad = |reason: String| Err(InputError::BadMesh { reason });
+        for (i, v) in vertices.iter().enumerate() {
+            check_mesh_range(|| format!("mesh vertex {i}"), *v)?;
+        }
+        let mut seen: HashMap<(u64, u64), usize> = HashMap::new();
+        for (i, v) in vertices.iter().enumerate() {
+            // +0.0 and -0.0 are the same point
+            let key = ((v[0] + 0.0).to_bits(), (v[1] + 0.0).to_bits());
+            if let Some(j) = seen.insert(key, i) {
+                return bad(format!("vertex {i} coincides with vertex {j}"));
+            }
+        }
+        if triangles.is_empty() {
+            return bad("no triangles".into());
+        }
+        let mut oriented = Vec::with_capacity(triangles.len());
+        let mut by_vertices: HashMap<[usize; 3], usize> = HashMap::new();
+        let mut edges: Vec<[usize; 2]> = Vec::new();
+        for (t, tri) in triangles.iter().enumerate() {
+            if let Some(&i) = tri.iter().find(|&&i| i >= vertices.len()) {
+                return bad(format!(
+                    "triangle {t} uses vertex index {i}, but there are only {} vertices \
+                     (indices are 0-based)",
+                    vertices.len()
+                ));
+            }
+            let [a, b, c] = *tri;
+            let o = orient(vertices[a], vertices[b], vertices[c]);
+            if o == 0.0 {
+                return bad(format!(
+                    "triangle {t} {tri:?} is degenerate (its vertices are collinear or repeated)"
+                ));
+            }
+            let ccw = if o > 0.0 { [a, b, c] } else { [a, c, b] };
+            oriented.push(ccw);
+            let mut key = *tri;
+            key.sort_unstable();
+            if let Some(u) = by_vertices.insert(key, t) {
+                return bad(format!("triangles {u} and {t} have the same vertices"));
+            }
+            for k in 0..3 {
+                let (x, y) = (ccw[k], ccw[(k + 1) % 3]);
+                edges.push([x.min(y), x.max(y)]);
+            }
+        }
+        edges.sort_unstable();
+        edges.dedup();
+        let points: Vec<Point2<f64>> = vertices.iter().map(|v| Point2::new(v[0], v[1])).collect();
+        let mut conflict = None;
+        let cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::try_bulk_load_cdt(points, edges, |e| {
+            conflict.get_or_insert(e);
+        })
+        .map_err(|e| InputError::BadMesh {
+            reason: format!("spade rejected the vertices: {e:?}"),
+        })?;
+        if let Some([x, y]) = conflict {
+            return bad(format!(
+                "the edge between vertices {x} and {y} crosses another triangle edge: triangles overlap"
+            ));
+        }
+        if cdt.num_vertices() != vertices.len() {
+            return bad("the triangulation lost vertices (duplicates)".into());
+        }
+        let mut face_triangle = vec![usize::MAX; cdt.num_all_faces()];
+        for face in cdt.inner_faces() {
+            let mut key = face.vertices().map(|v| v.fix().index());
+            key.sort_unstable();
+            match by_vertices.get(&key) {
+                Some(&t) => face_triangle[face.fix().index()] = t,
+                None => {
+                    return bad(format!(
+                        "the triangles do not tile a convex region: vertices {key:?} span a \
+                         triangle of their convex hull that is not among the given triangles \
+                         (a hole, a concavity, overlapping triangles, or a vertex inside a triangle)"
+                    ))
+                }
+            }
+        }
+        if cdt.num_inner_faces() != triangles.len() {
+            return bad(format!(
+                "{} triangles were given but they form {} non-overlapping ones: some overlap",
+                triangles.len(),
+                cdt.num_inner_faces()
+            ));
+        }
+        Ok(Mesh {
+            vertices,
+            triangles: oriented,
+            cdt,
+            face_triangle,
+        })
+    }
+
+    /// The vertices.
+    pub fn vertices(&self) -> &[[f64; 2]] {
+        &self.vertices
+    }
+
+    /// The number of triangles.
+    pub fn num_triangles(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// The vertex indices of triangle `t`, counter-clockwise.
+    pub fn triangle(&self, t: usize) -> [usize; 3] {
+        self.triangles[t]
+    }
+
+    /// The corner positions of triangle `t`, counter-clockwise.
+    pub fn triangle_corners(&self, t: usize) -> [[f64; 2]; 3] {
+        self.triangles[t].map(|i| self.vertices[i])
+    }
+
+    fn face_to_triangle(&self, f: FixedFaceHandle<InnerTag>) -> usize {
+        let t = self.face_triangle[f.index()];
+        assert!(t != usize::MAX, "unmapped mesh face: this is a bug in orphanfree");
+        t
+    }
+
+    /// Exact point location. `p` must satisfy the mesh coordinate range (checked at
+    /// the door by [`crate::Diagram::new`] and the walk's inputs).
+    pub fn locate(&self, p: [f64; 2]) -> Location {
+        match self.cdt.locate(Point2::new(p[0], p[1])) {
+            PositionInTriangulation::OnFace(f) => Location::Triangle(self.face_to_triangle(f)),
+            PositionInTriangulation::OnEdge(e) => {
+                let e = self.cdt.directed_edge(e);
+                let ts = [e.face(), e.rev().face()]
+                    .iter()
+                    .filter_map(|f| f.as_inner().map(|f| self.face_to_triangle(f.fix())))
+                    .collect();
+                Location::Edge(ts)
+            }
+            PositionInTriangulation::OnVertex(v) => {
+                let ts = self
+                    .cdt
+                    .vertex(v)
+                    .out_edges()
+                    .filter_map(|e| e.face().as_inner().map(|f| self.face_to_triangle(f.fix())))
+                    .collect();
+                Location::Vertex(ts)
+            }
+            PositionInTriangulation::OutsideOfConvexHull(_) | PositionInTriangulation::NoTriangulation => {
+                Location::Outside
+            }
+        }
+    }
+
+    /// Every triangle whose closure meets the segment `[a, b]` (a superset is allowed:
+    /// callers clip exactly), in increasing order.
+    pub fn triangles_along(&self, a: [f64; 2], b: [f64; 2]) -> Vec<usize> {
+        let mut out = self.locate(a).triangles();
+        out.extend(self.locate(b).triangles());
+        let from = Point2::new(a[0], a[1]);
+        let to = Point2::new(b[0], b[1]);
+        if from != to {
+            for event in LineIntersectionIterator::new(&self.cdt, from, to) {
+                match event {
+                    Intersection::EdgeIntersection(e) | Intersection::EdgeOverlap(e) => {
+                        for f in [e.face(), e.rev().face()] {
+                            if let Some(f) = f.as_inner() {
+                                out.push(self.face_to_triangle(f.fix()));
+                            }
+                        }
+                    }
+                    Intersection::VertexIntersection(v) => {
+                        for e in v.out_edges() {
+                            if let Some(f) = e.face().as_inner() {
+                                out.push(self.face_to_triangle(f.fix()));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// `true` when the closed box `[min, max]` lies inside the union of the triangles
+    /// (the union is convex, so checking the four corners is exact and sufficient).
+    pub fn covers_box(&self, min: [f64; 2], max: [f64; 2]) -> bool {
+        [[min[0], min[1]], [max[0], min[1]], [max[0], max[1]], [min[0], max[1]]]
+            .iter()
+            .all(|&c| self.locate(c) != Location::Outside)
+    }
+}

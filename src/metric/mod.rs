@@ -1,0 +1,12 @@
+//! Tensors, metric fields and the mesh they live on.
+
+mod field;
+mod mesh;
+mod tensor;
+
+pub use field::{
+    interpolate, lift2, orient, MetricField, PiecewiseConstant, PiecewiseLinear, ScaledTensor, TensorAt, TensorSource,
+};
+pub(crate) use mesh::check_mesh_range;
+pub use mesh::{Location, Mesh};
+pub use tensor::Tensor;

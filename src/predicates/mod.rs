@@ -1,0 +1,438 @@
+//! The only place where geometry is decided.
+//!
+//! Every function here returns a [`Sign`] or an enum named for the answer, computed
+//! through [`crate::arith::decide`] / [`crate::arith::decide_all`]: the polynomial of
+//! [`forms`] is evaluated with the `f64` filter and, only if that cannot certify the
+//! sign, exactly. Inputs are `f64` values exactly as given (every finite `f64` is a
+//! dyadic rational), plus tensors described by where they come from
+//! ([`TensorAt`], [`AlongTensor`]), so the exact stage recomputes every derived
+//! quantity from the inputs. Constructed points are never inputs.
+
+pub mod forms;
+
+use crate::arith::{decide, decide_all, Approx, Exact, Scalar, Sign};
+use crate::metric::{interpolate, lift2, ScaledTensor, Tensor, TensorAt};
+use forms::{dw_along, edge_side_along, gap_per_site, gap_shared, ls_along, Param, Quadratic};
+use std::cmp::Ordering;
+
+/// A number type predicates can be evaluated in, with access to cached filter values.
+pub trait Lift: Scalar {
+    /// The tensor as an expression in `Self` (cached for the filter, recomputed exactly).
+    fn tensor(t: &TensorAt) -> ScaledTensor<Self>;
+    /// `[n0, n1]` of a tensor `n0 + t n1` along a segment.
+    fn along(t: &AlongTensor) -> [[Self; 3]; 2];
+}
+
+impl Lift for Approx {
+    #[inline]
+    fn tensor(t: &TensorAt) -> ScaledTensor<Self> {
+        t.fast.clone()
+    }
+    #[inline]
+    fn along(t: &AlongTensor) -> [[Self; 3]; 2] {
+        t.fast
+    }
+}
+
+impl Lift for Exact {
+    fn tensor(t: &TensorAt) -> ScaledTensor<Self> {
+        t.exact()
+    }
+    fn along(t: &AlongTensor) -> [[Self; 3]; 2] {
+        t.source.lift()
+    }
+}
+
+/// The metric along a segment `[v, q]` inside one mesh element, as `n0 + t n1` over a
+/// positive denominator (which does not affect signs and is dropped).
+#[derive(Clone, Debug)]
+pub struct AlongTensor {
+    fast: [[Approx; 3]; 2],
+    source: AlongSource,
+}
+
+/// Where an [`AlongTensor`] comes from.
+#[derive(Clone, Debug)]
+pub enum AlongSource {
+    /// A constant tensor: `n1 = 0`.
+    Constant(Tensor),
+    /// The piecewise-linear interpolation on a triangle, evaluated at `v` and `q`
+    /// (affine extension), so `n0 = N(v)`, `n1 = N(q) - N(v)`.
+    Linear {
+        /// Counter-clockwise corners.
+        corners: [[f64; 2]; 3],
+        /// Their tensors.
+        tensors: [Tensor; 3],
+        /// Segment start.
+        v: [f64; 2],
+        /// Segment end.
+        q: [f64; 2],
+    },
+}
+
+impl AlongSource {
+    fn lift<T: Scalar>(&self) -> [[T; 3]; 2] {
+        match self {
+            AlongSource::Constant(t) => [t.lift(), [T::from_f64(0.0), T::from_f64(0.0), T::from_f64(0.0)]],
+            AlongSource::Linear { corners, tensors, v, q } => {
+                let n0 = interpolate(corners, tensors, &lift2::<T>(*v)).n;
+                let nq = interpolate(corners, tensors, &lift2::<T>(*q)).n;
+                let n1 = [nq[0].sub(&n0[0]), nq[1].sub(&n0[1]), nq[2].sub(&n0[2])];
+                [n0, n1]
+            }
+        }
+    }
+}
+
+impl AlongTensor {
+    /// Prepares a source (computes the filter values once).
+    pub fn new(source: AlongSource) -> Self {
+        AlongTensor {
+            fast: source.lift(),
+            source,
+        }
+    }
+
+    fn is_constant(&self) -> bool {
+        matches!(self.source, AlongSource::Constant(_))
+    }
+}
+
+/// The sign of `g_vw(p) = d_w(p) - d_v(p)` with a tensor per site (Labelle/Shewchuk):
+/// `Positive` when `v` is strictly closer, `Zero` on an exact tie, `Negative` when `w`
+/// is strictly closer.
+pub fn gap_sign(p: [f64; 2], v: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> Sign {
+    fn eval<T: Lift>(p: [f64; 2], v: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> T {
+        gap_per_site(&lift2(p), &lift2(v), &T::tensor(tv), &lift2(w), &T::tensor(tw))
+    }
+    decide(|| eval::<Approx>(p, v, tv, w, tw), || eval::<Exact>(p, v, tv, w, tw))
+}
+
+/// The sign of `g_vw(p)` when both distances use the tensor `t` (Du/Wang: the metric
+/// at `p`). Same convention as [`gap_sign`].
+pub fn gap_sign_shared(p: [f64; 2], v: [f64; 2], w: [f64; 2], t: &TensorAt) -> Sign {
+    fn eval<T: Lift>(p: [f64; 2], v: [f64; 2], w: [f64; 2], t: &TensorAt) -> T {
+        gap_shared(&lift2(p), &lift2(v), &lift2(w), &T::tensor(t))
+    }
+    decide(|| eval::<Approx>(p, v, w, t), || eval::<Exact>(p, v, w, t))
+}
+
+/// Whether `g_vw` stays nonnegative along a closed parameter interval.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Along {
+    /// `g_vw(p(t)) >= 0` on the whole interval (ties count as staying: regions are closed).
+    Stays,
+    /// `g_vw(p(t)) < 0` somewhere on the interval, at the place named.
+    Dips(DipAt),
+}
+
+/// Where a dip below zero was proven.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DipAt {
+    /// At the interval's lower end.
+    Lower,
+    /// At the interval's upper end.
+    Upper,
+    /// At the vertex `-b / (2a)` of the parabola, strictly inside the interval.
+    Vertex,
+}
+
+/// Symbolic endpoint of a parameter interval along `[v, q]`: decided by what defines
+/// it, never by a rounded value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ParamSource {
+    /// `t = 0` (the site).
+    Zero,
+    /// `t = 1` (the sample).
+    One,
+    /// Where the segment crosses the line `x -> y`; `rising` records the proven sign of
+    /// the orientation's slope (positive: the segment enters the left side).
+    Crossing {
+        /// Line start.
+        x: [f64; 2],
+        /// Line end.
+        y: [f64; 2],
+        /// Slope sign.
+        rising: bool,
+    },
+}
+
+impl ParamSource {
+    /// `num / den` with `den > 0`.
+    pub fn eval<T: Scalar>(&self, v: &[T; 2], q: &[T; 2]) -> Param<T> {
+        match self {
+            ParamSource::Zero => Param {
+                num: T::from_f64(0.0),
+                den: T::from_f64(1.0),
+            },
+            ParamSource::One => Param {
+                num: T::from_f64(1.0),
+                den: T::from_f64(1.0),
+            },
+            ParamSource::Crossing { x, y, rising } => {
+                let [ov, slope] = edge_side_along(&lift2(*x), &lift2(*y), v, q);
+                // o(t) = ov + t slope = 0 at t = -ov / slope
+                if *rising {
+                    Param {
+                        num: ov.neg(),
+                        den: slope,
+                    }
+                } else {
+                    Param {
+                        num: ov,
+                        den: slope.neg(),
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Compares two parameters along `[v, q]` exactly.
+pub fn compare_params(v: [f64; 2], q: [f64; 2], s: &ParamSource, r: &ParamSource) -> Ordering {
+    fn eval<T: Scalar>(v: [f64; 2], q: [f64; 2], s: &ParamSource, r: &ParamSource) -> T {
+        let (v, q) = (lift2::<T>(v), lift2::<T>(q));
+        let a = s.eval(&v, &q);
+        let b = r.eval(&v, &q);
+        a.num.mul(&b.den).sub(&b.num.mul(&a.den))
+    }
+    decide(|| eval::<Approx>(v, q, s, r), || eval::<Exact>(v, q, s, r)).as_ordering()
+}
+
+/// The part of `[v, q]` inside a closed triangle, as a parameter interval of positive
+/// length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clip {
+    /// Lower end.
+    pub lo: ParamSource,
+    /// Upper end.
+    pub hi: ParamSource,
+    /// The piece runs along one of the triangle's edges (the segment is collinear with it).
+    pub on_edge: bool,
+}
+
+/// Clips `[v, q]` (`v != q`) against the closed counter-clockwise triangle `corners`.
+/// `None` when the intersection is empty or a single point.
+pub fn clip_to_triangle(v: [f64; 2], q: [f64; 2], corners: &[[f64; 2]; 3]) -> Option<Clip> {
+    let mut lo = ParamSource::Zero;
+    let mut hi = ParamSource::One;
+    let mut on_edge = false;
+    for k in 0..3 {
+        let (x, y) = (corners[k], corners[(k + 1) % 3]);
+        fn eval<T: Scalar>(x: [f64; 2], y: [f64; 2], v: [f64; 2], q: [f64; 2]) -> [T; 2] {
+            edge_side_along(&lift2(x), &lift2(y), &lift2(v), &lift2(q))
+        }
+        let [ov, slope] = decide_all(|| eval::<Approx>(x, y, v, q), || eval::<Exact>(x, y, v, q));
+        match slope {
+            Sign::Zero => match ov {
+                Sign::Negative => return None,
+                Sign::Zero => on_edge = true,
+                Sign::Positive => {}
+            },
+            Sign::Positive => {
+                let c = ParamSource::Crossing { x, y, rising: true };
+                if compare_params(v, q, &c, &lo) == Ordering::Greater {
+                    lo = c;
+                }
+            }
+            Sign::Negative => {
+                let c = ParamSource::Crossing { x, y, rising: false };
+                if compare_params(v, q, &c, &hi) == Ordering::Less {
+                    hi = c;
+                }
+            }
+        }
+    }
+    (compare_params(v, q, &lo, &hi) == Ordering::Less).then_some(Clip { lo, hi, on_edge })
+}
+
+/// The six polynomials whose signs decide whether `h` dips below zero on `[lo, hi]`:
+/// `h(lo)`, `h(hi)`, `a`, vertex after `lo`, vertex before `hi`, discriminant.
+fn dip_polys<T: Scalar>(h: &Quadratic<T>, lo: &Param<T>, hi: &Param<T>) -> [T; 6] {
+    [
+        h.at(lo),
+        h.at(hi),
+        h.a.clone(),
+        h.vertex_after(lo),
+        h.vertex_after(hi).neg(),
+        h.discriminant(),
+    ]
+}
+
+fn classify(s: [Sign; 6]) -> Along {
+    if s[0] == Sign::Negative {
+        Along::Dips(DipAt::Lower)
+    } else if s[1] == Sign::Negative {
+        Along::Dips(DipAt::Upper)
+    } else if s[2..].iter().all(|&x| x == Sign::Positive) {
+        Along::Dips(DipAt::Vertex)
+    } else {
+        Along::Stays
+    }
+}
+
+/// Labelle/Shewchuk: does `g_vw` stay nonnegative on the whole segment `[v, q]`?
+///
+/// Assumes nothing about `q`; the walk calls it for owners `v` of `q`. Ties are
+/// `Stays`. A `Dips` result is a proof that some point of the closed segment is strictly
+/// closer to `w` than to `v`.
+pub fn ls_segment(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> Along {
+    fn eval<T: Lift>(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> [T; 6] {
+        let (lv, lq) = (lift2(v), lift2(q));
+        let h = ls_along(&lv, &lq, &T::tensor(tv), &lift2(w), &T::tensor(tw));
+        let lo = ParamSource::Zero.eval(&lv, &lq);
+        let hi = ParamSource::One.eval(&lv, &lq);
+        dip_polys(&h, &lo, &hi)
+    }
+    classify(decide_all(
+        || eval::<Approx>(v, q, tv, w, tw),
+        || eval::<Exact>(v, q, tv, w, tw),
+    ))
+}
+
+/// The Labelle/Shewchuk `h(t)` in `f64` (for choosing witness candidates only).
+pub fn ls_quadratic_approx(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> [f64; 3] {
+    let h: Quadratic<Approx> = ls_along(&lift2(v), &lift2(q), &tv.fast, &lift2(w), &tw.fast);
+    [h.a.value(), h.b.value(), h.c.value()]
+}
+
+/// A parameter value on a segment: an `f64`, or an exact rational (for witnesses whose
+/// violating interval holds no `f64`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamValue {
+    /// An `f64` parameter (exactly that dyadic rational).
+    Float(f64),
+    /// An exact rational parameter.
+    Rational(rug::Rational),
+}
+
+/// Evaluates the sign of `formula(t)` for a [`ParamValue`]: filter then exact for an
+/// `f64`, exact for a rational.
+fn sign_at_param<A, E>(t: &ParamValue, fast: A, exact: E) -> Sign
+where
+    A: FnOnce(&Approx) -> Approx,
+    E: FnOnce(&Exact) -> Exact,
+{
+    match t {
+        ParamValue::Float(x) => decide(|| fast(&Approx::from_f64(*x)), || exact(&Exact::from_f64(*x))),
+        // a rational parameter is not an f64 leaf: evaluate exactly
+        ParamValue::Rational(r) => exact(&Exact(r.clone())).sign(),
+    }
+}
+
+/// The sign of the Labelle/Shewchuk `g_vw(v + t (q - v))` at a parameter.
+pub fn ls_sign_at(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt, t: &ParamValue) -> Sign {
+    fn eval<T: Lift>(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt, t: &T) -> T {
+        ls_along(&lift2(v), &lift2(q), &T::tensor(tv), &lift2(w), &T::tensor(tw)).at_value(t)
+    }
+    sign_at_param(t, |x| eval(v, q, tv, w, tw, x), |x| eval(v, q, tv, w, tw, x))
+}
+
+/// The exact Labelle/Shewchuk vertex parameter `-b / (2a)` (requires `a != 0`).
+pub fn ls_vertex_exact(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> rug::Rational {
+    let h: Quadratic<Exact> = ls_along(&lift2(v), &lift2(q), &tv.exact(), &lift2(w), &tw.exact());
+    rug::Rational::from(-h.b.0) / (h.a.0 * 2u32)
+}
+
+/// Du/Wang on one element: does `g_vw` stay nonnegative on the piece `[lo, hi]` of
+/// `[v, q]`, where the metric along the piece is `tensor`?
+pub fn dw_piece(
+    v: [f64; 2],
+    q: [f64; 2],
+    w: [f64; 2],
+    tensor: &AlongTensor,
+    lo: &ParamSource,
+    hi: &ParamSource,
+) -> Along {
+    fn eval<T: Lift>(
+        v: [f64; 2],
+        q: [f64; 2],
+        w: [f64; 2],
+        tensor: &AlongTensor,
+        lo: &ParamSource,
+        hi: &ParamSource,
+    ) -> [T; 6] {
+        let (lv, lq) = (lift2(v), lift2(q));
+        let [n0, n1] = T::along(tensor);
+        let h = dw_along(&lv, &lq, &lift2(w), &n0, (!tensor.is_constant()).then_some(&n1));
+        dip_polys(&h, &lo.eval(&lv, &lq), &hi.eval(&lv, &lq))
+    }
+    classify(decide_all(
+        || eval::<Approx>(v, q, w, tensor, lo, hi),
+        || eval::<Exact>(v, q, w, tensor, lo, hi),
+    ))
+}
+
+/// The sign of the Du/Wang `g_vw(v + t (q - v))` on an element, at a parameter.
+pub fn dw_sign_at(v: [f64; 2], q: [f64; 2], w: [f64; 2], tensor: &AlongTensor, t: &ParamValue) -> Sign {
+    fn eval<T: Lift>(v: [f64; 2], q: [f64; 2], w: [f64; 2], tensor: &AlongTensor, t: &T) -> T {
+        let [n0, n1] = T::along(tensor);
+        dw_along(
+            &lift2(v),
+            &lift2(q),
+            &lift2(w),
+            &n0,
+            (!tensor.is_constant()).then_some(&n1),
+        )
+        .at_value(t)
+    }
+    sign_at_param(t, |x| eval(v, q, w, tensor, x), |x| eval(v, q, w, tensor, x))
+}
+
+/// The exact Du/Wang quadratic on an element (for exact witness construction).
+pub fn dw_quadratic_exact(v: [f64; 2], q: [f64; 2], w: [f64; 2], tensor: &AlongTensor) -> Quadratic<Exact> {
+    let [n0, n1] = tensor.source.lift::<Exact>();
+    dw_along(
+        &lift2(v),
+        &lift2(q),
+        &lift2(w),
+        &n0,
+        (!tensor.is_constant()).then_some(&n1),
+    )
+}
+
+/// The exact value of a symbolic parameter.
+pub fn param_exact(v: [f64; 2], q: [f64; 2], s: &ParamSource) -> rug::Rational {
+    let p = s.eval::<Exact>(&lift2(v), &lift2(q));
+    p.num.0 / p.den.0
+}
+
+/// The parameter rounded to `f64` (for choosing witness candidates only).
+pub fn param_approx(v: [f64; 2], q: [f64; 2], s: &ParamSource) -> f64 {
+    let p = s.eval::<Approx>(&lift2(v), &lift2(q));
+    p.num.value() / p.den.value()
+}
+
+/// The Du/Wang `h(t)` on an element in `f64` (for choosing witness candidates only).
+pub fn dw_quadratic_approx(v: [f64; 2], q: [f64; 2], w: [f64; 2], tensor: &AlongTensor) -> [f64; 3] {
+    let [n0, n1] = tensor.fast;
+    let h = dw_along(
+        &lift2::<Approx>(v),
+        &lift2(q),
+        &lift2(w),
+        &n0,
+        (!tensor.is_constant()).then_some(&n1),
+    );
+    [h.a.value(), h.b.value(), h.c.value()]
+}
+
+/// Compares a symbolic parameter with a parameter value exactly.
+pub fn compare_param_value(v: [f64; 2], q: [f64; 2], s: &ParamSource, t: &ParamValue) -> Ordering {
+    fn eval<T: Scalar>(v: [f64; 2], q: [f64; 2], s: &ParamSource, t: &T) -> T {
+        let a = s.eval(&lift2::<T>(v), &lift2(q));
+        a.num.sub(&t.mul(&a.den))
+    }
+    sign_at_param(t, |x| eval(v, q, s, x), |x| eval(v, q, s, x)).as_ordering()
+}
+
+/// Whether `v + t (q - v)` lies in the closed triangle `corners`.
+pub fn point_on_segment_in_triangle(v: [f64; 2], q: [f64; 2], t: &ParamValue, corners: &[[f64; 2]; 3]) -> bool {
+    (0..3).all(|k| {
+        let (x, y) = (corners[k], corners[(k + 1) % 3]);
+        fn eval<T: Scalar>(x: [f64; 2], y: [f64; 2], v: [f64; 2], q: [f64; 2], t: &T) -> T {
+            let [ov, slope] = edge_side_along(&lift2::<T>(x), &lift2(y), &lift2(v), &lift2(q));
+            ov.add(&slope.mul(t))
+        }
+        sign_at_param(t, |s| eval(x, y, v, q, s), |s| eval(x, y, v, q, s)).is_nonnegative()
+    })
+}

@@ -1,0 +1,164 @@
+//! Known answers from the mathematics.
+
+use orphanfree::{
+    jittered_grid, verify_witness, walk, Diagram, Distance, Domain, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear,
+    Tensor,
+};
+
+fn t(a: f64, b: f64, c: f64) -> Tensor {
+    Tensor::new(a, b, c).unwrap()
+}
+
+fn scattered(n: usize, seed: u64) -> Vec<[f64; 2]> {
+    jittered_grid(&Domain::unit(), n, seed)
+}
+
+/// A regular (k+1) x (k+1) vertex grid on the unit square, two triangles per cell.
+fn grid_mesh(k: usize) -> Mesh {
+    let mut vertices = Vec::new();
+    for j in 0..=k {
+        for i in 0..=k {
+            vertices.push([i as f64 / k as f64, j as f64 / k as f64]);
+        }
+    }
+    let id = |i: usize, j: usize| j * (k + 1) + i;
+    let mut triangles = Vec::new();
+    for j in 0..k {
+        for i in 0..k {
+            triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    Mesh::new(vertices, triangles).unwrap()
+}
+
+#[test]
+fn crossing_anisotropy_under_ls_violates() {
+    let sites = vec![[0.45, 0.5], [0.55, 0.5]];
+    let metric = MetricField::PerSite(vec![t(1.0, 0.0, 50.0), t(50.0, 0.0, 1.0)]);
+    let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, metric).unwrap();
+    let report = walk(&d, &scattered(40, 3), |_| {}).unwrap();
+    assert!(!report.violations.is_empty());
+    for v in &report.violations {
+        assert!(verify_witness(&d, &v.witness), "{v:?}");
+        assert!(v.witness.t > 0.0 && v.witness.t < 1.0);
+    }
+}
+
+#[test]
+fn uniform_metric_never_violates_either_distance() {
+    for distance in [Distance::LabelleShewchuk, Distance::DuWang] {
+        let metric = MetricField::Uniform(t(4.0, 1.9, 1.0));
+        let d = Diagram::new(distance, Domain::unit(), scattered(7, 11), metric).unwrap();
+        let report = walk(&d, &scattered(50, 5), |_| {}).unwrap();
+        assert!(report.no_violation(), "{distance:?}: {:?}", report.violations.first());
+        assert!(report.segments >= 2500);
+    }
+}
+
+#[test]
+fn per_site_metric_with_equal_tensors_never_violates() {
+    let sites = scattered(6, 2);
+    let metric = MetricField::PerSite(vec![t(2.0, -0.5, 3.0); sites.len()]);
+    let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, metric).unwrap();
+    assert!(walk(&d, &scattered(40, 9), |_| {}).unwrap().no_violation());
+}
+
+#[test]
+fn piecewise_constant_with_one_tensor_never_violates_under_dw() {
+    let mesh = grid_mesh(3);
+    let n = mesh.num_triangles();
+    let metric = MetricField::PiecewiseConstant(PiecewiseConstant::new(mesh, vec![t(3.0, 1.0, 2.0); n]).unwrap());
+    let d = Diagram::new(Distance::DuWang, Domain::unit(), scattered(5, 4), metric).unwrap();
+    assert!(walk(&d, &scattered(30, 8), |_| {}).unwrap().no_violation());
+}
+
+#[test]
+fn piecewise_constant_strong_jump_under_dw_violates() {
+    // left half isotropic, right half strongly stretched in x: a site just left of
+    // the jump owns points far to the right through the cheap y direction
+    let vertices = vec![[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [0.0, 1.0], [0.5, 1.0], [1.0, 1.0]];
+    let triangles = vec![[0, 1, 4], [0, 4, 3], [1, 2, 5], [1, 5, 4]];
+    let mesh = Mesh::new(vertices, triangles).unwrap();
+    let tensors = vec![t(1.0, 0.0, 1.0), t(1.0, 0.0, 1.0), t(400.0, 0.0, 1.0), t(400.0, 0.0, 1.0)];
+    let metric = MetricField::PiecewiseConstant(PiecewiseConstant::new(mesh, tensors).unwrap());
+    let sites = vec![[0.45, 0.5], [0.75, 0.2], [0.75, 0.8], [0.2, 0.5]];
+    let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
+    let report = walk(&d, &scattered(40, 6), |_| {}).unwrap();
+    assert!(!report.violations.is_empty());
+    for v in &report.violations {
+        assert!(verify_witness(&d, &v.witness), "{v:?}");
+    }
+}
+
+#[test]
+fn piecewise_linear_with_one_tensor_never_violates() {
+    let mesh = grid_mesh(4);
+    let n = mesh.vertices().len();
+    for distance in [Distance::LabelleShewchuk, Distance::DuWang] {
+        let field = PiecewiseLinear::new(mesh.clone(), vec![t(1.0, 0.3, 2.0); n]).unwrap();
+        let d = Diagram::new(distance, Domain::unit(), scattered(5, 12), MetricField::PiecewiseLinear(field)).unwrap();
+        assert!(walk(&d, &scattered(30, 13), |_| {}).unwrap().no_violation(), "{distance:?}");
+    }
+}
+
+/// A tensor-product mesh with the given vertex coordinates, two triangles per cell.
+fn product_mesh(xs: &[f64], ys: &[f64]) -> Mesh {
+    let mut vertices = Vec::new();
+    for &y in ys {
+        for &x in xs {
+            vertices.push([x, y]);
+        }
+    }
+    let id = |i: usize, j: usize| j * xs.len() + i;
+    let mut triangles = Vec::new();
+    for j in 0..ys.len() - 1 {
+        for i in 0..xs.len() - 1 {
+            triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    Mesh::new(vertices, triangles).unwrap()
+}
+
+#[test]
+fn piecewise_linear_crossing_anisotropy_under_ls_violates_and_witnesses_verify() {
+    // diag(1, 50) up to x = 0.45, diag(50, 1) from x = 0.55, linear in between: the
+    // sites see exactly the per-site crossing pair
+    let mesh = product_mesh(&[0.0, 0.45, 0.55, 1.0], &[0.0, 0.5, 1.0]);
+    let tensors: Vec<Tensor> = mesh
+        .vertices()
+        .iter()
+        .map(|p| if p[0] < 0.5 { t(1.0, 0.0, 50.0) } else { t(50.0, 0.0, 1.0) })
+        .collect();
+    for distance in [Distance::LabelleShewchuk, Distance::DuWang] {
+        let field = PiecewiseLinear::new(mesh.clone(), tensors.clone()).unwrap();
+        let sites = vec![[0.45, 0.5], [0.55, 0.5]];
+        let d = Diagram::new(distance, Domain::unit(), sites, MetricField::PiecewiseLinear(field)).unwrap();
+        let report = walk(&d, &scattered(40, 14), |_| {}).unwrap();
+        for v in &report.violations {
+            assert!(verify_witness(&d, &v.witness), "{distance:?} {v:?}");
+        }
+        if distance == Distance::LabelleShewchuk {
+            assert!(!report.violations.is_empty());
+        }
+    }
+}
+
+#[test]
+fn tampered_witnesses_fail_verification() {
+    let sites = vec![[0.45, 0.5], [0.55, 0.5]];
+    let metric = MetricField::PerSite(vec![t(1.0, 0.0, 50.0), t(50.0, 0.0, 1.0)]);
+    let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, metric).unwrap();
+    let report = walk(&d, &scattered(40, 3), |_| {}).unwrap();
+    let w = report.violations[0].witness.clone();
+    let mut at_site = w.clone();
+    at_site.t = 0.0; // the site itself is always strictly in its own region
+    assert!(!verify_witness(&d, &at_site));
+    let mut swapped = w.clone();
+    std::mem::swap(&mut swapped.site, &mut swapped.competitor);
+    assert!(!verify_witness(&d, &swapped));
+    let mut outside = w.clone();
+    outside.t = 1.5;
+    assert!(!verify_witness(&d, &outside));
+}

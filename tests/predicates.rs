@@ -1,0 +1,174 @@
+//! Every predicate against exact-only evaluation, on random and adversarial inputs.
+
+use orphanfree::arith::{decide_traced, with_exact_only, Approx, Exact, Scalar, Sign, Stage};
+use orphanfree::metric::{ScaledTensor, TensorAt, TensorSource};
+use orphanfree::predicates::forms::{gap_per_site, gap_shared, ls_along, quad};
+use orphanfree::predicates::{clip_to_triangle, gap_sign, gap_sign_shared, ls_segment, Along};
+use orphanfree::Tensor;
+use proptest::prelude::*;
+use rug::Rational;
+
+fn plain(t: Tensor) -> TensorAt {
+    TensorAt::new(TensorSource::Plain(t))
+}
+
+/// A finite f64 of any magnitude in [2^-min_exp..2^max_exp], either sign.
+fn wide(exp: std::ops::Range<i32>) -> impl Strategy<Value = f64> {
+    (-1.0f64..1.0, exp).prop_map(|(m, e)| m * 2f64.powi(e))
+}
+
+fn coord() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        -1.0f64..1.0,
+        wide(-60..60),
+        wide(-500..-480),
+        wide(480..500),
+        (-20i32..20).prop_map(|k| k as f64 * 0.125),
+    ]
+}
+
+fn tensor() -> impl Strategy<Value = Tensor> {
+    (0.01f64..100.0, -1.0f64..1.0, 0.01f64..100.0)
+        .prop_map(|(a, r, c)| Tensor::new(a, r * (a * c).sqrt() * 0.999, c).unwrap())
+}
+
+fn point() -> impl Strategy<Value = [f64; 2]> {
+    [coord(), coord()]
+}
+
+fn lift<T: Scalar>(p: [f64; 2]) -> [T; 2] {
+    [T::from_f64(p[0]), T::from_f64(p[1])]
+}
+
+fn exact_of(x: f64) -> Rational {
+    Rational::from_f64(x).unwrap()
+}
+
+/// The Approx error bound must contain the exact value.
+fn assert_enclosed(a: &Approx, e: &Exact) {
+    if let Some(bound) = a.error_bound() {
+        let err = Rational::from(&e.0 - exact_of(a.value())).abs();
+        assert!(err <= exact_of(bound), "value {} exact {} bound {bound}", a.value(), e.to_f64());
+    }
+    if let Some(s) = a.certain_sign() {
+        assert_eq!(s, e.sign());
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+
+    #[test]
+    fn filter_never_disagrees_with_exact_per_site(p in point(), v in point(), w in point(), tv in tensor(), tw in tensor()) {
+        let a = gap_per_site(&lift::<Approx>(p), &lift(v), &ScaledTensor::plain(&tv), &lift(w), &ScaledTensor::plain(&tw));
+        let e = gap_per_site(&lift::<Exact>(p), &lift(v), &ScaledTensor::plain(&tv), &lift(w), &ScaledTensor::plain(&tw));
+        assert_enclosed(&a, &e);
+        let cascade = gap_sign(p, v, &plain(tv), w, &plain(tw));
+        prop_assert_eq!(cascade, e.sign());
+        prop_assert_eq!(with_exact_only(|| gap_sign(p, v, &plain(tv), w, &plain(tw))), e.sign());
+        // antisymmetry: g_vw = -g_wv
+        prop_assert_eq!(gap_sign(p, w, &plain(tw), v, &plain(tv)), cascade.flip());
+    }
+
+    #[test]
+    fn filter_never_disagrees_with_exact_shared(p in point(), v in point(), w in point(), t in tensor()) {
+        let a = gap_shared(&lift::<Approx>(p), &lift(v), &lift(w), &ScaledTensor::plain(&t));
+        let e = gap_shared(&lift::<Exact>(p), &lift(v), &lift(w), &ScaledTensor::plain(&t));
+        assert_enclosed(&a, &e);
+        prop_assert_eq!(gap_sign_shared(p, v, w, &plain(t)), e.sign());
+    }
+
+    #[test]
+    fn ties_on_the_bisector_are_exact_zeros(px in -1000i64..1000, py in -1000i64..1000, dx in -1000i64..1000, dy in -1000i64..1000, scale in -400i32..400, t in tensor()) {
+        // v = p + d, w = p - d: equidistant from p under any shared tensor
+        let s = 2f64.powi(scale);
+        let p = [px as f64 * s, py as f64 * s];
+        let v = [(px + dx) as f64 * s, (py + dy) as f64 * s];
+        let w = [(px - dx) as f64 * s, (py - dy) as f64 * s];
+        prop_assert_eq!(gap_sign_shared(p, v, w, &plain(t)), Sign::Zero);
+        // and with the same tensor per site (Labelle/Shewchuk)
+        prop_assert_eq!(gap_sign(p, v, &plain(t), w, &plain(t)), Sign::Zero);
+    }
+
+    #[test]
+    fn ls_segment_matches_exact_only(v in point(), q in point(), w in point(), tv in tensor(), tw in tensor()) {
+        let fast = ls_segment(v, q, &plain(tv), w, &plain(tw));
+        let exact = with_exact_only(|| ls_segment(v, q, &plain(tv), w, &plain(tw)));
+        prop_assert_eq!(fast, exact);
+    }
+
+    #[test]
+    fn ls_segment_agrees_with_dense_exact_sampling(v in [0.0f64..1.0, 0.0f64..1.0], q in [0.0f64..1.0, 0.0f64..1.0], w in [0.0f64..1.0, 0.0f64..1.0], tv in tensor(), tw in tensor()) {
+        prop_assume!(v != w);
+        let (tv, tw) = (plain(tv), plain(tw));
+        let h: orphanfree::predicates::forms::Quadratic<Exact> = ls_along(&lift(v), &lift(q), &tv.exact(), &lift(w), &tw.exact());
+        // a sampled negative value proves a dip; the predicate must find it
+        let sampled_dip = (0..=64).any(|k| h.at_value(&Exact::from_f64(k as f64 / 64.0)).sign() == Sign::Negative);
+        if sampled_dip {
+            prop_assert!(matches!(ls_segment(v, q, &tv, w, &tw), Along::Dips(_)));
+        }
+    }
+
+    #[test]
+    fn clip_matches_exact_only(v in point(), q in point(), a in point(), b in point(), c in point()) {
+        prop_assume!(v != q);
+        let o = orphanfree::metric::orient(&lift::<Exact>(a), &lift(b), &lift(c)).sign();
+        prop_assume!(o != Sign::Zero);
+        let corners = if o == Sign::Positive { [a, b, c] } else { [a, c, b] };
+        let fast = clip_to_triangle(v, q, &corners);
+        let exact = with_exact_only(|| clip_to_triangle(v, q, &corners));
+        prop_assert_eq!(fast, exact);
+    }
+}
+
+#[test]
+fn sites_one_ulp_apart_force_the_exact_stage_and_decide_correctly() {
+    let v = [0.3, 0.7];
+    let w = [0.3f64.next_up(), 0.7];
+    let t = plain(Tensor::new(2.0, 0.5, 1.0).unwrap());
+    // a point far away, slightly on w's side of the bisector
+    let p = [0.3f64.next_up().next_up() + 1e-3, 0.7];
+    let (sign, stage) = decide_traced(
+        || gap_shared(&lift::<Approx>(p), &lift(v), &lift(w), &t.fast),
+        || gap_shared(&lift::<Exact>(p), &lift(v), &lift(w), &t.exact()),
+    );
+    let exact = gap_shared(&lift::<Exact>(p), &lift(v), &lift(w), &t.exact()).sign();
+    assert_eq!(sign, exact);
+    assert_eq!(sign, Sign::Negative, "w is closer to points on its side");
+    // the difference of two nearly equal distances is far below the filter's bound
+    assert_eq!(stage, Stage::Exact);
+}
+
+#[test]
+fn huge_and_tiny_magnitudes_are_decided_exactly() {
+    for scale in [1e-150f64, 1e150, 1e-300, 1e300] {
+        let t = plain(Tensor::new(1.0, 0.0, 1.0).unwrap());
+        let v = [0.0, 0.0];
+        let w = [2.0 * scale, 0.0];
+        let on = [scale, 5.0 * scale];
+        let near_v = [scale.next_down(), 5.0 * scale];
+        assert_eq!(gap_sign_shared(on, v, w, &t), Sign::Zero, "scale {scale}");
+        assert_eq!(gap_sign_shared(near_v, v, w, &t), Sign::Positive, "scale {scale}");
+        assert_eq!(gap_sign(near_v, w, &t, v, &t), Sign::Negative, "scale {scale}");
+    }
+}
+
+#[test]
+fn approx_error_bound_encloses_deep_expressions() {
+    // sums of squares of differences nest deeply: the error count must grow with them
+    let xs = [0.1, 0.2, 0.30000000000000004, 1e-8, 3.0, -7.5, 1e10, 2.5e-11];
+    let mut a = Approx::from_f64(0.0);
+    let mut e = Exact::from_f64(0.0);
+    for w in xs.windows(2) {
+        let da = Approx::from_f64(w[0]).sub(&Approx::from_f64(w[1]));
+        let de = Exact::from_f64(w[0]).sub(&Exact::from_f64(w[1]));
+        a = a.add(&da.square()).sub(&Approx::from_f64(w[1]).mul(&da));
+        e = e.add(&de.square()).sub(&Exact::from_f64(w[1]).mul(&de));
+        assert_enclosed(&a, &e);
+    }
+    assert!(a.error_count() > 10);
+    let n = [Approx::from_f64(1.0), Approx::from_f64(0.0), Approx::from_f64(1.0)];
+    let q = quad(&n, &Approx::from_f64(3.0), &Approx::from_f64(4.0));
+    assert_eq!(q.value(), 25.0);
+    assert_eq!(q.certain_sign(), Some(Sign::Positive));
+}

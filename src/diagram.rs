@@ -33,7 +33,7 @@ impl Domain {
             if min[k] >= max[k] {
                 return Err(InputError::BadDomain {
                     reason: format!(
-                        "empty or inverted in {name}: min {} >= max {}; write [[xmin, ymin], [xmax, ymax]]",
+                        "empty or inverted in {name}: min {:?} >= max {:?}; write [[xmin, ymin], [xmax, ymax]]",
                         min[k], max[k]
                     ),
                 });
@@ -70,6 +70,7 @@ impl Domain {
 /// tensor shared by every site (Du/Wang; several on a piecewise-constant element
 /// boundary, one view each).
 #[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)] // built per query on the stack; boxing would allocate
 pub(crate) enum View {
     PerSite,
     Shared { tensor: TensorAt, lambda_lo: f64 },

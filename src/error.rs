@@ -82,12 +82,12 @@ impl fmt::Display for InputError {
                 entries: [a, b, c],
             } => write!(
                 f,
-                "{item}: tensor [{a}, {b}, {c}] is not positive definite \
+                "{item}: tensor [{a:?}, {b:?}, {c:?}] is not positive definite \
                  (need a > 0 and a*c - b*b > 0, decided exactly)"
             ),
             InputError::BadDomain { reason } => write!(f, "domain: {reason}"),
             InputError::OutsideDomain { item, point: [x, y] } => {
-                write!(f, "{item}: point ({x}, {y}) lies outside the domain")
+                write!(f, "{item}: point ({x:?}, {y:?}) lies outside the domain")
             }
             InputError::DuplicateSite { first, second } => {
                 write!(f, "site {second}: coincides with site {first}; remove one of them")

@@ -19,3 +19,5 @@ mod samples;
 
 pub use certify::{verify_witness, walk, SegmentVerdict, Violation, WalkReport, Witness};
 pub use samples::jittered_grid;
+#[cfg(feature = "cli")]
+pub mod io;

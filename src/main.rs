@@ -1,1 +1,241 @@
-fn main() {}
+//! The `orphanfree` command line.
+//!
+//! Exit status: 0 when nothing was found, 1 when a violation was found, 2 for bad input
+//! or usage (with one line on stderr starting `error: `).
+
+use clap::{Args, Parser, Subcommand};
+use orphanfree::io::{read_input, read_samples, IoError};
+use orphanfree::{Diagram, InputError, WalkReport};
+use serde::Serialize;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Exact-predicate anisotropic Voronoi diagrams: rigorous orphan tests.
+#[derive(Parser)]
+#[command(name = "orphanfree", version)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Walk segments from sites to samples, exactly; exit 1 if one leaves its region.
+    ///
+    /// For each sample q and each nearest site v of q, decide exactly whether the segment
+    /// [v, q] stays in the closed region of v. A violation proves that region is not
+    /// star-shaped from its site; no violation proves nothing about other points.
+    Walk(WalkArgs),
+}
+
+#[derive(Args)]
+struct WalkArgs {
+    /// The diagram (distance, domain, sites, metric) as JSON.
+    #[arg(value_name = "INPUT.json")]
+    input: PathBuf,
+    /// Walk the samples of this file ({"samples": [[x, y], ...]}) instead of a grid.
+    #[arg(long, value_name = "SAMPLES.json", conflicts_with = "grid")]
+    samples: Option<PathBuf>,
+    /// Walk a jittered N x N grid over the domain [default: 64].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_GRID))]
+    grid: Option<u32>,
+    /// Seed of the jittered grid.
+    #[arg(long, value_name = "S", default_value_t = 1, conflicts_with = "samples")]
+    seed: u64,
+    /// Print one JSON object on stdout instead of a summary.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Default grid size: 64 x 64 = 4096 samples.
+const DEFAULT_GRID: u32 = 64;
+/// Largest grid accepted (16.7 million samples); larger sets belong in a file.
+const MAX_GRID: i64 = 4096;
+/// How many violations the summary lists.
+const LISTED: usize = 10;
+
+/// Exit status for bad input or usage (clap uses it for usage errors too).
+const EXIT_BAD_INPUT: u8 = 2;
+
+/// A failure to report as `error: <message>`.
+struct Failure(String);
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let outcome = match &cli.command {
+        Command::Walk(args) => run_walk(args),
+    };
+    match outcome {
+        Ok(code) => code,
+        Err(Failure(message)) => {
+            // one line, whatever the message's source
+            eprintln!("error: {}", message.replace(['\n', '\r'], " "));
+            ExitCode::from(EXIT_BAD_INPUT)
+        }
+    }
+}
+
+fn run_walk(args: &WalkArgs) -> Result<ExitCode, Failure> {
+    let diagram = read_input(&args.input).map_err(|e| io_failure(&args.input, e))?.diagram;
+    let samples = match &args.samples {
+        Some(path) => read_samples(path).map_err(|e| io_failure(path, e))?,
+        None => {
+            let n = args.grid.unwrap_or(DEFAULT_GRID) as usize;
+            orphanfree::jittered_grid(diagram.domain(), n, args.seed)
+        }
+    };
+    let report = walk_with_progress(&diagram, &samples, !args.json && std::io::stderr().is_terminal()).map_err(
+        |e| match &args.samples {
+            Some(path) => Failure(format!("{}: {e}", path.display())),
+            None => Failure(e.to_string()),
+        },
+    )?;
+    let written = if args.json {
+        write_json(&report)
+    } else {
+        write_summary(&report)
+    };
+    match written {
+        Ok(()) => {}
+        // a closed pipe (`| head`) is the reader's choice, not an error
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+        Err(e) => return Err(Failure(format!("cannot write to stdout: {e}"))),
+    }
+    Ok(ExitCode::from(if report.no_violation() { 0 } else { 1 }))
+}
+
+/// The message for a file error; library errors get the file name in front.
+fn io_failure(path: &Path, e: IoError) -> Failure {
+    match e {
+        IoError::Input(e) => Failure(format!("{}: {e}", path.display())),
+        other => Failure(other.to_string()),
+    }
+}
+
+/// Runs the walk, showing `\r`-updated progress on stderr when `show` is set.
+fn walk_with_progress(diagram: &Diagram, samples: &[[f64; 2]], show: bool) -> Result<WalkReport, InputError> {
+    let total = samples.len();
+    let mut stderr = std::io::stderr();
+    let report = orphanfree::walk(diagram, samples, |done| {
+        if show {
+            let percent = (done * 100).checked_div(total).unwrap_or(100);
+            // progress is a courtesy: a failed write must not stop the walk
+            let _ = write!(stderr, "\rwalking: {done}/{total} samples ({percent}%)");
+            let _ = stderr.flush();
+        }
+    });
+    if show {
+        let _ = write!(stderr, "\r{:60}\r", "");
+        let _ = stderr.flush();
+    }
+    report
+}
+
+/// The `--json` output; field order is the key order.
+#[derive(Serialize)]
+struct WalkJson {
+    verdict: &'static str,
+    samples: usize,
+    violations: Vec<ViolationJson>,
+}
+
+#[derive(Serialize)]
+struct ViolationJson {
+    sample: usize,
+    point: [f64; 2],
+    site: usize,
+    competitor: usize,
+    t: f64,
+    /// `"num/den"`, only when no `f64` parameter works.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    t_exact: Option<String>,
+}
+
+fn verdict(report: &WalkReport) -> &'static str {
+    if report.no_violation() {
+        "no_violation"
+    } else {
+        "violated"
+    }
+}
+
+fn write_json(report: &WalkReport) -> std::io::Result<()> {
+    let out = WalkJson {
+        verdict: verdict(report),
+        samples: report.samples,
+        violations: report
+            .violations
+            .iter()
+            .map(|v| ViolationJson {
+                sample: v.sample,
+                point: v.witness.point,
+                site: v.witness.site,
+                competitor: v.witness.competitor,
+                t: v.witness.t,
+                t_exact: v
+                    .witness
+                    .t_exact
+                    .as_ref()
+                    .map(|r| format!("{}/{}", r.numer(), r.denom())),
+            })
+            .collect(),
+    };
+    let text = serde_json::to_string(&out).expect("plain structs serialize: this is a bug in orphanfree");
+    let mut stdout = std::io::stdout().lock();
+    writeln!(stdout, "{text}")?;
+    stdout.flush()
+}
+
+fn write_summary(report: &WalkReport) -> std::io::Result<()> {
+    let mut out = std::io::stdout().lock();
+    if report.no_violation() {
+        writeln!(
+            out,
+            "verdict: no violation (every segment [site, sample] stays in its closed region; \
+             other points are not covered)"
+        )?;
+    } else {
+        writeln!(
+            out,
+            "verdict: violated (some regions are not star-shaped from their sites)"
+        )?;
+    }
+    writeln!(out, "samples: {}", report.samples)?;
+    writeln!(out, "segments: {}", report.segments)?;
+    writeln!(out, "violations: {}", report.violations.len())?;
+    for v in report.violations.iter().take(LISTED) {
+        let w = &v.witness;
+        let exact = match &w.t_exact {
+            Some(r) => format!(" (exactly {}/{})", r.numer(), r.denom()),
+            None => String::new(),
+        };
+        let [x, y] = w.point;
+        writeln!(
+            out,
+            "  sample {}: point ({x}, {y}), site {}, competitor {}, t = {}{exact}",
+            v.sample, w.site, w.competitor, w.t
+        )?;
+    }
+    if report.violations.len() > LISTED {
+        writeln!(out, "  ... and {} more", report.violations.len() - LISTED)?;
+    }
+    let stages = &report.stages;
+    let total = stages.total();
+    let percent = |n: u64| {
+        if total == 0 {
+            0.0
+        } else {
+            100.0 * n as f64 / total as f64
+        }
+    };
+    writeln!(
+        out,
+        "decisions: {total} (filter {} = {:.2}%, exact {} = {:.2}%)",
+        stages.filter,
+        percent(stages.filter),
+        stages.exact,
+        percent(stages.exact)
+    )?;
+    out.flush()
+}

@@ -74,7 +74,12 @@ fn build(kind: &Kind, distance: Distance, sites: Vec<[f64; 2]>, tensors: &[Tenso
 }
 
 fn kind() -> impl Strategy<Value = Kind> {
-    prop_oneof![Just(Kind::Uniform), Just(Kind::PerSite), Just(Kind::Constant), Just(Kind::Linear)]
+    prop_oneof![
+        Just(Kind::Uniform),
+        Just(Kind::PerSite),
+        Just(Kind::Constant),
+        Just(Kind::Linear)
+    ]
 }
 
 fn distance() -> impl Strategy<Value = Distance> {
@@ -128,8 +133,16 @@ proptest! {
 #[test]
 fn grid_sites_tie_exactly_on_shared_bisectors() {
     // a 3x3 lattice of sites, isotropic: the cell corners are 4-way ties
-    let sites: Vec<[f64; 2]> = (0..3).flat_map(|j| (0..3).map(move |i| [0.25 + 0.25 * i as f64, 0.25 + 0.25 * j as f64])).collect();
-    let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, MetricField::Uniform(Tensor::identity())).unwrap();
+    let sites: Vec<[f64; 2]> = (0..3)
+        .flat_map(|j| (0..3).map(move |i| [0.25 + 0.25 * i as f64, 0.25 + 0.25 * j as f64]))
+        .collect();
+    let d = Diagram::new(
+        Distance::DuWang,
+        Domain::unit(),
+        sites,
+        MetricField::Uniform(Tensor::identity()),
+    )
+    .unwrap();
     assert_eq!(d.nearest_sites([0.375, 0.375]).unwrap(), vec![0, 1, 3, 4]);
     assert_eq!(d.nearest_sites([0.375, 0.3]).unwrap(), vec![0, 1]);
     assert_eq!(d.nearest_sites([0.3, 0.3]).unwrap(), vec![0]);
@@ -138,10 +151,27 @@ fn grid_sites_tie_exactly_on_shared_bisectors() {
 #[test]
 fn piecewise_constant_edge_points_belong_to_the_nearest_under_either_tensor() {
     // two triangles with very different tensors; a point on their shared diagonal
-    let mesh = Mesh::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]], vec![[0, 1, 2], [0, 2, 3]]).unwrap();
-    let field = PiecewiseConstant::new(mesh, vec![Tensor::new(100.0, 0.0, 1.0).unwrap(), Tensor::new(1.0, 0.0, 100.0).unwrap()]).unwrap();
+    let mesh = Mesh::new(
+        vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+        vec![[0, 1, 2], [0, 2, 3]],
+    )
+    .unwrap();
+    let field = PiecewiseConstant::new(
+        mesh,
+        vec![
+            Tensor::new(100.0, 0.0, 1.0).unwrap(),
+            Tensor::new(1.0, 0.0, 100.0).unwrap(),
+        ],
+    )
+    .unwrap();
     let sites = vec![[0.5, 0.1], [0.1, 0.5]];
-    let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, MetricField::PiecewiseConstant(field)).unwrap();
+    let d = Diagram::new(
+        Distance::DuWang,
+        Domain::unit(),
+        sites,
+        MetricField::PiecewiseConstant(field),
+    )
+    .unwrap();
     // under diag(100, 1) vertical offsets are cheap: site 0 (below) wins; under
     // diag(1, 100) horizontal offsets are cheap: site 1 (left) wins
     assert_eq!(d.nearest_sites([0.5, 0.5]).unwrap(), vec![0, 1]);
@@ -150,20 +180,56 @@ fn piecewise_constant_edge_points_belong_to_the_nearest_under_either_tensor() {
 #[test]
 fn bad_diagrams_are_rejected_naming_the_item() {
     let t = Tensor::identity();
-    let dup = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), vec![[0.1, 0.1], [0.2, 0.2], [0.1, 0.1]], MetricField::Uniform(t));
+    let dup = Diagram::new(
+        Distance::LabelleShewchuk,
+        Domain::unit(),
+        vec![[0.1, 0.1], [0.2, 0.2], [0.1, 0.1]],
+        MetricField::Uniform(t),
+    );
     assert_eq!(dup.unwrap_err(), InputError::DuplicateSite { first: 0, second: 2 });
-    let out = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), vec![[0.1, 1.5]], MetricField::Uniform(t));
+    let out = Diagram::new(
+        Distance::LabelleShewchuk,
+        Domain::unit(),
+        vec![[0.1, 1.5]],
+        MetricField::Uniform(t),
+    );
     assert!(out.unwrap_err().to_string().contains("site 0"));
-    let dw = Diagram::new(Distance::DuWang, Domain::unit(), vec![[0.1, 0.5]], MetricField::PerSite(vec![t]));
+    let dw = Diagram::new(
+        Distance::DuWang,
+        Domain::unit(),
+        vec![[0.1, 0.5]],
+        MetricField::PerSite(vec![t]),
+    );
     assert_eq!(dw.unwrap_err(), InputError::PerSiteWithDuWang);
-    let count = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), vec![[0.1, 0.5], [0.2, 0.5]], MetricField::PerSite(vec![t]));
-    assert!(matches!(count.unwrap_err(), InputError::TensorCount { expected: 2, found: 1, .. }));
+    let count = Diagram::new(
+        Distance::LabelleShewchuk,
+        Domain::unit(),
+        vec![[0.1, 0.5], [0.2, 0.5]],
+        MetricField::PerSite(vec![t]),
+    );
+    assert!(matches!(
+        count.unwrap_err(),
+        InputError::TensorCount {
+            expected: 2,
+            found: 1,
+            ..
+        }
+    ));
     assert!(Domain::new([0.0, 1.0], [1.0, 1.0]).is_err());
     assert!(Domain::new([0.0, f64::NAN], [1.0, 1.0]).is_err());
     // an LS site on a tensor jump of a piecewise-constant metric
-    let mesh = Mesh::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]], vec![[0, 1, 2], [0, 2, 3]]).unwrap();
+    let mesh = Mesh::new(
+        vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]],
+        vec![[0, 1, 2], [0, 2, 3]],
+    )
+    .unwrap();
     let field = PiecewiseConstant::new(mesh, vec![t, Tensor::new(2.0, 0.0, 1.0).unwrap()]).unwrap();
-    let amb = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), vec![[0.5, 0.5]], MetricField::PiecewiseConstant(field));
+    let amb = Diagram::new(
+        Distance::LabelleShewchuk,
+        Domain::unit(),
+        vec![[0.5, 0.5]],
+        MetricField::PiecewiseConstant(field),
+    );
     let msg = amb.unwrap_err().to_string();
     assert!(msg.contains("site 0") && msg.contains("per_site"), "{msg}");
 }
@@ -181,7 +247,13 @@ fn bad_meshes_are_rejected_naming_the_item() {
     // a triangle set whose union is not convex is rejected as such
     assert!(err(sq.clone(), vec![[0, 1, 2]]).contains("convex"));
     let field = PiecewiseConstant::new(half, vec![Tensor::identity()]).unwrap();
-    let e = Diagram::new(Distance::DuWang, Domain::unit(), vec![[0.9, 0.1]], MetricField::PiecewiseConstant(field)).unwrap_err();
+    let e = Diagram::new(
+        Distance::DuWang,
+        Domain::unit(),
+        vec![[0.9, 0.1]],
+        MetricField::PiecewiseConstant(field),
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("cover"), "{e}");
     let mut dupv = sq.clone();
     dupv.push([1.0, 1.0]);

@@ -1,8 +1,8 @@
 //! Known answers from the mathematics.
 
 use orphanfree::{
-    jittered_grid, verify_witness, walk, Diagram, Distance, Domain, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear,
-    Tensor,
+    jittered_grid, verify_witness, walk, Diagram, Distance, Domain, Mesh, MetricField, PiecewiseConstant,
+    PiecewiseLinear, Tensor,
 };
 
 fn t(a: f64, b: f64, c: f64) -> Tensor {
@@ -80,7 +80,12 @@ fn piecewise_constant_strong_jump_under_dw_violates() {
     let vertices = vec![[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [0.0, 1.0], [0.5, 1.0], [1.0, 1.0]];
     let triangles = vec![[0, 1, 4], [0, 4, 3], [1, 2, 5], [1, 5, 4]];
     let mesh = Mesh::new(vertices, triangles).unwrap();
-    let tensors = vec![t(1.0, 0.0, 1.0), t(1.0, 0.0, 1.0), t(400.0, 0.0, 1.0), t(400.0, 0.0, 1.0)];
+    let tensors = vec![
+        t(1.0, 0.0, 1.0),
+        t(1.0, 0.0, 1.0),
+        t(400.0, 0.0, 1.0),
+        t(400.0, 0.0, 1.0),
+    ];
     let metric = MetricField::PiecewiseConstant(PiecewiseConstant::new(mesh, tensors).unwrap());
     let sites = vec![[0.45, 0.5], [0.75, 0.2], [0.75, 0.8], [0.2, 0.5]];
     let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
@@ -97,8 +102,17 @@ fn piecewise_linear_with_one_tensor_never_violates() {
     let n = mesh.vertices().len();
     for distance in [Distance::LabelleShewchuk, Distance::DuWang] {
         let field = PiecewiseLinear::new(mesh.clone(), vec![t(1.0, 0.3, 2.0); n]).unwrap();
-        let d = Diagram::new(distance, Domain::unit(), scattered(5, 12), MetricField::PiecewiseLinear(field)).unwrap();
-        assert!(walk(&d, &scattered(30, 13), |_| {}).unwrap().no_violation(), "{distance:?}");
+        let d = Diagram::new(
+            distance,
+            Domain::unit(),
+            scattered(5, 12),
+            MetricField::PiecewiseLinear(field),
+        )
+        .unwrap();
+        assert!(
+            walk(&d, &scattered(30, 13), |_| {}).unwrap().no_violation(),
+            "{distance:?}"
+        );
     }
 }
 
@@ -129,7 +143,13 @@ fn piecewise_linear_crossing_anisotropy_under_ls_violates_and_witnesses_verify()
     let tensors: Vec<Tensor> = mesh
         .vertices()
         .iter()
-        .map(|p| if p[0] < 0.5 { t(1.0, 0.0, 50.0) } else { t(50.0, 0.0, 1.0) })
+        .map(|p| {
+            if p[0] < 0.5 {
+                t(1.0, 0.0, 50.0)
+            } else {
+                t(50.0, 0.0, 1.0)
+            }
+        })
         .collect();
     for distance in [Distance::LabelleShewchuk, Distance::DuWang] {
         let field = PiecewiseLinear::new(mesh.clone(), tensors.clone()).unwrap();

@@ -3,7 +3,7 @@
 use orphanfree::arith::{decide_traced, with_exact_only, Approx, Exact, Scalar, Sign, Stage};
 use orphanfree::metric::{ScaledTensor, TensorAt, TensorSource};
 use orphanfree::predicates::forms::{gap_per_site, gap_shared, ls_along, quad};
-use orphanfree::predicates::{clip_to_triangle, gap_sign, gap_sign_shared, ls_segment, Along};
+use orphanfree::predicates::{clip_to_triangle, fixed, gap_sign, gap_sign_shared, ls_segment, Along};
 use orphanfree::Tensor;
 use proptest::prelude::*;
 use rug::Rational;
@@ -32,6 +32,15 @@ fn tensor() -> impl Strategy<Value = Tensor> {
         .prop_map(|(a, r, c)| Tensor::new(a, r * (a * c).sqrt() * 0.999, c).unwrap())
 }
 
+/// Tensors with entries of any magnitude, including beyond the static filter's range.
+fn wide_tensor() -> impl Strategy<Value = Tensor> {
+    (tensor(), -300i32..300).prop_map(|(t, e)| {
+        let [a, b, c] = t.entries();
+        let s = 2f64.powi(e);
+        Tensor::new(a * s, b * s, c * s).unwrap()
+    })
+}
+
 fn point() -> impl Strategy<Value = [f64; 2]> {
     [coord(), coord()]
 }
@@ -47,8 +56,13 @@ fn exact_of(x: f64) -> Rational {
 /// The Approx error bound must contain the exact value.
 fn assert_enclosed(a: &Approx, e: &Exact) {
     if let Some(bound) = a.error_bound() {
-        let err = Rational::from(&e.0 - exact_of(a.value())).abs();
-        assert!(err <= exact_of(bound), "value {} exact {} bound {bound}", a.value(), e.to_f64());
+        let err = (&e.0 - exact_of(a.value())).abs();
+        assert!(
+            err <= exact_of(bound),
+            "value {} exact {} bound {bound}",
+            a.value(),
+            e.to_f64()
+        );
     }
     if let Some(s) = a.certain_sign() {
         assert_eq!(s, e.sign());
@@ -68,6 +82,20 @@ proptest! {
         prop_assert_eq!(with_exact_only(|| gap_sign(p, v, &plain(tv), w, &plain(tw))), e.sign());
         // antisymmetry: g_vw = -g_wv
         prop_assert_eq!(gap_sign(p, w, &plain(tw), v, &plain(tv)), cascade.flip());
+    }
+
+    #[test]
+    fn static_filter_never_disagrees_with_exact(p in point(), v in point(), w in point(), tv in wide_tensor(), tw in wide_tensor()) {
+        let e = gap_per_site(&lift::<Exact>(p), &lift(v), &ScaledTensor::plain(&tv), &lift(w), &ScaledTensor::plain(&tw)).sign();
+        if let (Some(mv), Some(mw)) = (fixed::static_magnitude(&tv), fixed::static_magnitude(&tw)) {
+            if let Some(s) = fixed::gap_per_site(p, v, &tv, mv, w, &tw, mw) {
+                prop_assert_eq!(s, e);
+            }
+            let es = gap_shared(&lift::<Exact>(p), &lift(v), &lift(w), &ScaledTensor::plain(&tv)).sign();
+            if let Some(s) = fixed::gap_shared(p, v, w, &tv, mv) {
+                prop_assert_eq!(s, es);
+            }
+        }
     }
 
     #[test]
@@ -101,7 +129,7 @@ proptest! {
     fn ls_segment_agrees_with_dense_exact_sampling(v in [0.0f64..1.0, 0.0f64..1.0], q in [0.0f64..1.0, 0.0f64..1.0], w in [0.0f64..1.0, 0.0f64..1.0], tv in tensor(), tw in tensor()) {
         prop_assume!(v != w);
         let (tv, tw) = (plain(tv), plain(tw));
-        let h: orphanfree::predicates::forms::Quadratic<Exact> = ls_along(&lift(v), &lift(q), &tv.exact(), &lift(w), &tw.exact());
+        let h: orphanfree::predicates::forms::Quadratic<Exact> = ls_along(&lift(v), &lift(q), &tv.exact(), &lift(w), &tw.exact(), false);
         // a sampled negative value proves a dip; the predicate must find it
         let sampled_dip = (0..=64).any(|k| h.at_value(&Exact::from_f64(k as f64 / 64.0)).sign() == Sign::Negative);
         if sampled_dip {
@@ -135,8 +163,30 @@ fn sites_one_ulp_apart_force_the_exact_stage_and_decide_correctly() {
     let exact = gap_shared(&lift::<Exact>(p), &lift(v), &lift(w), &t.exact()).sign();
     assert_eq!(sign, exact);
     assert_eq!(sign, Sign::Negative, "w is closer to points on its side");
-    // the difference of two nearly equal distances is far below the filter's bound
-    assert_eq!(stage, Stage::Exact);
+    // coordinate differences are computed with one rounding, so this is still the filter
+    assert_eq!(stage, Stage::Filter);
+}
+
+#[test]
+fn points_one_ulp_off_a_long_bisector_force_the_exact_stage() {
+    // v = (0, 0), w = (1, 0): bisector x = 1/2; far up the bisector both distances are
+    // ~1e6 while their difference is 2 ulp(1/2)
+    let t = plain(Tensor::identity());
+    let (v, w) = ([0.0, 0.0], [1.0, 0.0]);
+    for (x, expect) in [
+        (0.5f64.next_up(), Sign::Negative),
+        (0.5f64.next_down(), Sign::Positive),
+        (0.5, Sign::Zero),
+    ] {
+        let p = [x, 1e3];
+        let (sign, stage) = decide_traced(
+            || gap_shared(&lift::<Approx>(p), &lift(v), &lift(w), &t.fast),
+            || gap_shared(&lift::<Exact>(p), &lift(v), &lift(w), &t.exact()),
+        );
+        assert_eq!(sign, expect);
+        assert_eq!(stage, Stage::Exact, "x = {x}");
+        assert_eq!(gap_sign_shared(p, v, w, &t), expect);
+    }
 }
 
 #[test]

@@ -44,30 +44,54 @@ pub const MIN_PRODUCT_PERMANENT: f64 = f64::from_bits((1023 - 969) << 52);
 
 /// An `f64` value with a rigorous bound on its distance to the exact value of the
 /// expression that produced it. See the module docs for the derivation.
+///
+/// The value and the permanent are kept as a pair `[value, permanent]` and every
+/// operation acts on both lanes the same way, which the compiler turns into one SSE2
+/// vector operation: the bound costs little next to the plain `f64` evaluation.
 #[derive(Clone, Copy, Debug)]
 pub struct Approx {
-    value: f64,
-    permanent: f64,
+    /// `[value, permanent]`.
+    vm: [f64; 2],
     count: u32,
+}
+
+/// Negates the value lane and keeps the permanent lane (both exact).
+const NEG_VALUE: [f64; 2] = [-1.0, 1.0];
+
+#[inline(always)]
+fn lanes_add(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] + b[0], a[1] + b[1]]
+}
+
+#[inline(always)]
+fn lanes_mul(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] * b[0], a[1] * b[1]]
 }
 
 impl Approx {
     /// The computed (rounded) value.
     pub fn value(&self) -> f64 {
-        self.value
+        self.vm[0]
+    }
+
+    #[inline(always)]
+    fn permanent(&self) -> f64 {
+        self.vm[1]
     }
 
     /// A rigorous upper bound on `|computed - exact|`, or `None` when the bound is not
     /// available (overflow, or a product too close to underflow).
+    #[inline(always)]
     pub fn error_bound(&self) -> Option<f64> {
-        if self.permanent == 0.0 {
+        let m = self.permanent();
+        if m == 0.0 {
             return Some(0.0);
         }
-        if !self.permanent.is_finite() || self.permanent < MIN_PRODUCT_PERMANENT {
+        if !m.is_finite() || m < MIN_PRODUCT_PERMANENT {
             return None;
         }
         let ku = self.count as f64 * UNIT_ROUNDOFF;
-        let bound = (ku * self.permanent) * (1.0 + 8.0 * ku);
+        let bound = (ku * m) * (1.0 + 8.0 * ku);
         bound.is_finite().then_some(bound)
     }
 
@@ -75,14 +99,15 @@ impl Approx {
     ///
     /// Never returns `Some(Sign::Zero)` unless the value is zero with no possible
     /// error (every leaf of the expression was zero).
+    #[inline(always)]
     pub fn certain_sign(&self) -> Option<Sign> {
-        if self.permanent == 0.0 {
+        if self.permanent() == 0.0 {
             return Some(Sign::Zero);
         }
         let bound = self.error_bound()?;
-        if self.value > bound {
+        if self.value() > bound {
             Some(Sign::Positive)
-        } else if self.value < -bound {
+        } else if self.value() < -bound {
             Some(Sign::Negative)
         } else {
             None
@@ -92,14 +117,14 @@ impl Approx {
     /// A rigorous upper bound of the exact value, if available.
     pub fn upper(&self) -> Option<f64> {
         let e = self.error_bound()?;
-        let up = (self.value + e).next_up();
+        let up = (self.value() + e).next_up();
         up.is_finite().then_some(up)
     }
 
     /// A rigorous lower bound of the exact value, if available.
     pub fn lower(&self) -> Option<f64> {
         let e = self.error_bound()?;
-        let lo = (self.value - e).next_down();
+        let lo = (self.value() - e).next_down();
         lo.is_finite().then_some(lo)
     }
 
@@ -109,60 +134,82 @@ impl Approx {
     }
 }
 
+/// The permanent of a product below [`MIN_PRODUCT_PERMANENT`]: exactly zero when a
+/// factor is exactly zero, otherwise infinite (the bound is unavailable).
+#[cold]
+#[inline(never)]
+fn near_underflow(a: f64, b: f64, product: f64) -> f64 {
+    if a == 0.0 || b == 0.0 {
+        product
+    } else {
+        f64::INFINITY
+    }
+}
+
+impl Approx {
+    /// A sum or difference. When both operands are exact (error count 0) the result is
+    /// the exact `a ± b` times one rounding factor, so its own magnitude serves as the
+    /// permanent (`|exact| <= |computed| / (1 - u)`, covered by the count of 1): bounds
+    /// are then relative to coordinate *differences*, not to coordinates.
+    #[inline(always)]
+    fn sum(self, rhs: Approx, vm: [f64; 2]) -> Approx {
+        if self.count == 0 && rhs.count == 0 {
+            Approx {
+                vm: [vm[0], vm[0].abs()],
+                count: 1,
+            }
+        } else {
+            Approx {
+                vm,
+                count: self.count.max(rhs.count) + 1,
+            }
+        }
+    }
+}
+
 impl Scalar for Approx {
-    #[inline]
+    #[inline(always)]
     fn from_f64(x: f64) -> Self {
         Approx {
-            value: x,
-            permanent: x.abs(),
+            vm: [x, x.abs()],
             count: 0,
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn add(&self, rhs: &Self) -> Self {
-        Approx {
-            value: self.value + rhs.value,
-            permanent: self.permanent + rhs.permanent,
-            count: self.count.max(rhs.count) + 1,
-        }
+        self.sum(*rhs, lanes_add(self.vm, rhs.vm))
     }
 
-    #[inline]
+    #[inline(always)]
     fn sub(&self, rhs: &Self) -> Self {
-        Approx {
-            value: self.value - rhs.value,
-            permanent: self.permanent + rhs.permanent,
-            count: self.count.max(rhs.count) + 1,
-        }
+        self.sum(*rhs, lanes_add(self.vm, lanes_mul(rhs.vm, NEG_VALUE)))
     }
 
-    #[inline]
+    #[inline(always)]
     fn mul(&self, rhs: &Self) -> Self {
-        let mut permanent = self.permanent * rhs.permanent;
-        if permanent < MIN_PRODUCT_PERMANENT && self.permanent != 0.0 && rhs.permanent != 0.0 {
-            permanent = f64::INFINITY;
+        let mut vm = lanes_mul(self.vm, rhs.vm);
+        if vm[1] < MIN_PRODUCT_PERMANENT {
+            vm[1] = near_underflow(self.vm[1], rhs.vm[1], vm[1]);
         }
         Approx {
-            value: self.value * rhs.value,
-            permanent,
+            vm,
             count: self.count + rhs.count + 2,
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn neg(&self) -> Self {
         Approx {
-            value: -self.value,
-            ..*self
+            vm: lanes_mul(self.vm, NEG_VALUE),
+            count: self.count,
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn double(&self) -> Self {
         Approx {
-            value: 2.0 * self.value,
-            permanent: 2.0 * self.permanent,
+            vm: lanes_mul(self.vm, [2.0, 2.0]),
             count: self.count,
         }
     }
@@ -186,8 +233,9 @@ mod tests {
     #[test]
     fn unit_roundoff_is_two_to_minus_53() {
         assert_eq!(UNIT_ROUNDOFF, 2f64.powi(-53));
-        assert_eq!(1.0 + UNIT_ROUNDOFF, 1.0);
-        assert!(1.0 + 2.0 * UNIT_ROUNDOFF > 1.0);
+        let one = std::hint::black_box(1.0f64);
+        assert_eq!(one + UNIT_ROUNDOFF, 1.0);
+        assert!(one + 2.0 * UNIT_ROUNDOFF > 1.0);
     }
 
     #[test]

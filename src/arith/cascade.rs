@@ -1,8 +1,12 @@
 //! The filter-then-exact cascade, with per-stage counters.
 //!
-//! [`decide`] is the only function in the crate that turns a polynomial into a sign.
-//! Callers pass the *same* generic formula twice, instantiated at [`Approx`] and at
-//! [`Exact`]; the exact closure runs only when the filter cannot certify the sign.
+//! [`decide`], [`decide_all`] and [`decide_staged`] are the only functions in the crate
+//! that turn a polynomial into a sign. Callers pass the *same* generic formula twice,
+//! instantiated at [`Approx`] and at [`Exact`]; the exact closure runs only when the
+//! filter cannot certify the sign. The two hottest predicates (a distance comparison
+//! at a point) put a cheaper *static* filter in front: the formula evaluated in plain
+//! `f64` with an error bound derived by hand from its structure
+//! ([`crate::predicates`] documents each derivation and tests recompute them).
 //!
 //! Counters are per thread (no atomics on the hot path); [`stage_counts`] reads the
 //! current thread's totals and [`reset_stage_counts`] clears them.
@@ -13,7 +17,9 @@ use std::cell::Cell;
 /// Which stage of the cascade decided a sign.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {
-    /// The `f64` filter with its rigorous error bound.
+    /// The static filter: plain `f64` with an a-priori error bound.
+    Static,
+    /// The `f64` filter with its rigorous, dynamically tracked error bound.
     Filter,
     /// Exact rational arithmetic.
     Exact,
@@ -22,7 +28,9 @@ pub enum Stage {
 /// How many signs each stage has decided on this thread.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct StageCounts {
-    /// Signs certified by the floating-point filter.
+    /// Signs certified by a static filter.
+    pub static_filter: u64,
+    /// Signs certified by the dynamic floating-point filter.
     pub filter: u64,
     /// Signs that needed exact arithmetic.
     pub exact: u64,
@@ -31,12 +39,21 @@ pub struct StageCounts {
 impl StageCounts {
     /// Total number of decisions.
     pub fn total(&self) -> u64 {
-        self.filter + self.exact
+        self.static_filter + self.filter + self.exact
+    }
+
+    /// The counts accumulated since `earlier` (a previous reading on the same thread).
+    pub fn since(&self, earlier: &StageCounts) -> StageCounts {
+        StageCounts {
+            static_filter: self.static_filter - earlier.static_filter,
+            filter: self.filter - earlier.filter,
+            exact: self.exact - earlier.exact,
+        }
     }
 }
 
 thread_local! {
-    static COUNTS: Cell<StageCounts> = const { Cell::new(StageCounts { filter: 0, exact: 0 }) };
+    static COUNTS: Cell<StageCounts> = const { Cell::new(StageCounts { static_filter: 0, filter: 0, exact: 0 }) };
     static EXACT_ONLY: Cell<bool> = const { Cell::new(false) };
 }
 
@@ -72,20 +89,49 @@ pub fn with_exact_only<R>(f: impl FnOnce() -> R) -> R {
 pub fn decide_traced(fast: impl FnOnce() -> Approx, exact: impl FnOnce() -> Exact) -> (Sign, Stage) {
     if !EXACT_ONLY.with(|e| e.get()) {
         if let Some(sign) = fast().certain_sign() {
-            COUNTS.with(|c| {
-                let mut s = c.get();
-                s.filter += 1;
-                c.set(s)
-            });
+            count(Stage::Filter);
             return (sign, Stage::Filter);
         }
     }
+    count(Stage::Exact);
+    (exact().sign(), Stage::Exact)
+}
+
+/// Bumps one counter.
+#[inline(always)]
+fn count(stage: Stage) {
     COUNTS.with(|c| {
         let mut s = c.get();
-        s.exact += 1;
+        match stage {
+            Stage::Static => s.static_filter += 1,
+            Stage::Filter => s.filter += 1,
+            Stage::Exact => s.exact += 1,
+        }
         c.set(s)
     });
-    (exact().sign(), Stage::Exact)
+}
+
+/// [`decide_traced`] with a static filter in front: `fixed` returns a certain sign or
+/// `None` (never a guess).
+#[inline]
+pub fn decide_staged(
+    fixed: impl FnOnce() -> Option<Sign>,
+    fast: impl FnOnce() -> Approx,
+    exact: impl FnOnce() -> Exact,
+) -> (Sign, Stage) {
+    if !EXACT_ONLY.with(|e| e.get()) {
+        if let Some(sign) = fixed() {
+            count(Stage::Static);
+            return (sign, Stage::Static);
+        }
+    }
+    // out of line, so the hot static path stays small
+    #[cold]
+    #[inline(never)]
+    fn slow(fast: impl FnOnce() -> Approx, exact: impl FnOnce() -> Exact) -> (Sign, Stage) {
+        decide_traced(fast, exact)
+    }
+    slow(fast, exact)
 }
 
 /// The exact sign of a polynomial: [`decide_traced`] without the stage.

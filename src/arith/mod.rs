@@ -9,10 +9,12 @@
 mod approx;
 pub mod cascade;
 mod exact;
+mod plain;
 
 pub use approx::{Approx, MIN_PRODUCT_PERMANENT, UNIT_ROUNDOFF};
 pub use cascade::{
-    decide, decide_all, decide_traced, reset_stage_counts, stage_counts, with_exact_only, Stage, StageCounts,
+    decide, decide_all, decide_staged, decide_traced, reset_stage_counts, stage_counts, with_exact_only, Stage,
+    StageCounts,
 };
 pub use exact::Exact;
 

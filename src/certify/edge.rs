@@ -48,13 +48,13 @@ fn good_interval(
                 }
             }
             std::cmp::Ordering::Greater => {
-                let root = Rational::from(-c) / slope;
+                let root = (-c) / slope;
                 if root > a {
                     a = root;
                 }
             }
             std::cmp::Ordering::Less => {
-                let root = Rational::from(-c) / slope;
+                let root = (-c) / slope;
                 if root < b {
                     b = root;
                 }

@@ -99,10 +99,7 @@ pub fn walk(
     }
     progress(samples.len());
     let after = stage_counts();
-    let stages = StageCounts {
-        filter: after.filter - before.filter,
-        exact: after.exact - before.exact,
-    };
+    let stages = after.since(&before);
     Ok(WalkReport {
         samples: samples.len(),
         segments,
@@ -362,7 +359,7 @@ fn dw_witness(v: usize, q: [f64; 2], w: usize, wp: [f64; 2], vp: [f64; 2], piece
         DipAt::Upper => ehi.clone(),
         DipAt::Vertex => {
             let h = dw_quadratic_exact(vp, q, wp, &piece.tensor);
-            rug::Rational::from(-h.b.0) / (h.a.0 * 2u32)
+            (-h.b.0) / (h.a.0 * 2u32)
         }
     };
     let emid = rug::Rational::from(&elo + &ehi) / 2u32;

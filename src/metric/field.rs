@@ -17,6 +17,7 @@ pub struct ScaledTensor<T> {
 
 impl<T: Scalar> ScaledTensor<T> {
     /// A tensor with denominator 1.
+    #[inline(always)]
     pub fn plain(t: &Tensor) -> Self {
         ScaledTensor { n: t.lift(), den: None }
     }
@@ -24,6 +25,7 @@ impl<T: Scalar> ScaledTensor<T> {
 
 /// `(b - a) x (c - a)`: twice the signed area, positive when `a, b, c` turn
 /// counter-clockwise. Written once for every number type.
+#[inline]
 pub fn orient<T: Scalar>(a: &[T; 2], b: &[T; 2], c: &[T; 2]) -> T {
     let abx = b[0].sub(&a[0]);
     let aby = b[1].sub(&a[1]);
@@ -33,6 +35,7 @@ pub fn orient<T: Scalar>(a: &[T; 2], b: &[T; 2], c: &[T; 2]) -> T {
 }
 
 /// Lifts an `f64` point.
+#[inline(always)]
 pub fn lift2<T: Scalar>(p: [f64; 2]) -> [T; 2] {
     [T::from_f64(p[0]), T::from_f64(p[1])]
 }
@@ -218,14 +221,21 @@ pub struct TensorAt {
     pub fast: ScaledTensor<crate::arith::Approx>,
     /// How to recompute it exactly.
     pub source: TensorSource,
+    /// For a plain tensor admitting the static filter, `max(a, c) + |b|` rounded up.
+    pub static_magnitude: Option<f64>,
 }
 
 impl TensorAt {
     /// Prepares a source.
     pub fn new(source: TensorSource) -> Self {
+        let static_magnitude = match &source {
+            TensorSource::Plain(t) => crate::predicates::fixed::static_magnitude(t),
+            TensorSource::Interpolated { .. } => None,
+        };
         TensorAt {
             fast: source.lift(),
             source,
+            static_magnitude,
         }
     }
 

@@ -66,7 +66,7 @@ pub(crate) fn check_mesh_range(item: impl Fn() -> String, p: [f64; 2]) -> Result
         if spade::validate_coordinate(v).is_err() {
             return Err(InputError::BadMesh {
                 reason: format!(
-                    "{}: coordinate {v} is outside the range where point location is exact \
+                    "{}: coordinate {v:?} is outside the range where point location is exact \
                      (0 or magnitude between {:e} and {:e}); rescale the input",
                     item(),
                     spade::MIN_ALLOWED_VALUE,

@@ -59,6 +59,7 @@ impl Tensor {
     }
 
     /// The entries lifted to a number type.
+    #[inline(always)]
     pub fn lift<T: Scalar>(&self) -> [T; 3] {
         [T::from_f64(self.a), T::from_f64(self.b), T::from_f64(self.c)]
     }

@@ -10,6 +10,7 @@ use crate::arith::Scalar;
 use crate::metric::{orient, ScaledTensor};
 
 /// `n0 x^2 + 2 n1 x y + n2 y^2`.
+#[inline(always)]
 pub fn quad<T: Scalar>(n: &[T; 3], x: &T, y: &T) -> T {
     n[0].mul(&x.square())
         .add(&n[1].mul(&x.mul(y)).double())
@@ -17,6 +18,7 @@ pub fn quad<T: Scalar>(n: &[T; 3], x: &T, y: &T) -> T {
 }
 
 /// `n0 x1 x2 + n1 (x1 y2 + y1 x2) + n2 y1 y2`, the symmetric bilinear form.
+#[inline(always)]
 pub fn bilinear<T: Scalar>(n: &[T; 3], x1: &T, y1: &T, x2: &T, y2: &T) -> T {
     n[0].mul(&x1.mul(x2))
         .add(&n[1].mul(&x1.mul(y2).add(&y1.mul(x2))))
@@ -24,6 +26,7 @@ pub fn bilinear<T: Scalar>(n: &[T; 3], x1: &T, y1: &T, x2: &T, y2: &T) -> T {
 }
 
 /// `x * den` (or `x` when the denominator is 1).
+#[inline(always)]
 pub fn times_den<T: Scalar>(x: T, den: &Option<T>) -> T {
     match den {
         None => x,
@@ -32,12 +35,14 @@ pub fn times_den<T: Scalar>(x: T, den: &Option<T>) -> T {
 }
 
 /// `a - b` componentwise.
+#[inline(always)]
 pub fn diff<T: Scalar>(a: &[T; 2], b: &[T; 2]) -> [T; 2] {
     [a[0].sub(&b[0]), a[1].sub(&b[1])]
 }
 
 /// `g_vw(p)` with a tensor per site (Labelle/Shewchuk), scaled by `den_v den_w > 0`:
 /// `den_v (p-w)^T N_w (p-w) - den_w (p-v)^T N_v (p-v)`.
+#[inline(always)]
 pub fn gap_per_site<T: Scalar>(p: &[T; 2], v: &[T; 2], tv: &ScaledTensor<T>, w: &[T; 2], tw: &ScaledTensor<T>) -> T {
     let [vx, vy] = diff(p, v);
     let [wx, wy] = diff(p, w);
@@ -48,6 +53,7 @@ pub fn gap_per_site<T: Scalar>(p: &[T; 2], v: &[T; 2], tv: &ScaledTensor<T>, w: 
 
 /// `g_vw(p)` with one tensor for both sites (Du/Wang, the metric at `p`), scaled by its
 /// positive denominator: `(p-w)^T N (p-w) - (p-v)^T N (p-v)`.
+#[inline(always)]
 pub fn gap_shared<T: Scalar>(p: &[T; 2], v: &[T; 2], w: &[T; 2], t: &ScaledTensor<T>) -> T {
     let [vx, vy] = diff(p, v);
     let [wx, wy] = diff(p, w);
@@ -103,16 +109,25 @@ impl<T: Scalar> Quadratic<T> {
 /// The Labelle/Shewchuk `h(t)` for competitor `w` along `[v, q]`, scaled by
 /// `den_v den_w`: `a = den_v e^T N_w e - den_w e^T N_v e`, `b = 2 den_v f^T N_w e`,
 /// `c = den_v f^T N_w f`.
+///
+/// `same` declares that both tensors are the same input tensor, so that `a` is
+/// identically zero; it is then built as an exact zero instead of a difference the
+/// filter could not prove to vanish.
 pub fn ls_along<T: Scalar>(
     v: &[T; 2],
     q: &[T; 2],
     tv: &ScaledTensor<T>,
     w: &[T; 2],
     tw: &ScaledTensor<T>,
+    same: bool,
 ) -> Quadratic<T> {
     let [ex, ey] = diff(q, v);
     let [fx, fy] = diff(v, w);
-    let a = times_den(quad(&tw.n, &ex, &ey), &tv.den).sub(&times_den(quad(&tv.n, &ex, &ey), &tw.den));
+    let a = if same {
+        T::from_f64(0.0)
+    } else {
+        times_den(quad(&tw.n, &ex, &ey), &tv.den).sub(&times_den(quad(&tv.n, &ex, &ey), &tw.den))
+    };
     let b = times_den(bilinear(&tw.n, &fx, &fy, &ex, &ey), &tv.den).double();
     let c = times_den(quad(&tw.n, &fx, &fy), &tv.den);
     Quadratic { a, b, c }

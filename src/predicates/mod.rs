@@ -8,10 +8,11 @@
 //! ([`TensorAt`], [`AlongTensor`]), so the exact stage recomputes every derived
 //! quantity from the inputs. Constructed points are never inputs.
 
+pub mod fixed;
 pub mod forms;
 
-use crate::arith::{decide, decide_all, Approx, Exact, Scalar, Sign};
-use crate::metric::{interpolate, lift2, ScaledTensor, Tensor, TensorAt};
+use crate::arith::{decide, decide_all, decide_staged, Approx, Exact, Scalar, Sign};
+use crate::metric::{interpolate, lift2, ScaledTensor, Tensor, TensorAt, TensorSource};
 use forms::{dw_along, edge_side_along, gap_per_site, gap_shared, ls_along, Param, Quadratic};
 use std::cmp::Ordering;
 
@@ -101,20 +102,35 @@ impl AlongTensor {
 /// The sign of `g_vw(p) = d_w(p) - d_v(p)` with a tensor per site (Labelle/Shewchuk):
 /// `Positive` when `v` is strictly closer, `Zero` on an exact tie, `Negative` when `w`
 /// is strictly closer.
+#[inline]
 pub fn gap_sign(p: [f64; 2], v: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> Sign {
-    fn eval<T: Lift>(p: [f64; 2], v: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> T {
-        gap_per_site(&lift2(p), &lift2(v), &T::tensor(tv), &lift2(w), &T::tensor(tw))
+    #[inline(always)]
+    fn eval<T: Scalar>(p: [f64; 2], v: [f64; 2], tv: &ScaledTensor<T>, w: [f64; 2], tw: &ScaledTensor<T>) -> T {
+        gap_per_site(&lift2(p), &lift2(v), tv, &lift2(w), tw)
     }
-    decide(|| eval::<Approx>(p, v, tv, w, tw), || eval::<Exact>(p, v, tv, w, tw))
+    let fixed = || match (&tv.source, tv.static_magnitude, &tw.source, tw.static_magnitude) {
+        (TensorSource::Plain(a), Some(ma), TensorSource::Plain(b), Some(mb)) => {
+            fixed::gap_per_site(p, v, a, ma, w, b, mb)
+        }
+        _ => None,
+    };
+    let fast = || eval(p, v, &tv.fast, w, &tw.fast);
+    decide_staged(fixed, fast, || eval::<Exact>(p, v, &tv.exact(), w, &tw.exact())).0
 }
 
 /// The sign of `g_vw(p)` when both distances use the tensor `t` (Du/Wang: the metric
 /// at `p`). Same convention as [`gap_sign`].
+#[inline]
 pub fn gap_sign_shared(p: [f64; 2], v: [f64; 2], w: [f64; 2], t: &TensorAt) -> Sign {
-    fn eval<T: Lift>(p: [f64; 2], v: [f64; 2], w: [f64; 2], t: &TensorAt) -> T {
-        gap_shared(&lift2(p), &lift2(v), &lift2(w), &T::tensor(t))
+    #[inline(always)]
+    fn eval<T: Scalar>(p: [f64; 2], v: [f64; 2], w: [f64; 2], t: &ScaledTensor<T>) -> T {
+        gap_shared(&lift2(p), &lift2(v), &lift2(w), t)
     }
-    decide(|| eval::<Approx>(p, v, w, t), || eval::<Exact>(p, v, w, t))
+    let fixed = || match (&t.source, t.static_magnitude) {
+        (TensorSource::Plain(a), Some(m)) => fixed::gap_shared(p, v, w, a, m),
+        _ => None,
+    };
+    decide_staged(fixed, || eval(p, v, w, &t.fast), || eval::<Exact>(p, v, w, &t.exact())).0
 }
 
 /// Whether `g_vw` stays nonnegative along a closed parameter interval.
@@ -271,6 +287,11 @@ fn classify(s: [Sign; 6]) -> Along {
     }
 }
 
+/// Both tensors are the same plain input tensor (then `a = 0` identically).
+fn same_plain(tv: &TensorAt, tw: &TensorAt) -> bool {
+    matches!((&tv.source, &tw.source), (TensorSource::Plain(a), TensorSource::Plain(b)) if a == b)
+}
+
 /// Labelle/Shewchuk: does `g_vw` stay nonnegative on the whole segment `[v, q]`?
 ///
 /// Assumes nothing about `q`; the walk calls it for owners `v` of `q`. Ties are
@@ -279,7 +300,7 @@ fn classify(s: [Sign; 6]) -> Along {
 pub fn ls_segment(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> Along {
     fn eval<T: Lift>(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> [T; 6] {
         let (lv, lq) = (lift2(v), lift2(q));
-        let h = ls_along(&lv, &lq, &T::tensor(tv), &lift2(w), &T::tensor(tw));
+        let h = ls_along(&lv, &lq, &T::tensor(tv), &lift2(w), &T::tensor(tw), same_plain(tv, tw));
         let lo = ParamSource::Zero.eval(&lv, &lq);
         let hi = ParamSource::One.eval(&lv, &lq);
         dip_polys(&h, &lo, &hi)
@@ -292,7 +313,7 @@ pub fn ls_segment(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &Ten
 
 /// The Labelle/Shewchuk `h(t)` in `f64` (for choosing witness candidates only).
 pub fn ls_quadratic_approx(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> [f64; 3] {
-    let h: Quadratic<Approx> = ls_along(&lift2(v), &lift2(q), &tv.fast, &lift2(w), &tw.fast);
+    let h: Quadratic<Approx> = ls_along(&lift2(v), &lift2(q), &tv.fast, &lift2(w), &tw.fast, same_plain(tv, tw));
     [h.a.value(), h.b.value(), h.c.value()]
 }
 
@@ -323,15 +344,30 @@ where
 /// The sign of the Labelle/Shewchuk `g_vw(v + t (q - v))` at a parameter.
 pub fn ls_sign_at(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt, t: &ParamValue) -> Sign {
     fn eval<T: Lift>(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt, t: &T) -> T {
-        ls_along(&lift2(v), &lift2(q), &T::tensor(tv), &lift2(w), &T::tensor(tw)).at_value(t)
+        ls_along(
+            &lift2(v),
+            &lift2(q),
+            &T::tensor(tv),
+            &lift2(w),
+            &T::tensor(tw),
+            same_plain(tv, tw),
+        )
+        .at_value(t)
     }
     sign_at_param(t, |x| eval(v, q, tv, w, tw, x), |x| eval(v, q, tv, w, tw, x))
 }
 
 /// The exact Labelle/Shewchuk vertex parameter `-b / (2a)` (requires `a != 0`).
 pub fn ls_vertex_exact(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> rug::Rational {
-    let h: Quadratic<Exact> = ls_along(&lift2(v), &lift2(q), &tv.exact(), &lift2(w), &tw.exact());
-    rug::Rational::from(-h.b.0) / (h.a.0 * 2u32)
+    let h: Quadratic<Exact> = ls_along(
+        &lift2(v),
+        &lift2(q),
+        &tv.exact(),
+        &lift2(w),
+        &tw.exact(),
+        same_plain(tv, tw),
+    );
+    (-h.b.0) / (h.a.0 * 2u32)
 }
 
 /// Du/Wang on one element: does `g_vw` stay nonnegative on the piece `[lo, hi]` of

@@ -1,0 +1,380 @@
+//! The JSON readers: the serde shapes of `INPUT.json` and `SAMPLES.json` (private), and
+//! their conversion into library values through the validating constructors.
+
+use super::IoError;
+use crate::{Diagram, Distance, Domain, InputError, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor};
+use serde::de::{value::MapAccessDeserializer, MapAccess, Visitor};
+use serde::{Deserialize, Deserializer};
+use std::fmt;
+use std::marker::PhantomData;
+use std::path::Path;
+
+/// A parsed `INPUT.json`: the validated diagram and the optional net description.
+#[derive(Clone, Debug)]
+pub struct Input {
+    /// The diagram, validated by [`Diagram::new`].
+    pub diagram: Diagram,
+    /// The `net` object, when present.
+    pub net: Option<NetInfo>,
+}
+
+/// The optional `net` object of `INPUT.json`: an epsilon-net description. It is read
+/// and kept as given (not validated yet); the segment walk does not use it.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NetInfo {
+    /// The net spacing `eps`.
+    pub eps: f64,
+    /// The `eps_bound` value, as given.
+    pub eps_bound: f64,
+    /// The number of net points.
+    pub count: usize,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InputFile {
+    distance: DistanceName,
+    domain: [[f64; 2]; 2],
+    #[serde(default)]
+    sites: Vec<[f64; 2]>,
+    #[serde(deserialize_with = "metric_object")]
+    metric: MetricSpec,
+    #[serde(default, deserialize_with = "net_object")]
+    net: Option<NetInfo>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum DistanceName {
+    Ls,
+    Dw,
+}
+
+#[derive(Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+enum MetricSpec {
+    Uniform {
+        tensor: [f64; 3],
+    },
+    PerSite {
+        tensors: Vec<[f64; 3]>,
+    },
+    PiecewiseConstant {
+        vertices: Vec<[f64; 2]>,
+        triangles: Vec<[usize; 3]>,
+        tensors: Vec<[f64; 3]>,
+    },
+    PiecewiseLinear {
+        vertices: Vec<[f64; 2]>,
+        triangles: Vec<[usize; 3]>,
+        tensors: Vec<[f64; 3]>,
+    },
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SamplesFile {
+    samples: Vec<[f64; 2]>,
+}
+
+/// Parses and validates the text of an `INPUT.json` (format in the [module
+/// docs](super)).
+///
+/// Errors: [`IoError::Json`] for bad JSON or a wrong shape (unknown or missing fields,
+/// wrong types, numbers beyond the `f64` range); [`IoError::Input`] for content the
+/// library rejects (see [`Diagram::new`], [`Mesh::new`], [`Tensor::named`]). A missing or
+/// empty `sites` list parses, and is then rejected as [`InputError::NoSites`].
+pub fn parse_input(text: &str) -> Result<Input, IoError> {
+    parse_input_from(text, None)
+}
+
+/// Reads a file with [`parse_input`]; errors name the file.
+pub fn read_input(path: &Path) -> Result<Input, IoError> {
+    parse_input_from(&read(path)?, Some(path))
+}
+
+/// Parses the text of a `SAMPLES.json` (`{"samples": [[x, y], ...]}`). Whether the
+/// samples are usable (in the domain, in the mesh range) is checked later, by
+/// [`crate::walk`], which names the sample.
+pub fn parse_samples(text: &str) -> Result<Vec<[f64; 2]>, IoError> {
+    parse_samples_from(text, None)
+}
+
+/// Reads a file with [`parse_samples`]; errors name the file.
+pub fn read_samples(path: &Path) -> Result<Vec<[f64; 2]>, IoError> {
+    parse_samples_from(&read(path)?, Some(path))
+}
+
+fn read(path: &Path) -> Result<String, IoError> {
+    std::fs::read_to_string(path).map_err(|source| IoError::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn parse_input_from(text: &str, path: Option<&Path>) -> Result<Input, IoError> {
+    let file: InputFile = from_json(text, path, r#"an input object {"distance": ..., "domain": ..., ...}"#)?;
+    file.into_input().map_err(IoError::Input)
+}
+
+fn parse_samples_from(text: &str, path: Option<&Path>) -> Result<Vec<[f64; 2]>, IoError> {
+    let file: SamplesFile = from_json(text, path, r#"a samples object {"samples": [[x, y], ...]}"#)?;
+    Ok(file.samples)
+}
+
+/// Reads one JSON object (see [`object`]) and nothing after it.
+fn from_json<T: for<'de> Deserialize<'de>>(text: &str, path: Option<&Path>, what: &'static str) -> Result<T, IoError> {
+    let mut de = serde_json::Deserializer::from_str(text);
+    object(&mut de, what)
+        .and_then(|value| de.end().map(|()| value))
+        .map_err(|source| IoError::Json {
+            path: path.map(Path::to_path_buf),
+            hint: hint(text, &source),
+            source,
+        })
+}
+
+/// Deserializes `T` from a JSON object only. Derived structs would also accept an array
+/// of their fields in order, and internally tagged enums `[tag, ...]`; neither is part
+/// of the format, and the error message says what was expected (`what`).
+fn object<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D, what: &'static str) -> Result<T, D::Error> {
+    struct ObjectVisitor<T>(&'static str, PhantomData<T>);
+    impl<'de, T: Deserialize<'de>> Visitor<'de> for ObjectVisitor<T> {
+        type Value = T;
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str(self.0)
+        }
+        fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<T, A::Error> {
+            T::deserialize(MapAccessDeserializer::new(map))
+        }
+    }
+    d.deserialize_map(ObjectVisitor(what, PhantomData))
+}
+
+fn metric_object<'de, D: Deserializer<'de>>(d: D) -> Result<MetricSpec, D::Error> {
+    object(d, r#"a metric object {"type": ..., ...}"#)
+}
+
+fn net_object<'de, D: Deserializer<'de>>(d: D) -> Result<Option<NetInfo>, D::Error> {
+    object(d, r#"a net object {"eps": ..., "eps_bound": ..., "count": ...}"#).map(Some)
+}
+
+/// Advice for the JSON mistakes serde_json reports without saying what to do.
+fn hint(text: &str, e: &serde_json::Error) -> Option<&'static str> {
+    if e.to_string().starts_with("number out of range") {
+        return Some("every number must be a finite f64 (magnitude at most about 1.8e308)");
+    }
+    if e.classify() != serde_json::error::Category::Syntax {
+        return None;
+    }
+    // serde_json points at (or just after the sign of) the offending token
+    let line = text.lines().nth(e.line().checked_sub(1)?)?;
+    let start = e.column().saturating_sub(2);
+    let near: String = line
+        .chars()
+        .skip(start)
+        .take(4)
+        .collect::<String>()
+        .to_ascii_lowercase();
+    (near.contains("nan") || near.contains("inf")).then_some("JSON has no NaN or Infinity: every number must be finite")
+}
+
+impl InputFile {
+    fn into_input(self) -> Result<Input, InputError> {
+        let distance = match self.distance {
+            DistanceName::Ls => Distance::LabelleShewchuk,
+            DistanceName::Dw => Distance::DuWang,
+        };
+        let domain = Domain::new(self.domain[0], self.domain[1])?;
+        let metric = self.metric.into_field()?;
+        let diagram = Diagram::new(distance, domain, self.sites, metric)?;
+        Ok(Input { diagram, net: self.net })
+    }
+}
+
+impl MetricSpec {
+    fn into_field(self) -> Result<MetricField, InputError> {
+        Ok(match self {
+            MetricSpec::Uniform { tensor: [a, b, c] } => {
+                MetricField::Uniform(Tensor::named(a, b, c, || "metric.tensor".into())?)
+            }
+            MetricSpec::PerSite { tensors } => MetricField::PerSite(tensor_list(&tensors, "site")?),
+            MetricSpec::PiecewiseConstant {
+                vertices,
+                triangles,
+                tensors,
+            } => {
+                let mesh = Mesh::new(vertices, triangles)?;
+                MetricField::PiecewiseConstant(PiecewiseConstant::new(mesh, tensor_list(&tensors, "triangle")?)?)
+            }
+            MetricSpec::PiecewiseLinear {
+                vertices,
+                triangles,
+                tensors,
+            } => {
+                let mesh = Mesh::new(vertices, triangles)?;
+                MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensor_list(&tensors, "vertex")?)?)
+            }
+        })
+    }
+}
+
+/// Validates `metric.tensors`, naming each as `metric.tensors[i] (<owner> i)`.
+fn tensor_list(entries: &[[f64; 3]], owner: &str) -> Result<Vec<Tensor>, InputError> {
+    entries
+        .iter()
+        .enumerate()
+        .map(|(i, &[a, b, c])| Tensor::named(a, b, c, || format!("metric.tensors[{i}] ({owner} {i})")))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SQUARE: &str = r#""vertices": [[0, 0], [1, 0], [1, 1], [0, 1]], "triangles": [[0, 1, 2], [0, 2, 3]]"#;
+
+    fn input(distance: &str, sites: &str, metric: &str) -> String {
+        format!(r#"{{"distance": "{distance}", "domain": [[0, 0], [1, 1]], "sites": {sites}, "metric": {metric}}}"#)
+    }
+
+    fn error(text: &str) -> String {
+        parse_input(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn every_metric_kind_parses() {
+        let sites = "[[0.25, 0.5], [0.75, 0.5]]";
+        let metrics = [
+            r#"{"type": "uniform", "tensor": [4, 1, 1]}"#.to_string(),
+            r#"{"type": "per_site", "tensors": [[1, 0, 2], [2, 0, 1]]}"#.to_string(),
+            format!(r#"{{"type": "piecewise_constant", {SQUARE}, "tensors": [[1, 0, 1], [2, 0, 2]]}}"#),
+            format!(
+                r#"{{"type": "piecewise_linear", {SQUARE}, "tensors": [[1, 0, 1], [2, 0, 1], [1, 0, 2], [3, 1, 1]]}}"#
+            ),
+        ];
+        for metric in &metrics {
+            let parsed = parse_input(&input("ls", sites, metric)).unwrap();
+            assert_eq!(parsed.diagram.sites(), &[[0.25, 0.5], [0.75, 0.5]]);
+            assert_eq!(parsed.diagram.distance(), Distance::LabelleShewchuk);
+        }
+        let dw = parse_input(&input("dw", sites, &metrics[2])).unwrap();
+        assert_eq!(dw.diagram.distance(), Distance::DuWang);
+        match dw.diagram.metric() {
+            MetricField::PiecewiseConstant(f) => assert_eq!(f.tensors()[1].entries(), [2.0, 0.0, 2.0]),
+            other => panic!("wrong metric kind {other:?}"),
+        }
+    }
+
+    #[test]
+    fn net_is_kept() {
+        let text = r#"{"distance": "ls", "domain": [[0, 0], [2, 1]], "sites": [[1, 0.5]],
+            "metric": {"type": "uniform", "tensor": [1, 0, 1]},
+            "net": {"eps": 0.125, "eps_bound": 0.25, "count": 40}}"#;
+        let parsed = parse_input(text).unwrap();
+        assert_eq!(
+            parsed.net,
+            Some(NetInfo {
+                eps: 0.125,
+                eps_bound: 0.25,
+                count: 40
+            })
+        );
+        assert_eq!(parsed.diagram.domain().max(), [2.0, 1.0]);
+    }
+
+    #[test]
+    fn tensors_are_named_by_what_they_belong_to() {
+        let e = error(&input(
+            "ls",
+            "[[0.5, 0.5]]",
+            r#"{"type": "uniform", "tensor": [1, 2, 1]}"#,
+        ));
+        assert!(
+            e.starts_with("metric.tensor: tensor [1.0, 2.0, 1.0] is not positive definite"),
+            "{e}"
+        );
+        let e = error(&input(
+            "ls",
+            "[[0.2, 0.5], [0.7, 0.5]]",
+            r#"{"type": "per_site", "tensors": [[1, 0, 1], [1, 0, -1]]}"#,
+        ));
+        assert!(e.starts_with("metric.tensors[1] (site 1):"), "{e}");
+        let pc = format!(r#"{{"type": "piecewise_constant", {SQUARE}, "tensors": [[1, 0, 1], [0, 0, 1]]}}"#);
+        assert!(error(&input("dw", "[[0.5, 0.2]]", &pc)).starts_with("metric.tensors[1] (triangle 1):"));
+        let pl = format!(
+            r#"{{"type": "piecewise_linear", {SQUARE}, "tensors": [[1, 0, 1], [1, 0, 1], [1, 0, 1], [1, 1, 1]]}}"#
+        );
+        assert!(error(&input("dw", "[[0.5, 0.2]]", &pl)).starts_with("metric.tensors[3] (vertex 3):"));
+    }
+
+    #[test]
+    fn shape_errors_keep_line_and_column() {
+        let e = error("{\"distance\": \"ls\",\n \"domain\": [[0, 0] [1, 1]]}");
+        assert!(
+            e.starts_with("invalid JSON: expected `,` or `]` at line 2 column"),
+            "{e}"
+        );
+        let e = error(&input(
+            "ls",
+            "[[0.5, 0.5]]",
+            r#"{"type": "uniform", "tensor": [1, 0, 1], "scale": 2}"#,
+        ));
+        assert!(e.contains("unknown field `scale`, expected `tensor` at line 1"), "{e}");
+        let e = error(&input(
+            "euclid",
+            "[[0.5, 0.5]]",
+            r#"{"type": "uniform", "tensor": [1, 0, 1]}"#,
+        ));
+        assert!(e.contains("unknown variant `euclid`, expected `ls` or `dw`"), "{e}");
+        let e = error(&input("ls", "[[0.5, 0.5]]", r#"{"type": "uniform", "tensor": [1, 0]}"#));
+        assert!(e.contains("invalid length 2, expected an array of length 3"), "{e}");
+    }
+
+    #[test]
+    fn non_finite_numbers_are_rejected_with_advice() {
+        for bad in ["1e999", "-1e400", "NaN", "-Infinity", "inf"] {
+            let e = error(&input(
+                "ls",
+                &format!("[[0.5, {bad}]]"),
+                r#"{"type": "uniform", "tensor": [1, 0, 1]}"#,
+            ));
+            assert!(
+                e.contains("must be finite") || e.contains("must be a finite f64"),
+                "{bad}: {e}"
+            );
+            assert!(e.contains("line 1 column"), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn only_objects_are_accepted() {
+        let e = error(r#"["ls", [[0, 0], [1, 1]], [[0.5, 0.5]], {"type": "uniform", "tensor": [1, 0, 1]}, null]"#);
+        assert!(e.starts_with("invalid type: sequence, expected an input object"), "{e}");
+        let e = error(&input("ls", "[[0.5, 0.5]]", r#"["uniform", [1, 0, 1]]"#));
+        assert!(e.contains("expected a metric object"), "{e}");
+        let e = parse_samples("[[[0.5, 0.5]]]").unwrap_err().to_string();
+        assert!(e.contains("expected a samples object"), "{e}");
+        let e = error(&format!(
+            "{} {{}}",
+            input("ls", "[[0.5, 0.5]]", r#"{"type": "uniform", "tensor": [1, 0, 1]}"#)
+        ));
+        assert!(e.starts_with("invalid JSON: trailing characters at line 1"), "{e}");
+    }
+
+    #[test]
+    fn missing_sites_parse_and_are_then_rejected() {
+        let text =
+            r#"{"distance": "ls", "domain": [[0, 0], [1, 1]], "metric": {"type": "uniform", "tensor": [1, 0, 1]}}"#;
+        assert!(matches!(parse_input(text), Err(IoError::Input(InputError::NoSites))));
+    }
+
+    #[test]
+    fn samples_parse_exactly() {
+        let s = parse_samples(r#"{"samples": [[0.1, 0.2], [0.12310888693805211, 1e-300]]}"#).unwrap();
+        assert_eq!(s, vec![[0.1, 0.2], [0.12310888693805211, 1e-300]]);
+        assert!(parse_samples(r#"{"samples": [], "extra": 1}"#).is_err());
+        assert_eq!(parse_samples(r#"{"samples": []}"#).unwrap(), Vec::<[f64; 2]>::new());
+    }
+}

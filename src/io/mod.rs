@@ -1,0 +1,112 @@
+//! File formats: reading diagrams and sample sets from JSON.
+//!
+//! This layer only translates text into the library's types. Every geometric check
+//! (positive definite tensors, a conforming mesh that covers the domain, distinct sites
+//! inside the domain, ...) is done by the library's constructors, whose
+//! [`InputError`] names the offending item; this module adds the file name and the
+//! JSON syntax and shape errors (which carry a line and column).
+//!
+//! The input format (`INPUT.json`), a tensor `[a, b, c]` being the symmetric matrix
+//! `[[a, b], [b, c]]` and triangle indices being 0-based:
+//!
+//! ```text
+//! {"distance": "ls" | "dw",
+//!  "domain": [[xmin, ymin], [xmax, ymax]],
+//!  "sites": [[x, y], ...],
+//!  "metric": {"type": "uniform", "tensor": [a, b, c]}
+//!          | {"type": "per_site", "tensors": [[a, b, c], ...]}
+//!          | {"type": "piecewise_constant", "vertices": [[x, y], ...],
+//!             "triangles": [[i, j, k], ...], "tensors": [... one per triangle]}
+//!          | {"type": "piecewise_linear", "vertices": [...], "triangles": [...],
+//!             "tensors": [... one per vertex]},
+//!  "net": {"eps": e, "eps_bound": b, "count": n}}
+//! ```
+//!
+//! `net` is optional. The sample format (`SAMPLES.json`) is `{"samples": [[x, y], ...]}`.
+//! Unknown fields are rejected everywhere, so a misspelt key is an error rather than a
+//! silently ignored setting. Numbers are read with correct rounding (each decimal becomes
+//! the nearest `f64`), so a value printed by `orphanfree` reads back exactly.
+//!
+//! ```
+//! let input = orphanfree::io::parse_input(
+//!     r#"{"distance": "ls", "domain": [[0, 0], [1, 1]], "sites": [[0.25, 0.5], [0.75, 0.5]],
+//!         "metric": {"type": "uniform", "tensor": [4, 1, 1]}}"#,
+//! )?;
+//! assert_eq!(input.diagram.sites().len(), 2);
+//! assert!(input.net.is_none());
+//! # Ok::<(), orphanfree::io::IoError>(())
+//! ```
+
+mod json;
+
+pub use json::{parse_input, parse_samples, read_input, read_samples, Input, NetInfo};
+
+use crate::InputError;
+use std::fmt;
+use std::path::PathBuf;
+
+/// Why a file could not be turned into library values. Each variant displays as one
+/// line naming the file (when there is one) and, where possible, how to fix it.
+#[derive(Debug)]
+pub enum IoError {
+    /// The file could not be read.
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// The text is not JSON, or not JSON of the expected shape (a missing or unknown
+    /// field, a wrong type, a number out of the `f64` range). The message of `source`
+    /// gives the line and column.
+    Json {
+        /// The file, `None` when parsing a string.
+        path: Option<PathBuf>,
+        /// serde_json's error.
+        source: serde_json::Error,
+        /// Advice added to serde_json's message, when the mistake is recognised.
+        hint: Option<&'static str>,
+    },
+    /// The content has the right shape but the library rejected it; the error names the
+    /// item (a site, a tensor, a triangle, ...).
+    Input(InputError),
+}
+
+impl fmt::Display for IoError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            IoError::Read { path, source } => write!(f, "{}: cannot read the file: {source}", path.display()),
+            IoError::Json { path, source, hint } => {
+                if let Some(path) = path {
+                    write!(f, "{}: ", path.display())?;
+                }
+                let kind = match source.classify() {
+                    serde_json::error::Category::Syntax | serde_json::error::Category::Eof => "invalid JSON: ",
+                    serde_json::error::Category::Data | serde_json::error::Category::Io => "",
+                };
+                write!(f, "{kind}{source}")?;
+                if let Some(hint) = hint {
+                    write!(f, "; {hint}")?;
+                }
+                Ok(())
+            }
+            IoError::Input(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for IoError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            IoError::Read { source, .. } => Some(source),
+            IoError::Json { source, .. } => Some(source),
+            IoError::Input(e) => Some(e),
+        }
+    }
+}
+
+impl From<InputError> for IoError {
+    fn from(e: InputError) -> Self {
+        IoError::Input(e)
+    }
+}

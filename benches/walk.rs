@@ -60,12 +60,14 @@ fn bench(crit: &mut Criterion) {
         let r = walk(&d, &samples, |_| {}).unwrap();
         let secs = start.elapsed().as_secs_f64();
         println!(
-            "{name}: {} segments in {secs:.2} s = {:.0} segments/s, {} violations, filter decided {:.4}% of {} signs",
+            "{name}: {} segments in {secs:.2} s = {:.0} segments/s, {} violations; of {} signs: static filter {}, dynamic filter {}, exact {}",
             r.segments,
             r.segments as f64 / secs,
             r.violations.len(),
-            100.0 * r.stages.filter as f64 / r.stages.total() as f64,
-            r.stages.total()
+            r.stages.total(),
+            r.stages.static_filter,
+            r.stages.filter,
+            r.stages.exact
         );
         g.bench_function(name, |b| b.iter(|| walk(&d, &samples, |_| {}).unwrap().segments));
     }

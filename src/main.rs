@@ -231,7 +231,9 @@ fn write_summary(report: &WalkReport) -> std::io::Result<()> {
     };
     writeln!(
         out,
-        "decisions: {total} (filter {} = {:.2}%, exact {} = {:.2}%)",
+        "signs decided: {total} (static filter {} = {:.2}%, dynamic filter {} = {:.2}%, exact {} = {:.2}%)",
+        stages.static_filter,
+        percent(stages.static_filter),
         stages.filter,
         percent(stages.filter),
         stages.exact,

@@ -253,8 +253,8 @@ fn human_summary_lists_ten_violations_and_the_rest_as_a_count() {
     let decisions = r
         .stdout
         .lines()
-        .find(|l| l.starts_with("decisions: "))
-        .expect("a decisions line");
+        .find(|l| l.starts_with("signs decided: "))
+        .expect("a signs-decided line");
     assert!(
         decisions.contains("filter ") && decisions.contains("exact ") && decisions.ends_with("%)"),
         "{decisions}"

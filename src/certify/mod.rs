@@ -4,5 +4,5 @@ mod edge;
 mod walk;
 mod witness;
 
-pub use walk::{segment_verdict, verify_witness, walk, SegmentVerdict, Violation, WalkReport};
+pub use walk::{verify_witness, walk, SegmentVerdict, Violation, WalkReport};
 pub use witness::Witness;

@@ -121,7 +121,7 @@ pub enum SegmentVerdict {
 /// `q` owned by `v` (one of its nearest sites) that passed [`Diagram::check_point`].
 ///
 /// Panics if `q` is not owned by `v` (the witness would not verify).
-pub fn segment_verdict(diagram: &Diagram, v: usize, q: [f64; 2]) -> SegmentVerdict {
+pub(crate) fn segment_verdict(diagram: &Diagram, v: usize, q: [f64; 2]) -> SegmentVerdict {
     let vp = diagram.sites()[v];
     if vp == q {
         return SegmentVerdict::Inside;

@@ -6,7 +6,7 @@ use crate::error::{check_finite, InputError};
 use crate::index::SiteGrid;
 use crate::metric::{check_mesh_range, lift2, Location, MetricField, Tensor, TensorAt, TensorSource};
 use crate::predicates::forms::{diff, quad};
-use crate::predicates::{gap_sign, gap_sign_shared, Lift};
+use crate::predicates::{distance_sign, gap_sign, gap_sign_shared, radius_sign, Lift};
 use std::cmp::Ordering;
 
 /// How the distance from a site to a point is measured (squared, site first).
@@ -305,6 +305,102 @@ impl Diagram {
                 (lo > 0.0).then(|| (num / lo).next_up())
             }
         }
+    }
+
+    fn view_tensor<'a>(&'a self, view: &'a View, s: usize) -> &'a TensorAt {
+        match view {
+            View::PerSite => &self.site_tensors[s],
+            View::Shared { tensor, .. } => tensor,
+        }
+    }
+
+    /// Compares the squared distance `d_v(p)` with a squared radius `r2` exactly:
+    /// `Less` when `d_v(p) < r2`. Where several tensors apply (a boundary between
+    /// piecewise-constant Du/Wang elements), `d_v(p)` is the smallest of them, matching
+    /// the closure semantics of regions.
+    ///
+    /// ```
+    /// use orphanfree::{Diagram, Distance, Domain, MetricField, Tensor};
+    /// use std::cmp::Ordering;
+    /// let d = Diagram::new(Distance::DuWang, Domain::unit(), vec![[0.0, 0.0]], MetricField::Uniform(Tensor::new(4.0, 0.0, 1.0)?))?;
+    /// // d = 4 * 0.5^2 = 1 exactly
+    /// assert_eq!(d.compare_distance(0, [0.5, 0.0], 1.0)?, Ordering::Equal);
+    /// assert_eq!(d.compare_distance(0, [0.0, 0.5], 1.0)?, Ordering::Less);
+    /// # Ok::<(), orphanfree::InputError>(())
+    /// ```
+    pub fn compare_distance(&self, v: usize, p: [f64; 2], r2: f64) -> Result<Ordering, InputError> {
+        self.check_point(|| "query point".into(), p)?;
+        check_finite(|| "squared radius".into(), &[r2])?;
+        let site = self.site_index(v)?;
+        Ok(self
+            .views_at(p)
+            .iter()
+            .map(|view| distance_sign(p, site, self.view_tensor(view, v), r2).as_ordering())
+            .min()
+            .expect("at least one view: this is a bug in orphanfree"))
+    }
+
+    /// Compares the distance `D(v, p) = sqrt(d_v(p))` with a radius `r >= 0` exactly
+    /// (`d_v(p)` against `r^2`, the square formed without rounding). Same closure
+    /// semantics as [`Diagram::compare_distance`].
+    pub fn compare_radius(&self, v: usize, p: [f64; 2], r: f64) -> Result<Ordering, InputError> {
+        self.check_point(|| "query point".into(), p)?;
+        check_finite(|| "radius".into(), &[r])?;
+        let site = self.site_index(v)?;
+        Ok(self
+            .views_at(p)
+            .iter()
+            .map(|view| radius_sign(p, site, self.view_tensor(view, v), r).as_ordering())
+            .min()
+            .expect("at least one view: this is a bug in orphanfree"))
+    }
+
+    /// A rigorous enclosure `(lo, hi)` of the squared distance `d_v(p)` (the smallest
+    /// over the tensors that apply at `p`, as in [`Diagram::compare_distance`]).
+    pub fn distance_bounds(&self, v: usize, p: [f64; 2]) -> Result<(f64, f64), InputError> {
+        self.check_point(|| "query point".into(), p)?;
+        self.site_index(v)?;
+        let mut out = (f64::INFINITY, f64::INFINITY);
+        for view in self.views_at(p) {
+            let (lo, hi) = self.distance_bounds_in(&view, p, v);
+            out = (out.0.min(lo), out.1.min(hi));
+        }
+        Ok(out)
+    }
+
+    fn distance_bounds_in(&self, view: &View, p: [f64; 2], s: usize) -> (f64, f64) {
+        let t = self.view_tensor(view, s);
+        let [dx, dy] = diff(&lift2::<Approx>(p), &lift2(self.sites[s]));
+        let scaled = <Approx as Lift>::tensor(t);
+        let num = quad(&scaled.n, &dx, &dy);
+        let fast = match &scaled.den {
+            None => num.lower().zip(num.upper()),
+            Some(d) => match (num.lower(), num.upper(), d.lower(), d.upper()) {
+                (Some(nl), Some(nh), Some(dl), Some(dh)) if dl > 0.0 => {
+                    Some(((nl.max(0.0) / dh).next_down(), (nh / dl).next_up()))
+                }
+                _ => None,
+            },
+        };
+        let (lo, hi) = fast.unwrap_or_else(|| {
+            // exact, then rounded outward
+            let e = t.exact();
+            let [dx, dy] = diff(&lift2::<crate::arith::Exact>(p), &lift2(self.sites[s]));
+            let mut value = quad(&e.n, &dx, &dy).0;
+            if let Some(d) = e.den {
+                value /= d.0;
+            }
+            let x = value.to_f64();
+            (x.next_down(), x.next_up())
+        });
+        (lo.max(0.0), hi)
+    }
+
+    fn site_index(&self, v: usize) -> Result<[f64; 2], InputError> {
+        self.sites.get(v).copied().ok_or(InputError::NoSuchSite {
+            index: v,
+            count: self.sites.len(),
+        })
     }
 
     /// `d_s(p)` in plain `f64`, for ordering candidates only (never for a decision).

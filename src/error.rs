@@ -42,6 +42,13 @@ pub enum InputError {
     },
     /// No sites were given.
     NoSites,
+    /// A site index passed to a query does not exist.
+    NoSuchSite {
+        /// The index given.
+        index: usize,
+        /// How many sites there are.
+        count: usize,
+    },
     /// The number of tensors does not match what the metric kind needs.
     TensorCount {
         /// What the tensors are attached to (`"sites"`, `"triangles"`, `"vertices"`).
@@ -93,6 +100,9 @@ impl fmt::Display for InputError {
                 write!(f, "site {second}: coincides with site {first}; remove one of them")
             }
             InputError::NoSites => write!(f, "sites: at least one site is required"),
+            InputError::NoSuchSite { index, count } => {
+                write!(f, "site {index}: no such site (there are {count}, indexed from 0)")
+            }
             InputError::TensorCount {
                 attached_to,
                 expected,

@@ -10,6 +10,7 @@ mod index;
 #[cfg(feature = "cli")]
 pub mod io;
 pub mod metric;
+pub mod net;
 pub mod predicates;
 mod samples;
 

@@ -133,6 +133,30 @@ pub fn gap_sign_shared(p: [f64; 2], v: [f64; 2], w: [f64; 2], t: &TensorAt) -> S
     decide_staged(fixed, || eval(p, v, w, &t.fast), || eval::<Exact>(p, v, w, &t.exact())).0
 }
 
+/// The sign of `d_v(p) - r2`: the squared distance from site `v` to `p` under tensor
+/// `t` against a squared radius `r2` (an `f64` taken exactly). `Zero` on the circle.
+#[inline]
+pub fn distance_sign(p: [f64; 2], v: [f64; 2], t: &TensorAt, r2: f64) -> Sign {
+    fn eval<T: Lift>(p: [f64; 2], v: [f64; 2], t: &TensorAt, r2: f64) -> T {
+        let s = T::tensor(t);
+        let [dx, dy] = forms::diff(&lift2(p), &lift2(v));
+        forms::quad(&s.n, &dx, &dy).sub(&forms::times_den(T::from_f64(r2), &s.den))
+    }
+    decide(|| eval::<Approx>(p, v, t, r2), || eval::<Exact>(p, v, t, r2))
+}
+
+/// The sign of `d_v(p) - r^2` for a radius `r` (the square is formed exactly, inside
+/// the polynomial): compares the distance `D = sqrt(d)` with `r` without rounding.
+#[inline]
+pub fn radius_sign(p: [f64; 2], v: [f64; 2], t: &TensorAt, r: f64) -> Sign {
+    fn eval<T: Lift>(p: [f64; 2], v: [f64; 2], t: &TensorAt, r: f64) -> T {
+        let s = T::tensor(t);
+        let [dx, dy] = forms::diff(&lift2(p), &lift2(v));
+        forms::quad(&s.n, &dx, &dy).sub(&forms::times_den(T::from_f64(r).square(), &s.den))
+    }
+    decide(|| eval::<Approx>(p, v, t, r), || eval::<Exact>(p, v, t, r))
+}
+
 /// Whether `g_vw` stays nonnegative along a closed parameter interval.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Along {

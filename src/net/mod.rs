@@ -1,0 +1,1 @@
+//! Asymmetric epsilon-nets, sigma and the theorems (work in progress).

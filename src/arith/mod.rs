@@ -9,6 +9,7 @@
 mod approx;
 pub mod cascade;
 mod exact;
+mod interval;
 mod plain;
 
 pub use approx::{Approx, MIN_PRODUCT_PERMANENT, UNIT_ROUNDOFF};
@@ -17,6 +18,7 @@ pub use cascade::{
     StageCounts,
 };
 pub use exact::Exact;
+pub use interval::Interval;
 
 use std::cmp::Ordering;
 

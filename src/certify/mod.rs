@@ -1,8 +1,11 @@
-//! Orphan tests: the exact segment walk and its witnesses.
+//! Orphan tests: the exact segment walk, the whole-domain certificate, and witnesses.
 
+mod centered;
+mod certificate;
 mod edge;
 mod walk;
 mod witness;
 
+pub use certificate::{certify, Certificate, CertifyOptions, CertifyStats, Orphan, Verdict};
 pub use walk::{verify_witness, walk, SegmentVerdict, Violation, WalkReport};
 pub use witness::Witness;

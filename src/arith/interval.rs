@@ -1,0 +1,198 @@
+//! Closed intervals with outward rounding: rigorous enclosures of a polynomial over a
+//! box of inputs, for the whole-domain certificate.
+//!
+//! Every operation computes its endpoints in round-to-nearest and then steps each one
+//! outward by one ulp (`next_down` / `next_up`), which encloses the exact result since
+//! a correctly rounded result is within half an ulp. A NaN endpoint (from `inf - inf`
+//! or `0 * inf`) widens the interval to the whole line, so an enclosure is never lost.
+
+use super::Scalar;
+
+/// The closed interval `[lo, hi]` (possibly with infinite ends).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Interval {
+    lo: f64,
+    hi: f64,
+}
+
+impl Interval {
+    /// The whole line.
+    pub const ENTIRE: Interval = Interval {
+        lo: f64::NEG_INFINITY,
+        hi: f64::INFINITY,
+    };
+
+    /// `[lo, hi]`; the whole line if either end is NaN or `lo > hi`.
+    pub fn new(lo: f64, hi: f64) -> Interval {
+        if lo <= hi {
+            Interval { lo, hi }
+        } else {
+            Interval::ENTIRE
+        }
+    }
+
+    /// Lower end.
+    pub fn lo(&self) -> f64 {
+        self.lo
+    }
+
+    /// Upper end.
+    pub fn hi(&self) -> f64 {
+        self.hi
+    }
+
+    /// `true` when every point is strictly positive.
+    pub fn is_positive(&self) -> bool {
+        self.lo > 0.0
+    }
+
+    /// `true` when every point is strictly negative.
+    pub fn is_negative(&self) -> bool {
+        self.hi < 0.0
+    }
+
+    /// `[-r, r]` for `r >= 0`.
+    pub fn symmetric(r: f64) -> Interval {
+        Interval::new(-r, r)
+    }
+
+    /// Encloses `{x * x : x in self}` (tighter than `self * self` when the interval
+    /// contains zero).
+    pub fn square_range(&self) -> Interval {
+        let a = self.lo.abs();
+        let b = self.hi.abs();
+        let big = outward_up(a.max(b) * a.max(b));
+        if self.lo <= 0.0 && self.hi >= 0.0 {
+            Interval::new(0.0, big)
+        } else {
+            let small = a.min(b);
+            Interval::new(outward_down(small * small).max(0.0), big)
+        }
+    }
+
+    /// Encloses `self / rhs` for a strictly positive `rhs`; the whole line otherwise.
+    pub fn div_positive(&self, rhs: &Interval) -> Interval {
+        if !(rhs.lo > 0.0) {
+            return Interval::ENTIRE;
+        }
+        let c = [self.lo / rhs.lo, self.lo / rhs.hi, self.hi / rhs.lo, self.hi / rhs.hi];
+        hull(c)
+    }
+
+    /// The smallest interval containing both.
+    pub fn union(&self, other: &Interval) -> Interval {
+        Interval::new(self.lo.min(other.lo), self.hi.max(other.hi))
+    }
+
+    /// Midpoint (for output and for choosing split points only).
+    pub fn mid(&self) -> f64 {
+        0.5 * self.lo + 0.5 * self.hi
+    }
+}
+
+#[inline]
+fn outward_down(x: f64) -> f64 {
+    if x.is_nan() {
+        f64::NEG_INFINITY
+    } else {
+        x.next_down()
+    }
+}
+
+#[inline]
+fn outward_up(x: f64) -> f64 {
+    if x.is_nan() {
+        f64::INFINITY
+    } else {
+        x.next_up()
+    }
+}
+
+/// The outward-rounded hull of four candidate endpoints.
+#[inline]
+fn hull(c: [f64; 4]) -> Interval {
+    if c.iter().any(|x| x.is_nan()) {
+        return Interval::ENTIRE;
+    }
+    let lo = c[0].min(c[1]).min(c[2]).min(c[3]);
+    let hi = c[0].max(c[1]).max(c[2]).max(c[3]);
+    Interval::new(outward_down(lo), outward_up(hi))
+}
+
+impl Scalar for Interval {
+    fn from_f64(x: f64) -> Self {
+        Interval { lo: x, hi: x }
+    }
+
+    fn add(&self, rhs: &Self) -> Self {
+        Interval::new(outward_down(self.lo + rhs.lo), outward_up(self.hi + rhs.hi))
+    }
+
+    fn sub(&self, rhs: &Self) -> Self {
+        Interval::new(outward_down(self.lo - rhs.hi), outward_up(self.hi - rhs.lo))
+    }
+
+    fn mul(&self, rhs: &Self) -> Self {
+        hull([self.lo * rhs.lo, self.lo * rhs.hi, self.hi * rhs.lo, self.hi * rhs.hi])
+    }
+
+    fn neg(&self) -> Self {
+        Interval {
+            lo: -self.hi,
+            hi: -self.lo,
+        }
+    }
+
+    fn double(&self) -> Self {
+        Interval {
+            lo: 2.0 * self.lo,
+            hi: 2.0 * self.hi,
+        }
+    }
+
+    fn square(&self) -> Self {
+        self.square_range()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rug::Rational;
+
+    fn contains(i: &Interval, x: &Rational) -> bool {
+        (i.lo == f64::NEG_INFINITY || Rational::from_f64(i.lo).unwrap() <= *x)
+            && (i.hi == f64::INFINITY || Rational::from_f64(i.hi).unwrap() >= *x)
+    }
+
+    #[test]
+    fn operations_enclose_exact_results() {
+        let xs = [0.1, -0.3, 1e-300, 3e300, -7.25, 0.0, 1.0 / 3.0];
+        for &a in &xs {
+            for &b in &xs {
+                let (ia, ib) = (Interval::from_f64(a), Interval::from_f64(b));
+                let (ra, rb) = (Rational::from_f64(a).unwrap(), Rational::from_f64(b).unwrap());
+                assert!(contains(&ia.add(&ib), &Rational::from(&ra + &rb)));
+                assert!(contains(&ia.sub(&ib), &Rational::from(&ra - &rb)));
+                assert!(contains(&ia.mul(&ib), &Rational::from(&ra * &rb)));
+                assert!(contains(&ia.square(), &Rational::from(&ra * &ra)));
+            }
+        }
+    }
+
+    #[test]
+    fn nan_widens_to_the_whole_line() {
+        let inf = Interval::new(f64::INFINITY, f64::INFINITY);
+        let d = inf.sub(&inf);
+        assert_eq!(d, Interval::ENTIRE);
+        assert_eq!(Interval::from_f64(0.0).mul(&Interval::ENTIRE), Interval::ENTIRE);
+    }
+
+    #[test]
+    fn square_of_a_straddling_interval_starts_at_zero() {
+        let i = Interval::new(-1.0, 2.0);
+        assert_eq!(i.square().lo(), 0.0);
+        assert!(i.square().hi() >= 4.0);
+        assert!(i.mul(&i).lo() <= -2.0);
+    }
+}

@@ -1,0 +1,101 @@
+//! Centred forms: rigorous enclosures of quadratics in the point `p` over a box.
+//!
+//! Every quantity the certificate bounds is a quadratic in `p` (for Labelle/Shewchuk and
+//! for a uniform Du/Wang metric). Written around the box centre `c`, with `p = c + δ`,
+//! a quadratic is exactly `k0 + k1·δ + δ^T K2 δ`; enclosing it term by term over
+//! `|δx| <= hx`, `|δy| <= hy` loses only second-order terms, unlike a naive interval
+//! evaluation of `(p - v)^T Q (p - v)`, whose overestimate is first-order in the box size.
+
+use crate::arith::{Interval, Scalar};
+
+/// `f(c + δ) = k0 + k1·δ + δ^T K2 δ`, with `K2 = [[k2[0], k2[1]], [k2[1], k2[2]]]` and
+/// every coefficient an interval enclosing the exact one.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Centered {
+    k0: Interval,
+    k1: [Interval; 2],
+    k2: [Interval; 3],
+}
+
+/// `a^T Q b` for interval vectors and a symmetric interval tensor.
+fn form(q: &[Interval; 3], a: &[Interval; 2], b: &[Interval; 2]) -> Interval {
+    q[0].mul(&a[0].mul(&b[0]))
+        .add(&q[1].mul(&a[0].mul(&b[1]).add(&a[1].mul(&b[0]))))
+        .add(&q[2].mul(&a[1].mul(&b[1])))
+}
+
+impl Centered {
+    /// `(a + δ)^T Q (b + δ) = a^T Q b + (Q (a + b))·δ + δ^T Q δ`.
+    pub fn bilinear(q: &[Interval; 3], a: &[Interval; 2], b: &[Interval; 2]) -> Centered {
+        let s = [a[0].add(&b[0]), a[1].add(&b[1])];
+        Centered {
+            k0: form(q, a, b),
+            k1: [
+                q[0].mul(&s[0]).add(&q[1].mul(&s[1])),
+                q[1].mul(&s[0]).add(&q[2].mul(&s[1])),
+            ],
+            k2: *q,
+        }
+    }
+
+    /// `(b + δ)^T Q (b + δ)`: [`Centered::bilinear`] with `a = b`.
+    pub fn quadratic(q: &[Interval; 3], b: &[Interval; 2]) -> Centered {
+        Centered::bilinear(q, b, b)
+    }
+
+    /// `self - rhs`.
+    pub fn sub(&self, rhs: &Centered) -> Centered {
+        Centered {
+            k0: self.k0.sub(&rhs.k0),
+            k1: [self.k1[0].sub(&rhs.k1[0]), self.k1[1].sub(&rhs.k1[1])],
+            k2: [
+                self.k2[0].sub(&rhs.k2[0]),
+                self.k2[1].sub(&rhs.k2[1]),
+                self.k2[2].sub(&rhs.k2[2]),
+            ],
+        }
+    }
+
+    /// Encloses `{f(c + δ) : |δx| <= h[0], |δy| <= h[1]}`.
+    pub fn range(&self, h: [f64; 2]) -> Interval {
+        let dx = Interval::symmetric(h[0]);
+        let dy = Interval::symmetric(h[1]);
+        self.k0
+            .add(&self.k1[0].mul(&dx))
+            .add(&self.k1[1].mul(&dy))
+            .add(&self.k2[0].mul(&dx.square()))
+            .add(&self.k2[1].mul(&dx.mul(&dy)).double())
+            .add(&self.k2[2].mul(&dy.square()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pt(x: f64, y: f64) -> [Interval; 2] {
+        [Interval::from_f64(x), Interval::from_f64(y)]
+    }
+
+    #[test]
+    fn encloses_sampled_values_of_the_quadratic() {
+        let q = [
+            Interval::from_f64(3.0),
+            Interval::from_f64(-1.0),
+            Interval::from_f64(2.0),
+        ];
+        let (c, v, h) = ([0.3, 0.7], [0.1, -0.2], [0.05, 0.02]);
+        let b = pt(c[0] - v[0], c[1] - v[1]);
+        let r = Centered::quadratic(&q, &b).range(h);
+        for i in 0..=10 {
+            for j in 0..=10 {
+                let p = [c[0] - h[0] + 0.2 * h[0] * i as f64, c[1] - h[1] + 0.2 * h[1] * j as f64];
+                let (x, y) = (p[0] - v[0], p[1] - v[1]);
+                let f = 3.0 * x * x - 2.0 * x * y + 2.0 * y * y;
+                assert!(r.lo() <= f && f <= r.hi(), "{f} not in {r:?}");
+            }
+        }
+        // second order: the enclosure is much tighter than the box is wide
+        assert!(r.hi() - r.lo() < 0.1);
+    }
+}

@@ -1,0 +1,477 @@
+//! The whole-domain certificate of star-shapedness (DESIGN.md section 5).
+//!
+//! # What is proved
+//!
+//! For distances that are continuous in the point (Labelle/Shewchuk with any metric,
+//! Du/Wang with a uniform metric) on a convex domain: if at every point `p` of
+//! `R_v ∩ R_w` (`v != w`) the derivative of `g_vw = d_w - d_v` along the ray from `v` is
+//! strictly negative, `∇g_vw(p)·(p - v) < 0`, then `R_v` is star-shaped from `v`, hence
+//! connected: it has no orphan. (Along a ray from `v` let `F = min_w g_vw`, with
+//! `F(0) > 0`. If the ray left `R_v` and came back, `F` would vanish at the first return
+//! point `s` with some tied `w`. The criterion makes every tied `g_vw` positive just before
+//! `s`, so `F > 0` just before `s`: a contradiction.)
+//!
+//! # How
+//!
+//! The domain is covered by a grid of about one cell per site, and each cell is refined
+//! adaptively into quarters. For a cell `C`, centred-form enclosures of every `d_s` over
+//! `C` ([`super::centered`]) give the *candidates*: the sites whose lower bound does not
+//! exceed the smallest upper bound. No other site is nearest anywhere in `C`. A cell with
+//! one candidate is done. Otherwise every candidate pair `(v, w)` must satisfy one of two
+//! conditions on all of `C`:
+//!
+//! - `g_vw` has no zero, so the bisector misses `C`;
+//! - both radial derivatives are strictly negative, for `v` and for `w`.
+//!
+//! If neither holds the cell is split. At the depth limit the cell's centre and corners
+//! are walked exactly ([`super::walk`]) looking for a witness. If none is found, the cell
+//! is reported as undecided.
+//!
+//! The enclosures are rigorous (outward rounding), so a `Certified` verdict is a proof for
+//! the exact `f64` input. The cells also give an upper bound on the cover radius: every
+//! point of `C` is within `min_s hi(d_s, C)` of some site.
+
+use super::centered::Centered;
+use super::walk::{segment_verdict, SegmentVerdict};
+use super::witness::Witness;
+use crate::arith::{Interval, Scalar};
+use crate::diagram::{Diagram, Distance};
+use crate::error::InputError;
+use crate::metric::{MetricField, ScaledTensor};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// What the certificate proved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// Every region is star-shaped from its site (hence connected: no orphans).
+    Certified,
+    /// At least one region is proven disconnected.
+    Orphans,
+    /// A segment witness proves some region is not star-shaped; no disconnection was
+    /// proven.
+    NotStarShaped,
+    /// Neither a proof nor a witness within the depth limit.
+    Undecided,
+}
+
+impl Verdict {
+    /// The name used in JSON output.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Verdict::Certified => "certified",
+            Verdict::Orphans => "orphans",
+            Verdict::NotStarShaped => "not_star_shaped",
+            Verdict::Undecided => "undecided",
+        }
+    }
+}
+
+/// A proven orphan: a piece of `R_site` cut off from `site`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Orphan {
+    /// The site whose region is disconnected.
+    pub site: usize,
+    /// A point exactly verified to lie in `R_site`, in the cut-off piece.
+    pub point: [f64; 2],
+    /// The approximate area of the piece.
+    pub area: f64,
+}
+
+/// Counters of a certificate run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CertifyStats {
+    /// Cells examined (every level of the refinement).
+    pub cells: u64,
+    /// Leaf cells (the final cover of the domain).
+    pub leaves: u64,
+    /// `cells / sites`.
+    pub cells_per_site: f64,
+    /// A rigorous upper bound of the cover radius `max_p min_v D(v, p)`, `D = sqrt(d)`.
+    pub eps_upper: f64,
+    /// The deepest refinement level reached (root cells are level 0).
+    pub deepest: u32,
+    /// The depth limit used.
+    pub max_depth: u32,
+}
+
+/// The outcome of [`certify`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Certificate {
+    /// The verdict.
+    pub verdict: Verdict,
+    /// Verified segment witnesses, at most one per (site, competitor) pair, sorted.
+    pub witnesses: Vec<Witness>,
+    /// Proven orphans.
+    pub orphans: Vec<Orphan>,
+    /// Bounding boxes `[[x0, y0], [x1, y1]]` of the undecided cells.
+    pub undecided: Vec<[[f64; 2]; 2]>,
+    /// Counters.
+    pub stats: CertifyStats,
+}
+
+/// Options of [`certify`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct CertifyOptions {
+    max_depth: u32,
+}
+
+impl Default for CertifyOptions {
+    /// Depth limit 10: a root cell may be refined into 4^10 (about a million) pieces.
+    fn default() -> Self {
+        CertifyOptions { max_depth: 10 }
+    }
+}
+
+impl CertifyOptions {
+    /// How many times a root cell may be split in four (default 10).
+    pub fn max_depth(mut self, depth: u32) -> Self {
+        self.max_depth = depth;
+        self
+    }
+}
+
+/// The interval tensors the enclosures use.
+enum Model {
+    /// One tensor per site (Labelle/Shewchuk).
+    PerSite(Vec<[Interval; 3]>),
+    /// One tensor for every site and point (uniform Du/Wang).
+    Shared([Interval; 3]),
+}
+
+impl Model {
+    fn tensor(&self, s: usize) -> &[Interval; 3] {
+        match self {
+            Model::PerSite(ts) => &ts[s],
+            Model::Shared(t) => t,
+        }
+    }
+}
+
+/// `n / den` as intervals.
+fn divided(t: ScaledTensor<Interval>) -> [Interval; 3] {
+    match t.den {
+        None => t.n,
+        Some(d) => t.n.map(|x| x.div_positive(&d)),
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Cell {
+    lo: [f64; 2],
+    hi: [f64; 2],
+    depth: u32,
+}
+
+impl Cell {
+    /// An `f64` centre and half-widths rounded up so that the box `c ± h` contains the cell.
+    fn centre(&self) -> ([f64; 2], [f64; 2]) {
+        let c = [0.5 * self.lo[0] + 0.5 * self.hi[0], 0.5 * self.lo[1] + 0.5 * self.hi[1]];
+        let h = [0, 1].map(|k| (c[k] - self.lo[k]).max(self.hi[k] - c[k]).next_up());
+        (c, h)
+    }
+
+    /// The four quarters (they cover the cell exactly: they share the f64 split lines).
+    fn split(&self) -> [Cell; 4] {
+        let (c, _) = self.centre();
+        let d = self.depth + 1;
+        [
+            Cell {
+                lo: self.lo,
+                hi: c,
+                depth: d,
+            },
+            Cell {
+                lo: [c[0], self.lo[1]],
+                hi: [self.hi[0], c[1]],
+                depth: d,
+            },
+            Cell {
+                lo: [self.lo[0], c[1]],
+                hi: [c[0], self.hi[1]],
+                depth: d,
+            },
+            Cell {
+                lo: c,
+                hi: self.hi,
+                depth: d,
+            },
+        ]
+    }
+
+    fn points(&self) -> [[f64; 2]; 5] {
+        let (c, _) = self.centre();
+        [c, self.lo, self.hi, [self.lo[0], self.hi[1]], [self.hi[0], self.lo[1]]]
+    }
+}
+
+/// What one root cell contributed.
+#[derive(Default)]
+struct Partial {
+    cells: u64,
+    leaves: u64,
+    eps2: f64,
+    deepest: u32,
+    witnesses: Vec<Witness>,
+    undecided: Vec<[[f64; 2]; 2]>,
+}
+
+struct Run<'a> {
+    diagram: &'a Diagram,
+    model: Model,
+    lambda_lo: f64,
+    max_depth: u32,
+}
+
+fn offset(c: [f64; 2], s: [f64; 2]) -> [Interval; 2] {
+    [
+        Interval::from_f64(c[0]).sub(&Interval::from_f64(s[0])),
+        Interval::from_f64(c[1]).sub(&Interval::from_f64(s[1])),
+    ]
+}
+
+impl Run<'_> {
+    fn site(&self, s: usize) -> [f64; 2] {
+        self.diagram.sites()[s]
+    }
+
+    /// Encloses `d_s` over the box `c ± h`.
+    fn distance_range(&self, s: usize, c: [f64; 2], h: [f64; 2]) -> Interval {
+        Centered::quadratic(self.model.tensor(s), &offset(c, self.site(s))).range(h)
+    }
+
+    /// Proves that the pair `(v, w)` cannot break star-shapedness inside the box.
+    fn pair_is_safe(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2]) -> bool {
+        let (qv, qw) = (self.model.tensor(v), self.model.tensor(w));
+        let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
+        let dw = Centered::quadratic(qw, &a);
+        let dv = Centered::quadratic(qv, &b);
+        let g = dw.sub(&dv).range(h);
+        if g.is_positive() || g.is_negative() {
+            return true;
+        }
+        // half the radial derivatives: (p-w)^T Qw (p-v) - (p-v)^T Qv (p-v), and the mirror
+        Centered::bilinear(qw, &a, &b).sub(&dv).range(h).is_negative()
+            && Centered::bilinear(qv, &b, &a).sub(&dw).range(h).is_negative()
+    }
+
+    /// Every site that can be nearest somewhere in `cell`.
+    fn root_candidates(&self, cell: &Cell) -> Vec<usize> {
+        let (c, h) = cell.centre();
+        let first = self.diagram.nearest_unchecked(c)[0];
+        let u = self.distance_range(first, c, h).hi();
+        let n = self.diagram.sites().len();
+        if !(self.lambda_lo > 0.0) || !u.is_finite() {
+            return (0..n).collect();
+        }
+        // outside this margin, d_s >= lambda_lo |p - s|^2 > u >= d_first on the whole cell
+        let r = (u / self.lambda_lo).next_up().sqrt().next_up() * (1.0 + 1e-9);
+        let mut out = Vec::new();
+        self.diagram.grid().for_each_in_box(
+            [cell.lo[0] - r, cell.lo[1] - r],
+            [cell.hi[0] + r, cell.hi[1] + r],
+            |s| out.push(s),
+        );
+        if !out.contains(&first) {
+            out.push(first);
+        }
+        out.sort_unstable();
+        out
+    }
+
+    fn witness_in(&self, cell: &Cell, pair: (usize, usize)) -> Option<Witness> {
+        for q in cell.points() {
+            if self.diagram.check_point(String::new, q).is_err() {
+                continue;
+            }
+            for v in self.diagram.nearest_unchecked(q) {
+                if v != pair.0 && v != pair.1 {
+                    continue;
+                }
+                if let SegmentVerdict::Leaves(w) = segment_verdict(self.diagram, v, q) {
+                    return Some(w);
+                }
+            }
+        }
+        None
+    }
+
+    fn root(&self, root: Cell) -> Partial {
+        let mut out = Partial::default();
+        let mut stack = vec![(root, self.root_candidates(&root))];
+        while let Some((cell, cands)) = stack.pop() {
+            out.cells += 1;
+            out.deepest = out.deepest.max(cell.depth);
+            let (c, h) = cell.centre();
+            let ranges: Vec<Interval> = cands.iter().map(|&s| self.distance_range(s, c, h)).collect();
+            let u = ranges.iter().map(|r| r.hi()).fold(f64::INFINITY, f64::min);
+            let kept: Vec<usize> = cands
+                .iter()
+                .zip(&ranges)
+                .filter(|(_, r)| r.lo() <= u)
+                .map(|(&s, _)| s)
+                .collect();
+            let failing = self.failing_pair(&kept, c, h);
+            match failing {
+                None => {
+                    out.leaves += 1;
+                    out.eps2 = out.eps2.max(u);
+                }
+                Some(pair) if cell.depth >= self.max_depth => {
+                    out.leaves += 1;
+                    out.eps2 = out.eps2.max(u);
+                    match self.witness_in(&cell, pair) {
+                        Some(w) => out.witnesses.push(w),
+                        None => out.undecided.push([cell.lo, cell.hi]),
+                    }
+                }
+                Some(_) => {
+                    for child in cell.split() {
+                        stack.push((child, kept.clone()));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    fn failing_pair(&self, kept: &[usize], c: [f64; 2], h: [f64; 2]) -> Option<(usize, usize)> {
+        for (i, &v) in kept.iter().enumerate() {
+            for &w in &kept[i + 1..] {
+                if !self.pair_is_safe(v, w, c, h) {
+                    return Some((v, w));
+                }
+            }
+        }
+        None
+    }
+}
+
+/// The root grid: about one cell per site, shaped like the domain.
+fn root_cells(diagram: &Diagram) -> Vec<Cell> {
+    let (lo, hi) = (diagram.domain().min(), diagram.domain().max());
+    let n = diagram.sites().len().max(1) as f64;
+    let ratio = ((hi[0] - lo[0]) / (hi[1] - lo[1])).clamp(1e-6, 1e6);
+    let nx = ((n * ratio).sqrt().round() as usize).clamp(1, 1 << 12);
+    let ny = ((n / nx as f64).round() as usize).clamp(1, 1 << 12);
+    let line = |k: usize, i: usize, m: usize| {
+        if i == m {
+            hi[k]
+        } else {
+            lo[k] + (hi[k] - lo[k]) * (i as f64 / m as f64)
+        }
+    };
+    let mut cells = Vec::with_capacity(nx * ny);
+    for j in 0..ny {
+        for i in 0..nx {
+            cells.push(Cell {
+                lo: [line(0, i, nx), line(1, j, ny)],
+                hi: [line(0, i + 1, nx), line(1, j + 1, ny)],
+                depth: 0,
+            });
+        }
+    }
+    cells
+}
+
+/// Certifies (or refutes) star-shapedness of every region over the whole domain.
+///
+/// Supported: Labelle/Shewchuk with every metric kind, Du/Wang with a uniform metric
+/// (other Du/Wang fields return [`InputError::Unsupported`]; use the walk for them).
+/// `progress(done, total)` is called from worker threads as root cells finish.
+/// Cost: about O(1) cells per site when the regions are comfortably star-shaped; cells
+/// are processed in parallel (rayon).
+///
+/// ```
+/// use orphanfree::certify::{certify, CertifyOptions, Verdict};
+/// use orphanfree::{Diagram, Distance, Domain, MetricField, Tensor};
+/// let sites = vec![[0.2, 0.3], [0.7, 0.6], [0.4, 0.8]];
+/// let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, MetricField::Uniform(Tensor::new(2.0, 0.5, 1.0)?))?;
+/// let c = certify(&d, &CertifyOptions::default(), &|_, _| {})?;
+/// assert_eq!(c.verdict, Verdict::Certified);
+/// assert!(c.stats.eps_upper > 0.0);
+/// # Ok::<(), orphanfree::InputError>(())
+/// ```
+pub fn certify(
+    diagram: &Diagram,
+    options: &CertifyOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Certificate, InputError> {
+    let model = match (diagram.distance(), diagram.metric()) {
+        (Distance::LabelleShewchuk, _) => Model::PerSite(
+            (0..diagram.sites().len())
+                .map(|s| divided(diagram.site_tensor(s).source.lift::<Interval>()))
+                .collect(),
+        ),
+        (Distance::DuWang, MetricField::Uniform(t)) => Model::Shared(t.lift()),
+        (Distance::DuWang, _) => {
+            return Err(InputError::Unsupported {
+                what: "the whole-domain certificate for the Du/Wang distance with a piecewise \
+                       metric; use `orphanfree walk` for it, or the Labelle/Shewchuk distance"
+                    .into(),
+            })
+        }
+    };
+    let lambda_lo = match diagram.distance() {
+        Distance::LabelleShewchuk => diagram.site_lambda_lo(),
+        Distance::DuWang => diagram.field_eigenvalue_bounds().0,
+    };
+    let run = Run {
+        diagram,
+        model,
+        lambda_lo,
+        max_depth: options.max_depth,
+    };
+    let roots = root_cells(diagram);
+    let total = roots.len();
+    let done = AtomicUsize::new(0);
+    let partials: Vec<Partial> = roots
+        .into_par_iter()
+        .map(|cell| {
+            let p = run.root(cell);
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+            p
+        })
+        .collect();
+    Ok(assemble(partials, diagram.sites().len(), options.max_depth))
+}
+
+fn assemble(partials: Vec<Partial>, sites: usize, max_depth: u32) -> Certificate {
+    let mut cells = 0;
+    let mut leaves = 0;
+    let mut eps2: f64 = 0.0;
+    let mut deepest = 0;
+    let mut witnesses = Vec::new();
+    let mut undecided = Vec::new();
+    for p in partials {
+        cells += p.cells;
+        leaves += p.leaves;
+        eps2 = eps2.max(p.eps2);
+        deepest = deepest.max(p.deepest);
+        witnesses.extend(p.witnesses);
+        undecided.extend(p.undecided);
+    }
+    witnesses.sort_by(|a: &Witness, b: &Witness| (a.site, a.competitor).cmp(&(b.site, b.competitor)));
+    witnesses.dedup_by_key(|w| (w.site, w.competitor));
+    let verdict = if !witnesses.is_empty() {
+        Verdict::NotStarShaped
+    } else if !undecided.is_empty() {
+        Verdict::Undecided
+    } else {
+        Verdict::Certified
+    };
+    Certificate {
+        verdict,
+        witnesses,
+        orphans: Vec::new(),
+        undecided,
+        stats: CertifyStats {
+            cells,
+            leaves,
+            cells_per_site: cells as f64 / sites.max(1) as f64,
+            eps_upper: eps2.sqrt().next_up(),
+            deepest,
+            max_depth,
+        },
+    }
+}

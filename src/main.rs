@@ -3,6 +3,8 @@
 //! Exit status: 0 when nothing was found, 1 when a violation was found, 2 for bad input
 //! or usage (with one line on stderr starting `error: `).
 
+mod cli;
+
 use clap::{Args, Parser, Subcommand};
 use orphanfree::io::{read_input, read_samples, IoError};
 use orphanfree::{Diagram, InputError, WalkReport};
@@ -27,6 +29,12 @@ enum Command {
     /// [v, q] stays in the closed region of v. A violation proves that region is not
     /// star-shaped from its site; no violation proves nothing about other points.
     Walk(WalkArgs),
+    /// Prove every region star-shaped over the whole domain, or find a witness.
+    ///
+    /// Exit 0 certified, 1 orphans or not star-shaped (with witnesses), 3 undecided
+    /// within the depth limit, 2 bad input. Supports Labelle/Shewchuk with every metric
+    /// and Du/Wang with a uniform metric.
+    Certify(cli::certify::CertifyArgs),
 }
 
 #[derive(Args)]
@@ -65,6 +73,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match &cli.command {
         Command::Walk(args) => run_walk(args),
+        Command::Certify(args) => run_certify(args),
     };
     match outcome {
         Ok(code) => code,
@@ -103,6 +112,18 @@ fn run_walk(args: &WalkArgs) -> Result<ExitCode, Failure> {
         Err(e) => return Err(Failure(format!("cannot write to stdout: {e}"))),
     }
     Ok(ExitCode::from(if report.no_violation() { 0 } else { 1 }))
+}
+
+fn run_certify(args: &cli::certify::CertifyArgs) -> Result<ExitCode, Failure> {
+    let diagram = read_input(&args.input).map_err(|e| io_failure(&args.input, e))?.diagram;
+    let (certificate, seconds) =
+        cli::certify::run(&diagram, args).map_err(|e| Failure(format!("{}: {e}", args.input.display())))?;
+    match cli::certify::write(&certificate, seconds, args.json) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+        Err(e) => return Err(Failure(format!("cannot write to stdout: {e}"))),
+    }
+    Ok(cli::certify::exit_code(certificate.verdict))
 }
 
 /// The message for a file error; library errors get the file name in front.

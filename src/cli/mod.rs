@@ -1,0 +1,3 @@
+//! Subcommands of the `orphanfree` binary beyond the walk.
+
+pub mod certify;

@@ -62,8 +62,10 @@ fn uniform_metrics_are_certified_for_both_distances() {
     }
 }
 
+/// `g_vw = 50 (x - .55)^2 - (x - .45)^2 - 49 (y - .5)^2`: `R_w` is a band between the
+/// branches of a hyperbola, and the part of `R_v` right of the band is cut off from `v`.
 #[test]
-fn crossing_anisotropy_is_not_certified_and_the_witness_verifies() {
+fn crossing_anisotropy_has_an_orphan_and_the_witnesses_verify() {
     let metric = MetricField::PerSite(vec![t(1.0, 0.0, 50.0), t(50.0, 0.0, 1.0)]);
     let d = Diagram::new(
         Distance::LabelleShewchuk,
@@ -73,7 +75,15 @@ fn crossing_anisotropy_is_not_certified_and_the_witness_verifies() {
     )
     .unwrap();
     let c = run(&d);
-    assert_eq!(c.verdict, Verdict::NotStarShaped);
+    assert_eq!(c.verdict, Verdict::Orphans);
+    assert_eq!(c.orphans.iter().map(|o| o.site).collect::<Vec<_>>(), vec![0]);
+    let [x, y] = c.orphans[0].point;
+    let g = 50.0 * (x - 0.55f64).powi(2) - (x - 0.45f64).powi(2) - 49.0 * (y - 0.5f64).powi(2);
+    assert!(
+        x > 0.55 && g > 0.0,
+        "the orphan point lies right of the band: {:?}",
+        c.orphans[0].point
+    );
     assert!(!c.witnesses.is_empty());
     for w in &c.witnesses {
         assert!(verify_witness(&d, w), "{w:?}");
@@ -165,4 +175,46 @@ proptest! {
             prop_assert_ne!(c.verdict, Verdict::Certified);
         }
     }
+}
+
+/// `v = (0, 0)` with diag(1, 3) and `w = (0.1, 0)` with diag(2, 2): `g_vw = (x - 0.2)^2 -
+/// 0.02 - y^2`, a hyperbola. `R_v` is the outside of both branches; the piece right of the
+/// right branch, `x >= 0.2 + sqrt(0.02 + y^2)`, is cut off from `v`.
+#[test]
+fn an_analytically_known_orphan_is_proven_with_its_area() {
+    let domain = Domain::new([-1.0, -1.0], [1.0, 1.0]).unwrap();
+    let metric = MetricField::PerSite(vec![t(1.0, 0.0, 3.0), t(2.0, 0.0, 2.0)]);
+    let d = Diagram::new(Distance::LabelleShewchuk, domain, vec![[0.0, 0.0], [0.1, 0.0]], metric).unwrap();
+    let c = run(&d);
+    assert_eq!(c.verdict, Verdict::Orphans);
+    assert_eq!(c.orphans.len(), 1, "{:?}", c.orphans);
+    let o = &c.orphans[0];
+    assert_eq!(o.site, 0);
+    let [x, y] = o.point;
+    assert!(
+        x >= 0.2 + (0.02 + y * y).sqrt(),
+        "the point lies in the cut-off piece: {:?}",
+        o.point
+    );
+    assert!(
+        d.nearest_sites(o.point).unwrap().contains(&0),
+        "the point is owned by site 0"
+    );
+    // area = integral over |y| <= sqrt(0.62) of (0.8 - sqrt(0.02 + y^2)) dy (Simpson)
+    let ymax = 0.62f64.sqrt();
+    let n = 2000;
+    let f = |y: f64| 0.8 - (0.02 + y * y).sqrt();
+    let hstep = 2.0 * ymax / n as f64;
+    let mut area = f(-ymax) + f(ymax);
+    for i in 1..n {
+        area += f(-ymax + i as f64 * hstep) * if i % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    area *= hstep / 3.0;
+    assert!(
+        (o.area - area).abs() < 0.05 * area,
+        "estimated {} vs analytic {area}",
+        o.area
+    );
+    // the walk agrees that R_0 is not star-shaped
+    assert!(!c.witnesses.is_empty());
 }

@@ -535,3 +535,90 @@ fn bad_samples_and_missing_files_are_named() {
         &["no_such_samples.json", "cannot read"],
     );
 }
+
+/// Runs `certify --json` and parses stdout, which must be exactly one JSON object.
+fn certify_json(input: &Path, extra: &[&str]) -> (i32, Value) {
+    let mut args = vec!["certify", input.to_str().unwrap(), "--json"];
+    args.extend_from_slice(extra);
+    let r = run(&args);
+    assert!(r.stderr.is_empty(), "no progress or errors on stderr: {}", r.stderr);
+    assert_eq!(r.stdout.lines().count(), 1, "one line of JSON: {}", r.stdout);
+    let v: Value = serde_json::from_str(&r.stdout).expect("stdout is JSON");
+    assert!(r.stdout.starts_with(r#"{"verdict":"#), "{}", r.stdout);
+    let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    assert_eq!(keys, ["orphans", "stats", "undecided", "verdict", "witnesses"]);
+    (r.code, v)
+}
+
+#[test]
+fn certify_proves_the_uniform_example_and_bounds_the_cover_radius() {
+    let (code, v) = certify_json(&example("uniform.json"), &[]);
+    assert_eq!(code, 0);
+    assert_eq!(v["verdict"], "certified");
+    assert!(v["witnesses"].as_array().unwrap().is_empty());
+    assert!(v["undecided"].as_array().unwrap().is_empty());
+    let stats = &v["stats"];
+    for key in ["cells", "cells_per_site", "eps_upper", "leaves", "sites"] {
+        assert!(stats[key].as_f64().unwrap() > 0.0, "{key}: {stats}");
+    }
+    assert_eq!(stats["sites"], 20);
+    // the bound holds at sampled points
+    let diagram = read_input(&example("uniform.json")).unwrap().diagram;
+    let eps = stats["eps_upper"].as_f64().unwrap();
+    for q in orphanfree::jittered_grid(diagram.domain(), 30, 3) {
+        let s = diagram.nearest_sites(q).unwrap()[0];
+        assert!(diagram.compare_radius(s, q, eps).unwrap().is_le(), "{q:?}");
+    }
+}
+
+#[test]
+fn certify_proves_the_orphan_of_the_crossing_pair_and_its_witnesses_verify() {
+    let (code, v) = certify_json(&example("crossing_ls.json"), &["--max-depth", "8"]);
+    assert_eq!(code, 1);
+    assert_eq!(v["verdict"], "orphans");
+    let diagram = read_input(&example("crossing_ls.json")).unwrap().diagram;
+    let orphans = v["orphans"].as_array().unwrap();
+    assert!(!orphans.is_empty());
+    for o in orphans {
+        let site = o["site"].as_u64().unwrap() as usize;
+        let p = [o["point"][0].as_f64().unwrap(), o["point"][1].as_f64().unwrap()];
+        assert!(diagram.nearest_sites(p).unwrap().contains(&site));
+        assert!(o["area"].as_f64().unwrap() > 0.0);
+    }
+    for w in v["witnesses"].as_array().unwrap() {
+        let witness = Witness {
+            site: w["site"].as_u64().unwrap() as usize,
+            point: [w["point"][0].as_f64().unwrap(), w["point"][1].as_f64().unwrap()],
+            t: w["t"].as_f64().unwrap(),
+            t_exact: None,
+            competitor: w["competitor"].as_u64().unwrap() as usize,
+        };
+        assert!(verify_witness(&diagram, &witness), "{w}");
+    }
+}
+
+#[test]
+fn certify_rejects_what_it_does_not_support_and_bad_depths_with_status_2() {
+    let r = run(&["certify", example("pc_jump_dw.json").to_str().unwrap()]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.starts_with("error:") && r.stderr.contains("walk"),
+        "{}",
+        r.stderr
+    );
+    let r = run(&[
+        "certify",
+        example("uniform.json").to_str().unwrap(),
+        "--max-depth",
+        "99",
+    ]);
+    assert_eq!(r.code, 2);
+}
+
+#[test]
+fn certify_with_no_refinement_is_undecided_or_refuted_never_certified() {
+    let (code, v) = certify_json(&example("crossing_ls.json"), &["--max-depth", "0"]);
+    assert_ne!(v["verdict"], "certified");
+    assert_eq!(code, if v["verdict"] == "undecided" { 3 } else { 1 });
+}

@@ -72,7 +72,7 @@ impl Interval {
 
     /// Encloses `self / rhs` for a strictly positive `rhs`; the whole line otherwise.
     pub fn div_positive(&self, rhs: &Interval) -> Interval {
-        if !(rhs.lo > 0.0) {
+        if rhs.lo.is_nan() || rhs.lo <= 0.0 {
             return Interval::ENTIRE;
         }
         let c = [self.lo / rhs.lo, self.lo / rhs.hi, self.hi / rhs.lo, self.hi / rhs.hi];

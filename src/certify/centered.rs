@@ -87,15 +87,18 @@ mod tests {
         let (c, v, h) = ([0.3, 0.7], [0.1, -0.2], [0.05, 0.02]);
         let b = pt(c[0] - v[0], c[1] - v[1]);
         let r = Centered::quadratic(&q, &b).range(h);
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for i in 0..=10 {
             for j in 0..=10 {
                 let p = [c[0] - h[0] + 0.2 * h[0] * i as f64, c[1] - h[1] + 0.2 * h[1] * j as f64];
                 let (x, y) = (p[0] - v[0], p[1] - v[1]);
                 let f = 3.0 * x * x - 2.0 * x * y + 2.0 * y * y;
                 assert!(r.lo() <= f && f <= r.hi(), "{f} not in {r:?}");
+                lo = lo.min(f);
+                hi = hi.max(f);
             }
         }
-        // second order: the enclosure is much tighter than the box is wide
-        assert!(r.hi() - r.lo() < 0.1);
+        // only second-order overestimation: |K2| (hx + hy)^2 is about 0.01 here
+        assert!(r.hi() - r.lo() < (hi - lo) + 0.02, "{r:?} vs sampled [{lo}, {hi}]");
     }
 }

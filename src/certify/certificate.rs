@@ -32,6 +32,7 @@
 //! point of `C` is within `min_s hi(d_s, C)` of some site.
 
 use super::centered::Centered;
+use super::orphans::orphans_of;
 use super::walk::{segment_verdict, SegmentVerdict};
 use super::witness::Witness;
 use crate::arith::{Interval, Scalar};
@@ -39,6 +40,7 @@ use crate::diagram::{Diagram, Distance};
 use crate::error::InputError;
 use crate::metric::{MetricField, ScaledTensor};
 use rayon::prelude::*;
+use std::collections::HashSet;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// What the certificate proved.
@@ -214,6 +216,28 @@ struct Partial {
     deepest: u32,
     witnesses: Vec<Witness>,
     undecided: Vec<[[f64; 2]; 2]>,
+    /// Sites of pairs the criterion could not clear at the depth limit.
+    suspects: Vec<usize>,
+    /// Leaves whose candidates include a recorded site (second pass only).
+    recorded: Vec<Leaf>,
+}
+
+/// A leaf cell and the sites that can be nearest in it.
+#[derive(Clone, Debug)]
+pub(crate) struct Leaf {
+    pub lo: [f64; 2],
+    pub hi: [f64; 2],
+    pub kept: Vec<usize>,
+}
+
+/// What a candidate pair does in a cell.
+enum Pair {
+    /// This site is strictly farther than the other on the whole cell.
+    Dominated(usize),
+    /// The bisector may meet the cell, but both radial derivatives are negative there.
+    Safe,
+    /// Neither could be proven.
+    Fails,
 }
 
 struct Run<'a> {
@@ -221,6 +245,8 @@ struct Run<'a> {
     model: Model,
     lambda_lo: f64,
     max_depth: u32,
+    /// Second pass: record the leaves of these sites.
+    record: Option<&'a HashSet<usize>>,
 }
 
 fn offset(c: [f64; 2], s: [f64; 2]) -> [Interval; 2] {
@@ -240,19 +266,27 @@ impl Run<'_> {
         Centered::quadratic(self.model.tensor(s), &offset(c, self.site(s))).range(h)
     }
 
-    /// Proves that the pair `(v, w)` cannot break star-shapedness inside the box.
-    fn pair_is_safe(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2]) -> bool {
+    /// What the pair `(v, w)` does inside the box `c ± h`.
+    fn pair(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2]) -> Pair {
         let (qv, qw) = (self.model.tensor(v), self.model.tensor(w));
         let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
         let dw = Centered::quadratic(qw, &a);
         let dv = Centered::quadratic(qv, &b);
         let g = dw.sub(&dv).range(h);
-        if g.is_positive() || g.is_negative() {
-            return true;
+        if g.is_positive() {
+            return Pair::Dominated(w);
+        }
+        if g.is_negative() {
+            return Pair::Dominated(v);
         }
         // half the radial derivatives: (p-w)^T Qw (p-v) - (p-v)^T Qv (p-v), and the mirror
-        Centered::bilinear(qw, &a, &b).sub(&dv).range(h).is_negative()
-            && Centered::bilinear(qv, &b, &a).sub(&dw).range(h).is_negative()
+        let safe = Centered::bilinear(qw, &a, &b).sub(&dv).range(h).is_negative()
+            && Centered::bilinear(qv, &b, &a).sub(&dw).range(h).is_negative();
+        if safe {
+            Pair::Safe
+        } else {
+            Pair::Fails
+        }
     }
 
     /// Every site that can be nearest somewhere in `cell`.
@@ -261,7 +295,7 @@ impl Run<'_> {
         let first = self.diagram.nearest_unchecked(c)[0];
         let u = self.distance_range(first, c, h).hi();
         let n = self.diagram.sites().len();
-        if !(self.lambda_lo > 0.0) || !u.is_finite() {
+        if self.lambda_lo.is_nan() || self.lambda_lo <= 0.0 || !u.is_finite() {
             return (0..n).collect();
         }
         // outside this margin, d_s >= lambda_lo |p - s|^2 > u >= d_first on the whole cell
@@ -311,23 +345,34 @@ impl Run<'_> {
                 .filter(|(_, r)| r.lo() <= u)
                 .map(|(&s, _)| s)
                 .collect();
-            let failing = self.failing_pair(&kept, c, h);
-            match failing {
-                None => {
-                    out.leaves += 1;
-                    out.eps2 = out.eps2.max(u);
-                }
+            let (kept, failing) = self.sift(kept, c, h);
+            let leaf = match failing {
+                None => true,
                 Some(pair) if cell.depth >= self.max_depth => {
-                    out.leaves += 1;
-                    out.eps2 = out.eps2.max(u);
+                    out.suspects.extend([pair.0, pair.1]);
                     match self.witness_in(&cell, pair) {
                         Some(w) => out.witnesses.push(w),
                         None => out.undecided.push([cell.lo, cell.hi]),
                     }
+                    true
                 }
                 Some(_) => {
                     for child in cell.split() {
                         stack.push((child, kept.clone()));
+                    }
+                    false
+                }
+            };
+            if leaf {
+                out.leaves += 1;
+                out.eps2 = out.eps2.max(u);
+                if let Some(record) = self.record {
+                    if kept.iter().any(|s| record.contains(s)) {
+                        out.recorded.push(Leaf {
+                            lo: cell.lo,
+                            hi: cell.hi,
+                            kept,
+                        });
                     }
                 }
             }
@@ -335,15 +380,32 @@ impl Run<'_> {
         out
     }
 
-    fn failing_pair(&self, kept: &[usize], c: [f64; 2], h: [f64; 2]) -> Option<(usize, usize)> {
-        for (i, &v) in kept.iter().enumerate() {
-            for &w in &kept[i + 1..] {
-                if !self.pair_is_safe(v, w, c, h) {
-                    return Some((v, w));
+    /// Drops candidates proven strictly farther than another candidate on the whole box,
+    /// and returns the first remaining pair that the criterion cannot clear.
+    fn sift(&self, kept: Vec<usize>, c: [f64; 2], h: [f64; 2]) -> (Vec<usize>, Option<(usize, usize)>) {
+        let mut dominated = vec![false; kept.len()];
+        let mut fails = Vec::new();
+        for i in 0..kept.len() {
+            for j in i + 1..kept.len() {
+                match self.pair(kept[i], kept[j], c, h) {
+                    Pair::Dominated(s) => dominated[if s == kept[i] { i } else { j }] = true,
+                    Pair::Safe => {}
+                    Pair::Fails => fails.push((i, j)),
                 }
             }
         }
-        None
+        // a dominated site is nearest nowhere in the box, so its pairs cannot matter
+        let failing = fails
+            .into_iter()
+            .find(|&(i, j)| !dominated[i] && !dominated[j])
+            .map(|(i, j)| (kept[i], kept[j]));
+        let alive = kept
+            .into_iter()
+            .zip(dominated)
+            .filter(|(_, d)| !d)
+            .map(|(s, _)| s)
+            .collect();
+        (alive, failing)
     }
 }
 
@@ -416,24 +478,52 @@ pub fn certify(
         Distance::LabelleShewchuk => diagram.site_lambda_lo(),
         Distance::DuWang => diagram.field_eigenvalue_bounds().0,
     };
-    let run = Run {
+    let mut run = Run {
         diagram,
         model,
         lambda_lo,
         max_depth: options.max_depth,
+        record: None,
     };
     let roots = root_cells(diagram);
-    let total = roots.len();
-    let done = AtomicUsize::new(0);
-    let partials: Vec<Partial> = roots
-        .into_par_iter()
-        .map(|cell| {
-            let p = run.root(cell);
-            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-            p
-        })
-        .collect();
-    Ok(assemble(partials, diagram.sites().len(), options.max_depth))
+    let partials = run.all(&roots, progress);
+    let suspects: HashSet<usize> = partials.iter().flat_map(|p| p.suspects.iter().copied()).collect();
+    let mut certificate = assemble(partials, diagram.sites().len(), options.max_depth);
+    if !suspects.is_empty() {
+        // second pass: keep the leaves of the suspect sites and look for cut-off pieces
+        run.record = Some(&suspects);
+        let leaves: Vec<Leaf> = run
+            .all(&roots, &|_, _| {})
+            .into_iter()
+            .flat_map(|p| p.recorded)
+            .collect();
+        let mut sorted: Vec<usize> = suspects.iter().copied().collect();
+        sorted.sort_unstable();
+        certificate.orphans = sorted
+            .into_iter()
+            .flat_map(|v| orphans_of(diagram, v, &leaves))
+            .collect();
+        if !certificate.orphans.is_empty() {
+            certificate.verdict = Verdict::Orphans;
+        }
+    }
+    Ok(certificate)
+}
+
+impl Run<'_> {
+    /// Processes every root cell in parallel.
+    fn all(&self, roots: &[Cell], progress: &(dyn Fn(usize, usize) + Sync)) -> Vec<Partial> {
+        let total = roots.len();
+        let done = AtomicUsize::new(0);
+        roots
+            .par_iter()
+            .map(|&cell| {
+                let p = self.root(cell);
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                p
+            })
+            .collect()
+    }
 }
 
 fn assemble(partials: Vec<Partial>, sites: usize, max_depth: u32) -> Certificate {
@@ -451,7 +541,7 @@ fn assemble(partials: Vec<Partial>, sites: usize, max_depth: u32) -> Certificate
         witnesses.extend(p.witnesses);
         undecided.extend(p.undecided);
     }
-    witnesses.sort_by(|a: &Witness, b: &Witness| (a.site, a.competitor).cmp(&(b.site, b.competitor)));
+    witnesses.sort_by_key(|w: &Witness| (w.site, w.competitor));
     witnesses.dedup_by_key(|w| (w.site, w.competitor));
     let verdict = if !witnesses.is_empty() {
         Verdict::NotStarShaped

@@ -1,5 +1,5 @@
 //! Certificate cost on growing site sets over a smooth piecewise-linear metric with
-//! anisotropy ratio 10 (Labelle/Shewchuk). Prints a table; run with
+//! anisotropy ratio 10, for both distances. Prints a table; run with
 //! `cargo bench --bench certify` (add `-- quick` to skip the 100k case).
 
 use orphanfree::certify::{certify, CertifyOptions};
@@ -40,26 +40,28 @@ fn main() {
     let quick = std::env::args().any(|a| a == "quick");
     let metric = smooth_pl();
     let sizes: &[usize] = if quick { &[32, 100] } else { &[32, 100, 316] };
-    println!("| sites | verdict | time (s) | cells | cells per site | eps upper |");
-    println!("|---|---|---|---|---|---|");
-    let mut previous: Option<f64> = None;
-    for &k in sizes {
-        let sites = jittered_grid(&Domain::unit(), k, 7);
-        let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, metric.clone()).unwrap();
-        let start = Instant::now();
-        let c = certify(&d, &CertifyOptions::default(), &|_, _| {}).unwrap();
-        let secs = start.elapsed().as_secs_f64();
-        println!(
-            "| {} | {} | {secs:.2} | {} | {:.2} | {:.4} |",
-            k * k,
-            c.verdict.as_str(),
-            c.stats.cells,
-            c.stats.cells_per_site,
-            c.stats.eps_upper
-        );
-        if let Some(p) = previous {
-            println!("|  | growth x{:.1} |  |  |  |  |", secs / p);
+    println!("| distance | sites | verdict | time (s) | cells | cells per site | eps upper |");
+    println!("|---|---|---|---|---|---|---|");
+    for distance in [Distance::LabelleShewchuk, Distance::DuWang] {
+        let mut previous: Option<f64> = None;
+        for &k in sizes {
+            let sites = jittered_grid(&Domain::unit(), k, 7);
+            let d = Diagram::new(distance, Domain::unit(), sites, metric.clone()).unwrap();
+            let start = Instant::now();
+            let c = certify(&d, &CertifyOptions::default(), &|_, _| {}).unwrap();
+            let secs = start.elapsed().as_secs_f64();
+            println!(
+                "| {distance:?} | {} | {} | {secs:.2} | {} | {:.2} | {:.4} |",
+                k * k,
+                c.verdict.as_str(),
+                c.stats.cells,
+                c.stats.cells_per_site,
+                c.stats.eps_upper
+            );
+            if let Some(p) = previous {
+                println!("|  |  | growth x{:.1} |  |  |  |  |", secs / p);
+            }
+            previous = Some(secs);
         }
-        previous = Some(secs);
     }
 }

@@ -157,13 +157,21 @@ proptest! {
         sites in proptest::collection::vec((0.0f64..1.0, 0.0f64..1.0).prop_map(|(x, y)| [x, y]), 2..10),
         tensors in proptest::collection::vec(tensor(), 10),
         seed in 0u64..100,
+        dw in proptest::bool::ANY,
     ) {
         let mut sites = sites;
         sites.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
         sites.dedup();
-        let metric = MetricField::PerSite(tensors[..sites.len()].to_vec());
-        let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, metric).unwrap();
-        let c = certify(&d, &CertifyOptions::default().max_depth(6), &|_, _| {}).unwrap();
+        let (distance, metric) = if dw {
+            let mesh = grid_mesh(2);
+            let n = mesh.vertices().len();
+            let field = PiecewiseLinear::new(mesh, tensors[..n].to_vec()).unwrap();
+            (Distance::DuWang, MetricField::PiecewiseLinear(field))
+        } else {
+            (Distance::LabelleShewchuk, MetricField::PerSite(tensors[..sites.len()].to_vec()))
+        };
+        let d = Diagram::new(distance, Domain::unit(), sites, metric).unwrap();
+        let c = certify(&d, &CertifyOptions::default().max_depth(5), &|_, _| {}).unwrap();
         for w in &c.witnesses {
             prop_assert!(verify_witness(&d, w));
         }
@@ -217,4 +225,62 @@ fn an_analytically_known_orphan_is_proven_with_its_area() {
     );
     // the walk agrees that R_0 is not star-shaped
     assert!(!c.witnesses.is_empty());
+}
+
+fn smooth_field(k: usize, tensor: impl Fn([f64; 2]) -> Tensor) -> MetricField {
+    let mesh = grid_mesh(k);
+    let tensors = mesh.vertices().iter().map(|&p| tensor(p)).collect();
+    MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap())
+}
+
+#[test]
+fn du_wang_piecewise_linear_with_one_tensor_is_certified() {
+    let metric = smooth_field(3, |_| t(3.0, 1.0, 2.0));
+    let d = Diagram::new(
+        Distance::DuWang,
+        Domain::unit(),
+        jittered_grid(&Domain::unit(), 5, 2),
+        metric,
+    )
+    .unwrap();
+    let c = run(&d);
+    assert_eq!(c.verdict, Verdict::Certified, "{:?}", c.undecided.first());
+}
+
+#[test]
+fn du_wang_on_a_fine_sample_of_a_smooth_field_is_certified() {
+    let metric = smooth_field(4, |p| t(1.0 + 2.0 * p[0], 0.3 * p[1], 1.0 + p[1]));
+    let d = Diagram::new(
+        Distance::DuWang,
+        Domain::unit(),
+        jittered_grid(&Domain::unit(), 12, 5),
+        metric,
+    )
+    .unwrap();
+    let c = run(&d);
+    assert_eq!(c.verdict, Verdict::Certified, "{:?}", c.undecided.first());
+    let sampled = sampled_cover(&d, &jittered_grid(d.domain(), 60, 4));
+    assert!(c.stats.eps_upper >= sampled);
+}
+
+#[test]
+fn du_wang_with_a_steep_field_is_not_certified_when_the_walk_finds_violations() {
+    // tensors swing from diag(1, 60) to diag(60, 1) across the square
+    let metric = smooth_field(2, |p| t(1.0 + 59.0 * p[0], 0.0, 60.0 - 59.0 * p[0]));
+    let sites = vec![[0.2, 0.5], [0.8, 0.5], [0.5, 0.1], [0.5, 0.9]];
+    let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
+    let report = walk(&d, &jittered_grid(d.domain(), 40, 14), |_| {}).unwrap();
+    let c = run(&d);
+    for w in &c.witnesses {
+        assert!(verify_witness(&d, w), "{w:?}");
+    }
+    if !report.no_violation() {
+        assert_ne!(c.verdict, Verdict::Certified);
+    }
+    assert_ne!(
+        c.verdict,
+        Verdict::Undecided,
+        "depth 8 decides this case: {:?}",
+        c.undecided.len()
+    );
 }

@@ -3,7 +3,7 @@
 //! # What is proved
 //!
 //! For distances that are continuous in the point (Labelle/Shewchuk with any metric,
-//! Du/Wang with a uniform metric) on a convex domain: if at every point `p` of
+//! Du/Wang with a uniform or piecewise-linear metric) on a convex domain: if at every point `p` of
 //! `R_v ∩ R_w` (`v != w`) the derivative of `g_vw = d_w - d_v` along the ray from `v` is
 //! strictly negative, `∇g_vw(p)·(p - v) < 0`, then `R_v` is star-shaped from `v`, hence
 //! connected: it has no orphan. (Along a ray from `v` let `F = min_w g_vw`, with
@@ -32,6 +32,7 @@
 //! point of `C` is within `min_s hi(d_s, C)` of some site.
 
 use super::centered::Centered;
+use super::linear::{self, LinearModel, LocalMetric};
 use super::orphans::orphans_of;
 use super::walk::{segment_verdict, SegmentVerdict};
 use super::witness::Witness;
@@ -139,6 +140,8 @@ enum Model {
     PerSite(Vec<[Interval; 3]>),
     /// One tensor for every site and point (uniform Du/Wang).
     Shared([Interval; 3]),
+    /// The metric at the point, piecewise linear (Du/Wang).
+    Linear(LinearModel),
 }
 
 impl Model {
@@ -146,6 +149,7 @@ impl Model {
         match self {
             Model::PerSite(ts) => &ts[s],
             Model::Shared(t) => t,
+            Model::Linear(_) => unreachable!("linear models have no constant tensor: this is a bug in orphanfree"),
         }
     }
 }
@@ -261,13 +265,57 @@ impl Run<'_> {
         self.diagram.sites()[s]
     }
 
+    /// The metric under each triangle meeting the cell (piecewise-linear models only).
+    fn local(&self, cell: &Cell, c: [f64; 2], h: [f64; 2]) -> Vec<LocalMetric> {
+        match &self.model {
+            Model::Linear(m) => m.local(cell.lo, cell.hi, c, h),
+            _ => Vec::new(),
+        }
+    }
+
     /// Encloses `d_s` over the box `c ± h`.
-    fn distance_range(&self, s: usize, c: [f64; 2], h: [f64; 2]) -> Interval {
-        Centered::quadratic(self.model.tensor(s), &offset(c, self.site(s))).range(h)
+    fn distance_range(&self, s: usize, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> Interval {
+        let b = offset(c, self.site(s));
+        match &self.model {
+            Model::Linear(_) => local
+                .iter()
+                .map(|l| Centered::quadratic(&l.q, &b).range(h))
+                .reduce(|x, y| x.union(&y))
+                .unwrap_or(Interval::ENTIRE),
+            _ => Centered::quadratic(self.model.tensor(s), &b).range(h),
+        }
+    }
+
+    /// [`Run::pair`] for a piecewise-linear Du/Wang metric: every triangle meeting the
+    /// cell must agree.
+    fn pair_linear(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> Pair {
+        let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
+        let f = offset(self.site(v), self.site(w));
+        let gaps: Vec<Interval> = local.iter().map(|l| linear::gap(l, &a, &b, &f, h)).collect();
+        if !gaps.is_empty() && gaps.iter().all(Interval::is_positive) {
+            return Pair::Dominated(w);
+        }
+        if !gaps.is_empty() && gaps.iter().all(Interval::is_negative) {
+            return Pair::Dominated(v);
+        }
+        // radial criterion for v: ∇g_vw·(p - v) < 0; for w: ∇g_vw·(p - w) > 0
+        let safe = !local.is_empty()
+            && local.iter().all(|l| {
+                linear::directional(l, &b, &a, &b, &f, h).is_negative()
+                    && linear::directional(l, &a, &a, &b, &f, h).is_positive()
+            });
+        if safe {
+            Pair::Safe
+        } else {
+            Pair::Fails
+        }
     }
 
     /// What the pair `(v, w)` does inside the box `c ± h`.
-    fn pair(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2]) -> Pair {
+    fn pair(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> Pair {
+        if let Model::Linear(_) = self.model {
+            return self.pair_linear(v, w, c, h, local);
+        }
         let (qv, qw) = (self.model.tensor(v), self.model.tensor(w));
         let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
         let dw = Centered::quadratic(qw, &a);
@@ -293,7 +341,7 @@ impl Run<'_> {
     fn root_candidates(&self, cell: &Cell) -> Vec<usize> {
         let (c, h) = cell.centre();
         let first = self.diagram.nearest_unchecked(c)[0];
-        let u = self.distance_range(first, c, h).hi();
+        let u = self.distance_range(first, c, h, &self.local(cell, c, h)).hi();
         let n = self.diagram.sites().len();
         if self.lambda_lo.is_nan() || self.lambda_lo <= 0.0 || !u.is_finite() {
             return (0..n).collect();
@@ -337,7 +385,8 @@ impl Run<'_> {
             out.cells += 1;
             out.deepest = out.deepest.max(cell.depth);
             let (c, h) = cell.centre();
-            let ranges: Vec<Interval> = cands.iter().map(|&s| self.distance_range(s, c, h)).collect();
+            let local = self.local(&cell, c, h);
+            let ranges: Vec<Interval> = cands.iter().map(|&s| self.distance_range(s, c, h, &local)).collect();
             let u = ranges.iter().map(|r| r.hi()).fold(f64::INFINITY, f64::min);
             let kept: Vec<usize> = cands
                 .iter()
@@ -345,7 +394,7 @@ impl Run<'_> {
                 .filter(|(_, r)| r.lo() <= u)
                 .map(|(&s, _)| s)
                 .collect();
-            let (kept, failing) = self.sift(kept, c, h);
+            let (kept, failing) = self.sift(kept, c, h, &local);
             let leaf = match failing {
                 None => true,
                 Some(pair) if cell.depth >= self.max_depth => {
@@ -382,12 +431,18 @@ impl Run<'_> {
 
     /// Drops candidates proven strictly farther than another candidate on the whole box,
     /// and returns the first remaining pair that the criterion cannot clear.
-    fn sift(&self, kept: Vec<usize>, c: [f64; 2], h: [f64; 2]) -> (Vec<usize>, Option<(usize, usize)>) {
+    fn sift(
+        &self,
+        kept: Vec<usize>,
+        c: [f64; 2],
+        h: [f64; 2],
+        local: &[LocalMetric],
+    ) -> (Vec<usize>, Option<(usize, usize)>) {
         let mut dominated = vec![false; kept.len()];
         let mut fails = Vec::new();
         for i in 0..kept.len() {
             for j in i + 1..kept.len() {
-                match self.pair(kept[i], kept[j], c, h) {
+                match self.pair(kept[i], kept[j], c, h, local) {
                     Pair::Dominated(s) => dominated[if s == kept[i] { i } else { j }] = true,
                     Pair::Safe => {}
                     Pair::Fails => fails.push((i, j)),
@@ -438,8 +493,9 @@ fn root_cells(diagram: &Diagram) -> Vec<Cell> {
 
 /// Certifies (or refutes) star-shapedness of every region over the whole domain.
 ///
-/// Supported: Labelle/Shewchuk with every metric kind, Du/Wang with a uniform metric
-/// (other Du/Wang fields return [`InputError::Unsupported`]; use the walk for them).
+/// Supported: Labelle/Shewchuk with every metric kind, Du/Wang with a uniform or
+/// piecewise-linear metric (a piecewise-constant Du/Wang field returns
+/// [`InputError::Unsupported`]; use the walk for it).
 /// `progress(done, total)` is called from worker threads as root cells finish.
 /// Cost: about O(1) cells per site when the regions are comfortably star-shaped; cells
 /// are processed in parallel (rayon).
@@ -466,10 +522,13 @@ pub fn certify(
                 .collect(),
         ),
         (Distance::DuWang, MetricField::Uniform(t)) => Model::Shared(t.lift()),
+        (Distance::DuWang, MetricField::PiecewiseLinear(f)) => {
+            Model::Linear(LinearModel::new(f, diagram.domain().min(), diagram.domain().max()))
+        }
         (Distance::DuWang, _) => {
             return Err(InputError::Unsupported {
-                what: "the whole-domain certificate for the Du/Wang distance with a piecewise \
-                       metric; use `orphanfree walk` for it, or the Labelle/Shewchuk distance"
+                what: "the whole-domain certificate for the Du/Wang distance with a piecewise-constant \
+                       metric (the jump across element edges); use `orphanfree walk` for it"
                     .into(),
             })
         }

@@ -1,0 +1,200 @@
+//! The certificate's enclosures for Du/Wang with a piecewise-linear metric.
+//!
+//! On a mesh triangle `T` the metric is affine, `Q(p) = Q(c) + δx Qx + δy Qy` with
+//! `p = c + δ`. Over a cell `C` the interval matrix `Q(c) ± |Qx| hx ± |Qy| hy` encloses
+//! `Q_T(p)` for every `p` in `C` (the affine extension of `T`'s field). The certificate
+//! evaluates every quantity under each triangle that meets the cell and requires the
+//! conditions under all of them. Inside `T` that is exact, and on an edge the one-sided
+//! derivatives of both sides are covered (DESIGN.md section 5).
+//!
+//! With `f = v - w`, `g_vw(p) = f^T Q(p) (2p - v - w)` (the `p^T Q(p) p` terms cancel)
+//! and
+//!
+//! ```text
+//! ∇g_vw(p)·u = 2 u^T Q(p) f + u_x f^T Qx (2p - v - w) + u_y f^T Qy (2p - v - w),
+//! ```
+//!
+//! which the radial criterion needs for `u = p - v` and, with the sign flipped, for
+//! `u = p - w`.
+
+use crate::arith::{Interval, Scalar};
+use crate::metric::{lift2, orient, PiecewiseLinear};
+
+/// `a^T Q b` over intervals.
+pub(crate) fn form(q: &[Interval; 3], a: &[Interval; 2], b: &[Interval; 2]) -> Interval {
+    q[0].mul(&a[0].mul(&b[0]))
+        .add(&q[1].mul(&a[0].mul(&b[1]).add(&a[1].mul(&b[0]))))
+        .add(&q[2].mul(&a[1].mul(&b[1])))
+}
+
+fn add2(a: &[Interval; 2], b: &[Interval; 2]) -> [Interval; 2] {
+    [a[0].add(&b[0]), a[1].add(&b[1])]
+}
+
+/// One triangle's field: corner data, and the constant derivatives `Qx`, `Qy`.
+struct Element {
+    corners: [[f64; 2]; 3],
+    tensors: [[Interval; 3]; 3],
+    dx: [Interval; 3],
+    dy: [Interval; 3],
+    lo: [f64; 2],
+    hi: [f64; 2],
+}
+
+/// The metric under one triangle over one cell.
+pub(crate) struct LocalMetric {
+    /// Encloses `Q_T(p)` for `p` in the cell.
+    pub q: [Interval; 3],
+    /// `∂Q/∂x` on `T`.
+    pub dx: [Interval; 3],
+    /// `∂Q/∂y` on `T`.
+    pub dy: [Interval; 3],
+}
+
+/// Triangles bucketed by bounding box, with their interval data.
+pub(crate) struct LinearModel {
+    elements: Vec<Element>,
+    min: [f64; 2],
+    cell: [f64; 2],
+    dims: [usize; 2],
+    buckets: Vec<Vec<u32>>,
+}
+
+impl LinearModel {
+    /// Prepares the field's triangles over the domain box `[min, max]`.
+    pub fn new(field: &PiecewiseLinear, min: [f64; 2], max: [f64; 2]) -> LinearModel {
+        let mesh = field.mesh();
+        let elements: Vec<Element> = (0..mesh.num_triangles())
+            .map(|t| {
+                let corners = mesh.triangle_corners(t);
+                let tensors = field.corner_tensors(t).map(|q| q.lift::<Interval>());
+                let [a, b, c] = corners.map(lift2::<Interval>);
+                let den = orient(&a, &b, &c);
+                // ∂λ_i/∂x, ∂λ_i/∂y of the barycentric coordinates (times den)
+                let gx = [b[1].sub(&c[1]), c[1].sub(&a[1]), a[1].sub(&b[1])];
+                let gy = [c[0].sub(&b[0]), a[0].sub(&c[0]), b[0].sub(&a[0])];
+                let combine = |g: &[Interval; 3]| {
+                    [0, 1, 2].map(|k| {
+                        g[0].mul(&tensors[0][k])
+                            .add(&g[1].mul(&tensors[1][k]))
+                            .add(&g[2].mul(&tensors[2][k]))
+                            .div_positive(&den)
+                    })
+                };
+                let lo = [0, 1].map(|k| corners[0][k].min(corners[1][k]).min(corners[2][k]));
+                let hi = [0, 1].map(|k| corners[0][k].max(corners[1][k]).max(corners[2][k]));
+                Element {
+                    corners,
+                    dx: combine(&gx),
+                    dy: combine(&gy),
+                    tensors,
+                    lo,
+                    hi,
+                }
+            })
+            .collect();
+        let n = (elements.len() as f64).sqrt().ceil().max(1.0) as usize;
+        let dims = [n.min(2048), n.min(2048)];
+        let cell = [0, 1].map(|k| ((max[k] - min[k]) / dims[k] as f64).max(f64::MIN_POSITIVE));
+        let mut model = LinearModel {
+            elements,
+            min,
+            cell,
+            dims,
+            buckets: vec![Vec::new(); dims[0] * dims[1]],
+        };
+        for t in 0..model.elements.len() {
+            let (lo, hi) = (model.elements[t].lo, model.elements[t].hi);
+            let (a, b) = (model.bucket(lo), model.bucket(hi));
+            for y in a[1]..=b[1] {
+                for x in a[0]..=b[0] {
+                    model.buckets[y * dims[0] + x].push(t as u32);
+                }
+            }
+        }
+        model
+    }
+
+    fn bucket(&self, p: [f64; 2]) -> [usize; 2] {
+        [0, 1].map(|k| {
+            let x = ((p[k] - self.min[k]) / self.cell[k]).floor();
+            if x.is_nan() || x < 0.0 {
+                0
+            } else {
+                (x as usize).min(self.dims[k] - 1)
+            }
+        })
+    }
+
+    /// Every triangle whose bounding box meets the box `[lo, hi]` (a superset of the
+    /// triangles meeting it; buckets are widened so rounding drops none).
+    fn meeting(&self, lo: [f64; 2], hi: [f64; 2]) -> Vec<usize> {
+        let slack = [self.cell[0] * 1e-6, self.cell[1] * 1e-6];
+        let a = self.bucket([lo[0] - slack[0], lo[1] - slack[1]]);
+        let b = self.bucket([hi[0] + slack[0], hi[1] + slack[1]]);
+        let mut out = Vec::new();
+        for y in a[1]..=b[1] {
+            for x in a[0]..=b[0] {
+                for &t in &self.buckets[y * self.dims[0] + x] {
+                    let e = &self.elements[t as usize];
+                    if (0..2).all(|k| e.lo[k] <= hi[k] && lo[k] <= e.hi[k]) {
+                        out.push(t as usize);
+                    }
+                }
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// The metric under each triangle meeting the cell `c ± h` (whose box is `[lo, hi]`).
+    pub fn local(&self, lo: [f64; 2], hi: [f64; 2], c: [f64; 2], h: [f64; 2]) -> Vec<LocalMetric> {
+        let lc = lift2::<Interval>(c);
+        let (hx, hy) = (Interval::symmetric(h[0]), Interval::symmetric(h[1]));
+        self.meeting(lo, hi)
+            .into_iter()
+            .map(|t| {
+                let e = &self.elements[t];
+                let [a, b, cc] = e.corners.map(lift2::<Interval>);
+                let den = orient(&a, &b, &cc);
+                let lambda = [orient(&lc, &b, &cc), orient(&a, &lc, &cc), orient(&a, &b, &lc)];
+                let q = [0, 1, 2].map(|k| {
+                    let at_centre = lambda[0]
+                        .mul(&e.tensors[0][k])
+                        .add(&lambda[1].mul(&e.tensors[1][k]))
+                        .add(&lambda[2].mul(&e.tensors[2][k]))
+                        .div_positive(&den);
+                    at_centre.add(&e.dx[k].mul(&hx)).add(&e.dy[k].mul(&hy))
+                });
+                LocalMetric { q, dx: e.dx, dy: e.dy }
+            })
+            .collect()
+    }
+}
+
+/// Encloses `g_vw` over the cell under one triangle; `a = c - w`, `b = c - v`,
+/// `f = v - w`.
+pub(crate) fn gap(m: &LocalMetric, a: &[Interval; 2], b: &[Interval; 2], f: &[Interval; 2], h: [f64; 2]) -> Interval {
+    let delta2 = [Interval::symmetric(2.0 * h[0]), Interval::symmetric(2.0 * h[1])];
+    form(&m.q, f, &add2(&add2(a, b), &delta2))
+}
+
+/// Encloses `∇g_vw(p)·(p - s)` over the cell under one triangle, where `u = c - s`.
+pub(crate) fn directional(
+    m: &LocalMetric,
+    u: &[Interval; 2],
+    a: &[Interval; 2],
+    b: &[Interval; 2],
+    f: &[Interval; 2],
+    h: [f64; 2],
+) -> Interval {
+    let delta = [Interval::symmetric(h[0]), Interval::symmetric(h[1])];
+    let delta2 = [Interval::symmetric(2.0 * h[0]), Interval::symmetric(2.0 * h[1])];
+    let p_s = add2(u, &delta);
+    let mid = add2(&add2(a, b), &delta2);
+    form(&m.q, &p_s, f)
+        .double()
+        .add(&p_s[0].mul(&form(&m.dx, f, &mid)))
+        .add(&p_s[1].mul(&form(&m.dy, f, &mid)))
+}

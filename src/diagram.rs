@@ -494,7 +494,7 @@ impl Diagram {
         out
     }
 
-    fn nearest_in_view(&self, view: &View, p: [f64; 2]) -> Vec<usize> {
+    pub(crate) fn nearest_in_view(&self, view: &View, p: [f64; 2]) -> Vec<usize> {
         let mut cands = self.candidates(view, p);
         cands.sort_by(|&a, &b| {
             self.distance_estimate(view, p, a)

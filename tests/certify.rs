@@ -2,7 +2,7 @@
 
 use orphanfree::certify::{certify, CertifyOptions, Verdict};
 use orphanfree::{
-    jittered_grid, verify_witness, walk, Diagram, Distance, Domain, InputError, Mesh, MetricField, PiecewiseConstant,
+    jittered_grid, verify_witness, walk, Diagram, Distance, Domain, Mesh, MetricField, PiecewiseConstant,
     PiecewiseLinear, Tensor,
 };
 use proptest::prelude::*;
@@ -113,19 +113,62 @@ fn a_fine_sample_of_a_smooth_metric_is_certified() {
 }
 
 #[test]
-fn du_wang_on_piecewise_metrics_is_reported_unsupported() {
-    let mesh = grid_mesh(1);
-    let field = PiecewiseConstant::new(mesh, vec![t(1.0, 0.0, 1.0), t(100.0, 0.0, 1.0)]).unwrap();
+fn du_wang_piecewise_constant_with_one_tensor_is_certified() {
+    let mesh = grid_mesh(3);
+    let n = mesh.num_triangles();
+    let field = PiecewiseConstant::new(mesh, vec![t(2.0, 0.7, 1.0); n]).unwrap();
+    let sites = jittered_grid(&Domain::unit(), 5, 8);
     let d = Diagram::new(
         Distance::DuWang,
         Domain::unit(),
-        vec![[0.3, 0.4]],
+        sites,
         MetricField::PiecewiseConstant(field),
     )
     .unwrap();
-    let e = certify(&d, &CertifyOptions::default(), &|_, _| {}).unwrap_err();
-    assert!(matches!(e, InputError::Unsupported { .. }));
-    assert!(e.to_string().contains("walk"));
+    let c = run(&d);
+    assert_eq!(
+        c.verdict,
+        Verdict::Certified,
+        "{:?} {:?}",
+        c.undecided.first(),
+        c.witnesses.first()
+    );
+}
+
+#[test]
+/// Right of x = 1/2 horizontal offsets cost 400 times more: sites on the right own thin
+/// strips just left of the jump (isotropic there) that are cut off from them.
+fn du_wang_piecewise_constant_with_a_strong_jump_has_orphans() {
+    let vertices = vec![[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [0.0, 1.0], [0.5, 1.0], [1.0, 1.0]];
+    let triangles = vec![[0, 1, 4], [0, 4, 3], [1, 2, 5], [1, 5, 4]];
+    let mesh = Mesh::new(vertices, triangles).unwrap();
+    let tensors = vec![
+        t(1.0, 0.0, 1.0),
+        t(1.0, 0.0, 1.0),
+        t(400.0, 0.0, 1.0),
+        t(400.0, 0.0, 1.0),
+    ];
+    let field = PiecewiseConstant::new(mesh, tensors).unwrap();
+    let sites = vec![[0.45, 0.5], [0.75, 0.2], [0.75, 0.8], [0.2, 0.5]];
+    let d = Diagram::new(
+        Distance::DuWang,
+        Domain::unit(),
+        sites,
+        MetricField::PiecewiseConstant(field),
+    )
+    .unwrap();
+    let c = run(&d);
+    assert_eq!(c.verdict, Verdict::Orphans);
+    for o in &c.orphans {
+        // the cut-off pieces of the right-hand sites lie left of the jump
+        assert!(o.site == 1 || o.site == 2, "{o:?}");
+        assert!(o.point[0] < 0.5, "{o:?}");
+        assert!(d.nearest_sites(o.point).unwrap().contains(&o.site));
+    }
+    assert!(!c.witnesses.is_empty());
+    for w in &c.witnesses {
+        assert!(verify_witness(&d, w), "{w:?}");
+    }
 }
 
 #[test]
@@ -157,18 +200,25 @@ proptest! {
         sites in proptest::collection::vec((0.0f64..1.0, 0.0f64..1.0).prop_map(|(x, y)| [x, y]), 2..10),
         tensors in proptest::collection::vec(tensor(), 10),
         seed in 0u64..100,
-        dw in proptest::bool::ANY,
+        kind in 0u8..3,
     ) {
         let mut sites = sites;
         sites.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
         sites.dedup();
-        let (distance, metric) = if dw {
-            let mesh = grid_mesh(2);
-            let n = mesh.vertices().len();
-            let field = PiecewiseLinear::new(mesh, tensors[..n].to_vec()).unwrap();
-            (Distance::DuWang, MetricField::PiecewiseLinear(field))
-        } else {
-            (Distance::LabelleShewchuk, MetricField::PerSite(tensors[..sites.len()].to_vec()))
+        let (distance, metric) = match kind {
+            0 => (Distance::LabelleShewchuk, MetricField::PerSite(tensors[..sites.len()].to_vec())),
+            1 => {
+                let mesh = grid_mesh(2);
+                let n = mesh.vertices().len();
+                let field = PiecewiseLinear::new(mesh, tensors[..n].to_vec()).unwrap();
+                (Distance::DuWang, MetricField::PiecewiseLinear(field))
+            }
+            _ => {
+                let mesh = grid_mesh(2);
+                let n = mesh.num_triangles();
+                let field = PiecewiseConstant::new(mesh, tensors[..n].to_vec()).unwrap();
+                (Distance::DuWang, MetricField::PiecewiseConstant(field))
+            }
         };
         let d = Diagram::new(distance, Domain::unit(), sites, metric).unwrap();
         let c = certify(&d, &CertifyOptions::default().max_depth(5), &|_, _| {}).unwrap();

@@ -599,14 +599,11 @@ fn certify_proves_the_orphan_of_the_crossing_pair_and_its_witnesses_verify() {
 }
 
 #[test]
-fn certify_rejects_what_it_does_not_support_and_bad_depths_with_status_2() {
-    let r = run(&["certify", example("pc_jump_dw.json").to_str().unwrap()]);
-    assert_eq!(r.code, 2);
-    assert!(
-        r.stderr.starts_with("error:") && r.stderr.contains("walk"),
-        "{}",
-        r.stderr
-    );
+fn certify_refutes_the_piecewise_constant_jump_and_rejects_bad_depths() {
+    let (code, v) = certify_json(&example("pc_jump_dw.json"), &[]);
+    assert_eq!(code, 1);
+    assert!(v["verdict"] == "not_star_shaped" || v["verdict"] == "orphans", "{v}");
+    assert!(!v["witnesses"].as_array().unwrap().is_empty());
     let r = run(&[
         "certify",
         example("uniform.json").to_str().unwrap(),
@@ -614,6 +611,7 @@ fn certify_rejects_what_it_does_not_support_and_bad_depths_with_status_2() {
         "99",
     ]);
     assert_eq!(r.code, 2);
+    assert!(r.stderr.starts_with("error:"), "{}", r.stderr);
 }
 
 #[test]

@@ -222,3 +222,31 @@ fn approx_error_bound_encloses_deep_expressions() {
     assert_eq!(q.value(), 25.0);
     assert_eq!(q.certain_sign(), Some(Sign::Positive));
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 500, ..ProptestConfig::default() })]
+
+    #[test]
+    fn edge_implication_matches_exact_only_and_dense_sampling(
+        x in [-1.0f64..1.0, -1.0f64..1.0], y in [-1.0f64..1.0, -1.0f64..1.0],
+        v in [-1.0f64..1.0, -1.0f64..1.0], w in [-1.0f64..1.0, -1.0f64..1.0],
+        far in tensor(), near in tensor(),
+    ) {
+        use orphanfree::predicates::edge_implication;
+        let holds = edge_implication(x, y, v, w, &far, &near);
+        prop_assert_eq!(holds, with_exact_only(|| edge_implication(x, y, v, w, &far, &near)));
+        // a sampled point where g >= 0 under `far` but g < 0 under `near` refutes it
+        let g = |t: &Tensor, s: f64| {
+            let e = [Exact::from_f64(x[0]).add(&Exact::from_f64(s).mul(&Exact::from_f64(y[0]).sub(&Exact::from_f64(x[0])))),
+                     Exact::from_f64(x[1]).add(&Exact::from_f64(s).mul(&Exact::from_f64(y[1]).sub(&Exact::from_f64(x[1]))))];
+            gap_shared(&e, &lift(v), &lift(w), &ScaledTensor::plain(t)).sign()
+        };
+        let refuted = (0..=32).any(|k| {
+            let s = k as f64 / 32.0;
+            g(&far, s) != Sign::Negative && g(&near, s) == Sign::Negative
+        });
+        if refuted {
+            prop_assert!(!holds);
+        }
+    }
+}

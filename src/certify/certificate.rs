@@ -32,6 +32,7 @@
 //! point of `C` is within `min_s hi(d_s, C)` of some site.
 
 use super::centered::Centered;
+use super::jumps::check_boundaries;
 use super::linear::{self, LinearModel, LocalMetric};
 use super::orphans::orphans_of;
 use super::walk::{segment_verdict, SegmentVerdict};
@@ -140,8 +141,9 @@ enum Model {
     PerSite(Vec<[Interval; 3]>),
     /// One tensor for every site and point (uniform Du/Wang).
     Shared([Interval; 3]),
-    /// The metric at the point, piecewise linear (Du/Wang).
-    Linear(LinearModel),
+    /// The metric at the point, piecewise linear (Du/Wang); `continuous` is false for a
+    /// piecewise-constant field, whose boundaries [`super::jumps`] checks instead.
+    Linear(LinearModel, bool),
 }
 
 impl Model {
@@ -149,10 +151,13 @@ impl Model {
         match self {
             Model::PerSite(ts) => &ts[s],
             Model::Shared(t) => t,
-            Model::Linear(_) => unreachable!("linear models have no constant tensor: this is a bug in orphanfree"),
+            Model::Linear(..) => unreachable!("linear models have no constant tensor: this is a bug in orphanfree"),
         }
     }
 }
+
+/// Refinement depth used only for the cover bound of piecewise-constant Du/Wang fields.
+const COVER_DEPTH: u32 = 5;
 
 /// `n / den` as intervals.
 fn divided(t: ScaledTensor<Interval>) -> [Interval; 3] {
@@ -265,10 +270,16 @@ impl Run<'_> {
         self.diagram.sites()[s]
     }
 
+    /// Whether a cleared cell is still split, only to tighten the cover bound (for the
+    /// piecewise-constant Du/Wang model, whose cells are otherwise never refined).
+    fn refine_for_cover(&self, cell: &Cell, kept: &[usize]) -> bool {
+        matches!(self.model, Model::Linear(_, false)) && kept.len() > 1 && cell.depth < self.max_depth.min(COVER_DEPTH)
+    }
+
     /// The metric under each triangle meeting the cell (piecewise-linear models only).
     fn local(&self, cell: &Cell, c: [f64; 2], h: [f64; 2]) -> Vec<LocalMetric> {
         match &self.model {
-            Model::Linear(m) => m.local(cell.lo, cell.hi, c, h),
+            Model::Linear(m, _) => m.local(cell.lo, cell.hi, c, h),
             _ => Vec::new(),
         }
     }
@@ -277,7 +288,7 @@ impl Run<'_> {
     fn distance_range(&self, s: usize, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> Interval {
         let b = offset(c, self.site(s));
         match &self.model {
-            Model::Linear(_) => local
+            Model::Linear(..) => local
                 .iter()
                 .map(|l| Centered::quadratic(&l.q, &b).range(h))
                 .reduce(|x, y| x.union(&y))
@@ -288,7 +299,15 @@ impl Run<'_> {
 
     /// [`Run::pair`] for a piecewise-linear Du/Wang metric: every triangle meeting the
     /// cell must agree.
-    fn pair_linear(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> Pair {
+    fn pair_linear(
+        &self,
+        v: usize,
+        w: usize,
+        c: [f64; 2],
+        h: [f64; 2],
+        local: &[LocalMetric],
+        continuous: bool,
+    ) -> Pair {
         let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
         let f = offset(self.site(v), self.site(w));
         let gaps: Vec<Interval> = local.iter().map(|l| linear::gap(l, &a, &b, &f, h)).collect();
@@ -297,6 +316,11 @@ impl Run<'_> {
         }
         if !gaps.is_empty() && gaps.iter().all(Interval::is_negative) {
             return Pair::Dominated(v);
+        }
+        if !continuous {
+            // inside constant-tensor elements rays never re-enter a region; the element
+            // boundaries are checked separately
+            return Pair::Safe;
         }
         // radial criterion for v: ∇g_vw·(p - v) < 0; for w: ∇g_vw·(p - w) > 0
         let safe = !local.is_empty()
@@ -313,8 +337,8 @@ impl Run<'_> {
 
     /// What the pair `(v, w)` does inside the box `c ± h`.
     fn pair(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> Pair {
-        if let Model::Linear(_) = self.model {
-            return self.pair_linear(v, w, c, h, local);
+        if let Model::Linear(_, continuous) = self.model {
+            return self.pair_linear(v, w, c, h, local, continuous);
         }
         let (qv, qw) = (self.model.tensor(v), self.model.tensor(w));
         let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
@@ -396,6 +420,14 @@ impl Run<'_> {
                 .collect();
             let (kept, failing) = self.sift(kept, c, h, &local);
             let leaf = match failing {
+                // piecewise-constant Du/Wang: nothing to prove inside cells, but shared
+                // cells are refined a little to tighten the cover-radius bound
+                None if self.refine_for_cover(&cell, &kept) => {
+                    for child in cell.split() {
+                        stack.push((child, kept.clone()));
+                    }
+                    false
+                }
                 None => true,
                 Some(pair) if cell.depth >= self.max_depth => {
                     out.suspects.extend([pair.0, pair.1]);
@@ -493,9 +525,10 @@ fn root_cells(diagram: &Diagram) -> Vec<Cell> {
 
 /// Certifies (or refutes) star-shapedness of every region over the whole domain.
 ///
-/// Supported: Labelle/Shewchuk with every metric kind, Du/Wang with a uniform or
-/// piecewise-linear metric (a piecewise-constant Du/Wang field returns
-/// [`InputError::Unsupported`]; use the walk for it).
+/// Every combination of distance and metric is supported. The radial criterion covers
+/// the continuous ones (Labelle/Shewchuk with every metric, Du/Wang with a uniform or
+/// piecewise-linear metric). Du/Wang with a piecewise-constant metric is decided on the
+/// element boundaries ([`super::jumps`]).
 /// `progress(done, total)` is called from worker threads as root cells finish.
 /// Cost: about O(1) cells per site when the regions are comfortably star-shaped; cells
 /// are processed in parallel (rayon).
@@ -522,15 +555,16 @@ pub fn certify(
                 .collect(),
         ),
         (Distance::DuWang, MetricField::Uniform(t)) => Model::Shared(t.lift()),
-        (Distance::DuWang, MetricField::PiecewiseLinear(f)) => {
-            Model::Linear(LinearModel::new(f, diagram.domain().min(), diagram.domain().max()))
-        }
-        (Distance::DuWang, _) => {
-            return Err(InputError::Unsupported {
-                what: "the whole-domain certificate for the Du/Wang distance with a piecewise-constant \
-                       metric (the jump across element edges); use `orphanfree walk` for it"
-                    .into(),
-            })
+        (Distance::DuWang, MetricField::PiecewiseLinear(f)) => Model::Linear(
+            LinearModel::new(f, diagram.domain().min(), diagram.domain().max()),
+            true,
+        ),
+        (Distance::DuWang, MetricField::PiecewiseConstant(f)) => Model::Linear(
+            LinearModel::constant(f, diagram.domain().min(), diagram.domain().max()),
+            false,
+        ),
+        (Distance::DuWang, MetricField::PerSite(_)) => {
+            unreachable!("per-site metrics are rejected for Du/Wang: this is a bug in orphanfree")
         }
     };
     let lambda_lo = match diagram.distance() {
@@ -545,7 +579,18 @@ pub fn certify(
         record: None,
     };
     let roots = root_cells(diagram);
-    let partials = run.all(&roots, progress);
+    let mut partials = run.all(&roots, progress);
+    if let MetricField::PiecewiseConstant(f) = diagram.metric() {
+        if diagram.distance() == Distance::DuWang {
+            let jumps = check_boundaries(diagram, f, lambda_lo);
+            partials.push(Partial {
+                witnesses: jumps.witnesses,
+                undecided: jumps.undecided,
+                suspects: jumps.suspects,
+                ..Partial::default()
+            });
+        }
+    }
     let suspects: HashSet<usize> = partials.iter().flat_map(|p| p.suspects.iter().copied()).collect();
     let mut certificate = assemble(partials, diagram.sites().len(), options.max_depth);
     if !suspects.is_empty() {

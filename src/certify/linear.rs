@@ -18,7 +18,7 @@
 //! `u = p - w`.
 
 use crate::arith::{Interval, Scalar};
-use crate::metric::{lift2, orient, PiecewiseLinear};
+use crate::metric::{lift2, orient, PiecewiseConstant, PiecewiseLinear, Tensor};
 
 /// `a^T Q b` over intervals.
 pub(crate) fn form(q: &[Interval; 3], a: &[Interval; 2], b: &[Interval; 2]) -> Interval {
@@ -64,10 +64,32 @@ impl LinearModel {
     /// Prepares the field's triangles over the domain box `[min, max]`.
     pub fn new(field: &PiecewiseLinear, min: [f64; 2], max: [f64; 2]) -> LinearModel {
         let mesh = field.mesh();
-        let elements: Vec<Element> = (0..mesh.num_triangles())
-            .map(|t| {
-                let corners = mesh.triangle_corners(t);
-                let tensors = field.corner_tensors(t).map(|q| q.lift::<Interval>());
+        LinearModel::from_elements(
+            (0..mesh.num_triangles()).map(|t| (mesh.triangle_corners(t), field.corner_tensors(t))),
+            min,
+            max,
+        )
+    }
+
+    /// Prepares a piecewise-constant field: each triangle's tensor at all three corners
+    /// (so `Qx`, `Qy` enclose zero).
+    pub fn constant(field: &PiecewiseConstant, min: [f64; 2], max: [f64; 2]) -> LinearModel {
+        let mesh = field.mesh();
+        LinearModel::from_elements(
+            (0..mesh.num_triangles()).map(|t| (mesh.triangle_corners(t), [*field.tensor(t); 3])),
+            min,
+            max,
+        )
+    }
+
+    fn from_elements(
+        source: impl Iterator<Item = ([[f64; 2]; 3], [Tensor; 3])>,
+        min: [f64; 2],
+        max: [f64; 2],
+    ) -> LinearModel {
+        let elements: Vec<Element> = source
+            .map(|(corners, corner_tensors)| {
+                let tensors = corner_tensors.map(|q| q.lift::<Interval>());
                 let [a, b, c] = corners.map(lift2::<Interval>);
                 let den = orient(&a, &b, &c);
                 // ∂λ_i/∂x, ∂λ_i/∂y of the barycentric coordinates (times den)

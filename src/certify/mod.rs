@@ -3,6 +3,7 @@
 mod centered;
 mod certificate;
 mod edge;
+mod jumps;
 mod linear;
 mod orphans;
 mod walk;

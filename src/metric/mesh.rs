@@ -268,6 +268,39 @@ impl Mesh {
         out
     }
 
+    /// Every edge shared by two triangles, as `(x, y, left, right)`: the vertex indices of
+    /// the edge and the triangles on its left and right when walking from `x` to `y`.
+    pub fn interior_edges(&self) -> Vec<(usize, usize, usize, usize)> {
+        self.cdt
+            .undirected_edges()
+            .filter_map(|e| {
+                let d = e.as_directed();
+                let (left, right) = (d.face().as_inner()?, d.rev().face().as_inner()?);
+                let [x, y] = [d.from(), d.to()].map(|v| v.fix().index());
+                Some((
+                    x,
+                    y,
+                    self.face_to_triangle(left.fix()),
+                    self.face_to_triangle(right.fix()),
+                ))
+            })
+            .collect()
+    }
+
+    /// The triangles around mesh vertex `i`.
+    pub fn triangles_around(&self, i: usize) -> Vec<usize> {
+        let handle = spade::handles::FixedVertexHandle::from_index(i);
+        let mut t: Vec<usize> = self
+            .cdt
+            .vertex(handle)
+            .out_edges()
+            .filter_map(|e| e.face().as_inner().map(|f| self.face_to_triangle(f.fix())))
+            .collect();
+        t.sort_unstable();
+        t.dedup();
+        t
+    }
+
     /// `true` when the closed box `[min, max]` lies inside the union of the triangles
     /// (the union is convex, so checking the four corners is exact and sufficient).
     pub fn covers_box(&self, min: [f64; 2], max: [f64; 2]) -> bool {

@@ -496,3 +496,54 @@ pub fn point_on_segment_in_triangle(v: [f64; 2], q: [f64; 2], t: &ParamValue, co
         sign_at_param(t, |s| eval(x, y, v, q, s), |s| eval(x, y, v, q, s)).is_nonnegative()
     })
 }
+
+/// Along the mesh edge `x -> y` (`e(s) = x + s (y - x)`, `s` in `[0, 1]`), with constant
+/// tensors `far` and `near` on its two sides: is `g_vw >= 0` under `near` wherever
+/// `g_vw >= 0` under `far`? Exact. On a constant-tensor element
+/// `g_vw(e(s)) = f^T Q (2x - v - w) + 2 s f^T Q (y - x)`, `f = v - w`, is affine in `s`,
+/// so the set where it is nonnegative under `far` is an interval `I`, and the implication
+/// fails iff `g_vw < 0` under `near` at an end of `I`.
+pub fn edge_implication(x: [f64; 2], y: [f64; 2], v: [f64; 2], w: [f64; 2], far: &Tensor, near: &Tensor) -> bool {
+    /// `[alpha_far, alpha_far + beta_far, alpha_near, alpha_near + beta_near,
+    ///   alpha_near beta_far - beta_near alpha_far, beta_far]`.
+    fn polys<T: Scalar>(x: [f64; 2], y: [f64; 2], v: [f64; 2], w: [f64; 2], far: &Tensor, near: &Tensor) -> [T; 6] {
+        let (lx, ly, lv, lw) = (lift2::<T>(x), lift2::<T>(y), lift2::<T>(v), lift2::<T>(w));
+        let f = forms::diff(&lv, &lw);
+        let [mx, my] = {
+            let a = forms::diff(&lx, &lv);
+            let b = forms::diff(&lx, &lw);
+            [a[0].add(&b[0]), a[1].add(&b[1])]
+        };
+        let [ex, ey] = forms::diff(&ly, &lx);
+        let ab = |q: &Tensor| {
+            let n = q.lift::<T>();
+            let alpha = forms::bilinear(&n, &f[0], &f[1], &mx, &my);
+            let beta = forms::bilinear(&n, &f[0], &f[1], &ex, &ey).double();
+            (alpha, beta)
+        };
+        let (af, bf) = ab(far);
+        let (an, bn) = ab(near);
+        [
+            af.clone(),
+            af.add(&bf),
+            an.clone(),
+            an.add(&bn),
+            an.mul(&bf).sub(&bn.mul(&af)),
+            bf,
+        ]
+    }
+    let [f0, f1, n0, n1, cross, bf] = decide_all(
+        || polys::<Approx>(x, y, v, w, far, near),
+        || polys::<Exact>(x, y, v, w, far, near),
+    );
+    // the sign of g_near at the root of g_far is sign(cross) * sign(beta_far)
+    let near_at_root_negative = cross.times(bf) == Sign::Negative;
+    let (far0, far1) = (f0.is_nonnegative(), f1.is_nonnegative());
+    let (bad0, bad1) = (n0 == Sign::Negative, n1 == Sign::Negative);
+    match (far0, far1) {
+        (true, true) => !(bad0 || bad1),
+        (false, false) => true,
+        (true, false) => !(bad0 || near_at_root_negative),
+        (false, true) => !(near_at_root_negative || bad1),
+    }
+}

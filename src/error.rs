@@ -68,11 +68,6 @@ pub enum InputError {
         /// The offending item and what is wrong with it.
         reason: String,
     },
-    /// The combination is valid input but this operation does not handle it yet.
-    Unsupported {
-        /// What is not supported, and what to use instead.
-        what: String,
-    },
     /// Under Labelle/Shewchuk a site on an edge or vertex shared by piecewise-constant
     /// elements with different tensors has no well-defined metric.
     AmbiguousSiteMetric {
@@ -124,7 +119,6 @@ impl fmt::Display for InputError {
                  use a uniform, piecewise_constant or piecewise_linear metric"
             ),
             InputError::BadMesh { reason } => write!(f, "mesh: {reason}"),
-            InputError::Unsupported { what } => write!(f, "not supported yet: {what}"),
             InputError::AmbiguousSiteMetric { site, triangles } => write!(
                 f,
                 "site {site}: lies on the boundary between piecewise-constant triangles \

@@ -1,1 +1,107 @@
-//! Asymmetric epsilon-nets, sigma and the theorems (work in progress).
+//! Asymmetric epsilon-nets, the maximum variation sigma, and the paper's theorems.
+//!
+//! The paper (Canas and Gortler, section 2) calls a site set `V` an *asymmetric
+//! eps-net* with respect to `D` (the site always first) when
+//!
+//! 1. cover: every point `p` of the domain has `min_v D(v, p) <= eps`, and
+//! 2. packing: every pair `v != w` has `D(v, w) > eps` **or** `D(w, v) > eps`.
+//!
+//! Its theorems then say that the Du/Wang diagram of such a net is orphan-free when
+//! `eps * sigma <= 0.09868` (Theorem 1) and the Labelle/Shewchuk diagram when
+//! `eps * sigma <= 0.0584` (Theorem 2), where `sigma` is the metric's maximum variation
+//! (Definition 2).
+//!
+//! This module has one file per concept:
+//!
+//! - [`NetBuilder`] (`greedy.rs`): the greedy farthest-point construction (Gonzalez)
+//!   over a candidate set, with a rigorous cover bound over the candidates and the
+//!   packing verified exactly.
+//! - [`check_packing`], [`cover_over_points`] (`check.rs`): verification of any site
+//!   set: packing decided exactly, and a *sampled* cover bound. The rigorous
+//!   whole-domain cover bound comes from the certificate ([`crate::certify`]).
+//! - [`sigma_lower`], [`sigma_upper`] (`sigma.rs`): a sampled lower estimate of sigma
+//!   and a rigorous upper bound for piecewise-linear metrics, with its proof.
+//! - [`threshold`], [`TheoremCheck`] (`theorem.rs`): the thresholds computed as
+//!   certified roots of the proofs' bounds, and whether a theorem applies.
+//!
+//! Every verdict here (packing, the theorem) is decided with exact predicates; every
+//! bound is rounded outward. Approximate `f64` values only guide the construction.
+
+mod check;
+mod farthest;
+mod greedy;
+mod grid;
+mod sigma;
+mod tensors;
+mod theorem;
+
+pub use check::{check_packing, check_packing_brute, cover_over_points, CoverOverPoints, Packing};
+pub use greedy::{Candidates, Net, NetBuilder, StopAt};
+pub use sigma::{sigma_lower, sigma_ratio_estimate, sigma_upper, sigma_upper_piecewise_linear, SigmaSamples};
+pub use tensors::lambda_min_lower;
+pub use theorem::{dw_threshold, ls_threshold, threshold, TheoremCheck};
+
+use crate::error::InputError;
+use std::fmt;
+
+/// Why a net could not be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum NetError {
+    /// Bad input (a seed or candidate outside the domain, a mesh that does not cover
+    /// the domain, duplicate seeds, ...), naming the item.
+    Input(InputError),
+    /// A per-site metric has a tensor for each given site only, so it cannot measure
+    /// from the new sites the greedy construction places.
+    PerSiteMetric,
+    /// The candidate set is empty (after removing, under Labelle/Shewchuk with a
+    /// piecewise-constant metric, candidates whose site metric would be ambiguous).
+    NoCandidates,
+    /// The stop rule cannot be met: `StopAt::Count(0)` without seeds, or a negative or
+    /// non-finite `StopAt::Eps`.
+    BadStop {
+        /// What is wrong with it.
+        reason: String,
+    },
+}
+
+impl fmt::Display for NetError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            NetError::Input(e) => write!(f, "{e}"),
+            NetError::PerSiteMetric => write!(
+                f,
+                "metric: a per_site metric has tensors only for the given sites, so a net cannot \
+                 place new sites under it; use a uniform, piecewise_constant or piecewise_linear metric"
+            ),
+            NetError::NoCandidates => write!(f, "candidates: no usable candidate points"),
+            NetError::BadStop { reason } => write!(f, "stop rule: {reason}"),
+        }
+    }
+}
+
+impl std::error::Error for NetError {}
+
+impl From<InputError> for NetError {
+    fn from(e: InputError) -> Self {
+        NetError::Input(e)
+    }
+}
+
+/// `sqrt(x)` rounded up: a rigorous upper bound of the exact square root of `x >= 0`
+/// (`f64::sqrt` is correctly rounded, so one step up is enough). `0` stays `0`.
+pub(crate) fn sqrt_up(x: f64) -> f64 {
+    if x <= 0.0 {
+        0.0
+    } else {
+        x.sqrt().next_up()
+    }
+}
+
+/// `sqrt(x)` rounded down (`0` for `x <= 0`).
+pub(crate) fn sqrt_down(x: f64) -> f64 {
+    if x <= 0.0 {
+        0.0
+    } else {
+        x.sqrt().next_down().max(0.0)
+    }
+}

@@ -1,0 +1,361 @@
+//! The greedy asymmetric eps-net (Gonzalez's farthest-point rule, the site always the
+//! first argument of `D`), for both distances and every field kind except per-site.
+//!
+//! What the result guarantees, and why, is documented on [`NetBuilder`].
+
+use super::check::Packing;
+use super::farthest::Farthest;
+use super::tensors::{approx_entries, refs_at, source};
+use super::NetError;
+use crate::error::{check_finite, InputError};
+use crate::metric::{check_mesh_range, MetricField};
+use crate::{jittered_grid, Distance, Domain};
+
+/// When the greedy construction stops.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StopAt {
+    /// After this many sites (seeds included), extended past exact ties (see
+    /// [`NetBuilder`]).
+    Count(usize),
+    /// Once the rigorous cover bound over the candidates is at most this radius (a
+    /// distance `D`, not squared).
+    Eps(f64),
+}
+
+/// The candidate points the net is chosen from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Candidates {
+    /// A jittered grid sized from the stop rule: about 10 candidates per expected site
+    /// (`10 n` for `StopAt::Count(n)`; for `StopAt::Eps(e)`, 10 times an estimate of
+    /// the number of sites, `0.8 A / e^2` with `A` the sampled metric area
+    /// `integral sqrt(det Q)`), between 1024 and 2^22, plus the domain corners.
+    Auto,
+    /// A jittered `k x k` grid plus the domain corners.
+    PerAxis(usize),
+    /// A jittered grid of at least this many points (`ceil(sqrt(n))` per axis) plus
+    /// the domain corners.
+    Count(usize),
+    /// Exactly these points (no corners added).
+    Points(Vec<[f64; 2]>),
+}
+
+/// The greedy asymmetric eps-net of a metric over a domain.
+///
+/// # What the result guarantees
+///
+/// The construction runs over a finite candidate set `C` (by default a jittered grid
+/// over the domain plus its four corners). It starts from the seeds (or, without seeds,
+/// from the candidate nearest the domain centre in the Euclidean sense, lowest index on
+/// ties) and repeatedly inserts the candidate `c` maximising `min_v D(v, c)` (ties go
+/// to the first candidate in the grid's cell order, so runs are reproducible). For the
+/// returned sites `V`:
+///
+/// - `eps` is a rigorous upper bound of `max_{c in C} min_{v in V} D(v, c)`: each
+///   candidate's distance to the site the construction assigned it is enclosed
+///   ([`crate::Diagram::distance_bounds`]'s arithmetic) and square-rooted upward. It is
+///   a cover radius over the **candidates only**; the whole-domain cover radius is at
+///   least this and comes from the certificate.
+/// - `packing` is the exact verdict ([`super::check_packing`]) of the asymmetric
+///   packing at that same `eps`.
+///
+/// Why the packing holds: when `w` is inserted it is the farthest candidate, so every
+/// earlier site `v` has `D(v, w) >= r_w`, the cover radius just before `w`, and the
+/// cover radius never increases. So `D(v, w) > eps` for every pair, *provided* the last
+/// insertion strictly lowered the cover radius. The paper's "simple induction" glosses
+/// over ties: with an exact tie of farthest values (a regular candidate grid under a
+/// uniform metric has many), `D(v, w) = eps` both ways is possible and the strict
+/// packing fails. The builder therefore, after reaching the stop rule, keeps inserting
+/// while the farthest value is tied with the last one picked, then verifies the
+/// packing exactly, and keeps inserting (one site at a time, re-verifying) while it
+/// fails for a pair that is not two seeds. Two seeds that violate the packing are
+/// reported as [`super::Packing::Violated`]: no insertion can be relied on to fix them.
+/// So `count` can exceed `StopAt::Count(n)`, but only past exact ties (or when the
+/// seeds alone are more than `n`). It stops early when every candidate is a site.
+///
+/// Approximate `f64` distances choose the farthest point; they never enter `eps` or the
+/// packing verdict.
+///
+/// # Cost
+///
+/// Each insertion visits only the candidates in a box that can be improved
+/// (`farthest.rs`), about `O(N log n)` distance estimates in all for `N` candidates
+/// and `n` sites, plus max-tree refreshes. The final `eps` is one rigorous pass over the
+/// candidates and the packing check one grid pass over the sites.
+///
+/// # Example
+///
+/// ```
+/// use orphanfree::net::{check_packing, Candidates, NetBuilder, StopAt};
+/// use orphanfree::{Diagram, Distance, Domain, MetricField, Tensor};
+/// let metric = MetricField::Uniform(Tensor::new(4.0, 1.0, 1.0)?);
+/// let net = NetBuilder::new(Distance::DuWang, Domain::unit(), &metric)
+///     .candidates(Candidates::PerAxis(60))
+///     .stop(StopAt::Count(50))
+///     .build()?;
+/// assert_eq!(net.count, 50);
+/// assert!(net.packing.holds());
+/// // the history of approximate cover radii never increases
+/// assert!(net.history.windows(2).all(|w| w[1] <= w[0]));
+/// // the packing re-checks exactly on the diagram
+/// let d = Diagram::new(Distance::DuWang, Domain::unit(), net.sites.clone(), metric)?;
+/// assert!(check_packing(&d, net.eps)?.holds());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct NetBuilder<'a> {
+    distance: Distance,
+    domain: Domain,
+    metric: &'a MetricField,
+    candidates: Candidates,
+    jitter_seed: u64,
+    seeds: Vec<[f64; 2]>,
+    stop: StopAt,
+}
+
+/// A greedy net: the sites in insertion order (seeds first), with the rigorous cover
+/// bound over the candidates and the exact packing verdict at that bound.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Net {
+    /// The sites, seeds first, then in insertion order.
+    pub sites: Vec<[f64; 2]>,
+    /// A rigorous upper bound of `max over candidates c of min_v D(v, c)`.
+    pub eps: f64,
+    /// `sites.len()`.
+    pub count: usize,
+    /// The approximate cover radius over the candidates after each insertion (`f64`
+    /// estimates, for tests and plots; `history[k]` is with `k + 1` sites).
+    pub history: Vec<f64>,
+    /// How many of the sites are seeds.
+    pub seeds: usize,
+    /// How many candidates were used.
+    pub candidates: usize,
+    /// The asymmetric packing at `eps`, decided exactly.
+    pub packing: Packing,
+}
+
+impl<'a> NetBuilder<'a> {
+    /// A builder with the defaults: [`Candidates::Auto`], jitter seed 1, no seeds,
+    /// `StopAt::Count(100)`.
+    pub fn new(distance: Distance, domain: Domain, metric: &'a MetricField) -> Self {
+        NetBuilder {
+            distance,
+            domain,
+            metric,
+            candidates: Candidates::Auto,
+            jitter_seed: 1,
+            seeds: Vec::new(),
+            stop: StopAt::Count(100),
+        }
+    }
+
+    /// Sets the candidate points.
+    pub fn candidates(mut self, candidates: Candidates) -> Self {
+        self.candidates = candidates;
+        self
+    }
+
+    /// Sets the seed of the jittered candidate grid (reproducible runs).
+    pub fn jitter_seed(mut self, seed: u64) -> Self {
+        self.jitter_seed = seed;
+        self
+    }
+
+    /// Starts from these sites (kept first, in order) instead of the candidate nearest
+    /// the domain centre.
+    pub fn seeds(mut self, sites: Vec<[f64; 2]>) -> Self {
+        self.seeds = sites;
+        self
+    }
+
+    /// Sets the stop rule.
+    pub fn stop(mut self, stop: StopAt) -> Self {
+        self.stop = stop;
+        self
+    }
+
+    /// Runs the construction (see [`NetBuilder`] for what the result guarantees).
+    ///
+    /// Errors: a per-site metric; a mesh that does not cover the domain; a seed or
+    /// explicit candidate that is non-finite, outside the domain or outside the mesh's
+    /// exact coordinate range; duplicate seeds; under Labelle/Shewchuk with a
+    /// piecewise-constant metric, a seed on a boundary between different tensors
+    /// (candidates there are dropped instead); no candidates; a stop rule that cannot
+    /// be met.
+    pub fn build(&self) -> Result<Net, NetError> {
+        self.check_setting()?;
+        self.check_seeds()?;
+        let candidates = self.candidate_points()?;
+        if candidates.is_empty() {
+            return Err(NetError::NoCandidates);
+        }
+        let mut engine = Farthest::new(self.distance, self.domain, self.metric, &candidates);
+        if self.seeds.is_empty() {
+            engine.insert(nearest_to_centre(&self.domain, &candidates), f64::INFINITY);
+        }
+        for &s in &self.seeds {
+            engine.insert(s, f64::INFINITY);
+        }
+        let (eps, packing) = engine.run(self.stop, self.seeds.len());
+        let count = engine.sites.len();
+        Ok(Net {
+            sites: std::mem::take(&mut engine.sites),
+            eps,
+            count,
+            history: std::mem::take(&mut engine.history),
+            seeds: self.seeds.len(),
+            candidates: candidates.len(),
+            packing,
+        })
+    }
+
+    fn check_setting(&self) -> Result<(), NetError> {
+        if matches!(self.metric, MetricField::PerSite(_)) {
+            return Err(NetError::PerSiteMetric);
+        }
+        match self.stop {
+            StopAt::Count(0) if self.seeds.is_empty() => {
+                return Err(NetError::BadStop {
+                    reason: "Count(0) without seeds: a net needs at least one site".into(),
+                })
+            }
+            StopAt::Eps(e) if !(e.is_finite() && e >= 0.0) => {
+                return Err(NetError::BadStop {
+                    reason: format!("Eps({e:?}): the radius must be finite and >= 0"),
+                })
+            }
+            _ => {}
+        }
+        if let Some(mesh) = self.metric.mesh() {
+            for (k, c) in [self.domain.min(), self.domain.max()].iter().enumerate() {
+                check_mesh_range(|| format!("domain corner {k}"), *c)?;
+            }
+            if !mesh.covers_box(self.domain.min(), self.domain.max()) {
+                return Err(InputError::BadMesh {
+                    reason: "the triangles do not cover the domain; the domain must lie inside the mesh".into(),
+                }
+                .into());
+            }
+        }
+        Ok(())
+    }
+
+    fn check_point(&self, item: impl Fn() -> String, p: [f64; 2]) -> Result<(), InputError> {
+        check_finite(&item, &p)?;
+        if !self.domain.contains(p) {
+            return Err(InputError::OutsideDomain { item: item(), point: p });
+        }
+        if self.metric.mesh().is_some() {
+            check_mesh_range(&item, p)?;
+        }
+        Ok(())
+    }
+
+    /// Under Labelle/Shewchuk a site on a piecewise-constant boundary between different
+    /// tensors has no well-defined metric (as in [`crate::Diagram::new`]).
+    fn ambiguous(&self, p: [f64; 2]) -> Option<Vec<usize>> {
+        match (self.distance, self.metric) {
+            (Distance::LabelleShewchuk, MetricField::PiecewiseConstant(f)) if refs_at(self.metric, p).len() > 1 => {
+                Some(f.mesh().locate(p).triangles())
+            }
+            _ => None,
+        }
+    }
+
+    fn check_seeds(&self) -> Result<(), NetError> {
+        for (i, &s) in self.seeds.iter().enumerate() {
+            self.check_point(|| format!("seed {i}"), s)?;
+            if let Some(triangles) = self.ambiguous(s) {
+                return Err(InputError::AmbiguousSiteMetric { site: i, triangles }.into());
+            }
+        }
+        let mut order: Vec<usize> = (0..self.seeds.len()).collect();
+        let key = |i: usize| ((self.seeds[i][0] + 0.0).to_bits(), (self.seeds[i][1] + 0.0).to_bits());
+        order.sort_by_key(|&i| (key(i), i));
+        for pair in order.windows(2) {
+            if key(pair[0]) == key(pair[1]) {
+                return Err(InputError::DuplicateSite {
+                    first: pair[0].min(pair[1]),
+                    second: pair[0].max(pair[1]),
+                }
+                .into());
+            }
+        }
+        Ok(())
+    }
+
+    fn candidate_points(&self) -> Result<Vec<[f64; 2]>, NetError> {
+        let per_axis = match &self.candidates {
+            Candidates::Points(points) => {
+                for (i, &p) in points.iter().enumerate() {
+                    self.check_point(|| format!("candidate {i}"), p)?;
+                }
+                return Ok(points
+                    .iter()
+                    .copied()
+                    .filter(|&p| self.ambiguous(p).is_none())
+                    .collect());
+            }
+            Candidates::PerAxis(k) => *k,
+            Candidates::Count(n) => (*n as f64).sqrt().ceil() as usize,
+            Candidates::Auto => (self.auto_count() as f64).sqrt().ceil() as usize,
+        };
+        let (lo, hi) = (self.domain.min(), self.domain.max());
+        let mut points = jittered_grid(&self.domain, per_axis, self.jitter_seed);
+        points.extend([lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]]);
+        for (i, &p) in points.iter().enumerate() {
+            self.check_point(|| format!("candidate {i} (jittered grid)"), p)?;
+        }
+        Ok(points.into_iter().filter(|&p| self.ambiguous(p).is_none()).collect())
+    }
+
+    fn auto_count(&self) -> usize {
+        let sites = match self.stop {
+            StopAt::Count(n) => n as f64,
+            StopAt::Eps(e) => 0.8 * metric_area(&self.domain, self.metric) / (e * e),
+        };
+        let n = 10.0 * sites;
+        if n.is_nan() {
+            AUTO_MAX
+        } else {
+            (n as usize).clamp(AUTO_MIN, AUTO_MAX)
+        }
+    }
+}
+
+/// Bounds of [`Candidates::Auto`].
+const AUTO_MIN: usize = 1024;
+const AUTO_MAX: usize = 1 << 22;
+
+/// The candidate nearest the domain centre (Euclidean, plain `f64`: it only picks the
+/// start), lowest index on ties.
+fn nearest_to_centre(domain: &Domain, candidates: &[[f64; 2]]) -> [f64; 2] {
+    let (lo, hi) = (domain.min(), domain.max());
+    let centre = [lo[0] / 2.0 + hi[0] / 2.0, lo[1] / 2.0 + hi[1] / 2.0];
+    let d2 = |p: &[f64; 2]| (p[0] - centre[0]).powi(2) + (p[1] - centre[1]).powi(2);
+    *candidates
+        .iter()
+        .min_by(|a, b| d2(a).total_cmp(&d2(b)))
+        .expect("candidates are not empty: this is a bug in orphanfree")
+}
+
+/// An estimate of the metric area `integral sqrt(det Q)` over the domain (16 x 16
+/// midpoint rule in plain `f64`; it only sizes the automatic candidate set).
+fn metric_area(domain: &Domain, metric: &MetricField) -> f64 {
+    let (lo, hi) = (domain.min(), domain.max());
+    let (w, h) = (hi[0] - lo[0], hi[1] - lo[1]);
+    let k = 16;
+    let mut sum = 0.0;
+    for j in 0..k {
+        for i in 0..k {
+            let p = [
+                lo[0] + w * (i as f64 + 0.5) / k as f64,
+                lo[1] + h * (j as f64 + 0.5) / k as f64,
+            ];
+            if let Some(&r) = refs_at(metric, p).first() {
+                let [a, b, c] = approx_entries(&source(metric, r, p));
+                sum += (a * c - b * b).max(0.0).sqrt();
+            }
+        }
+    }
+    sum * w * h / (k * k) as f64
+}

@@ -334,3 +334,31 @@ fn du_wang_with_a_steep_field_is_not_certified_when_the_walk_finds_violations() 
         c.undecided.len()
     );
 }
+
+#[test]
+fn cover_refinement_tightens_the_bound_and_keeps_it_above_samples() {
+    let sites = jittered_grid(&Domain::unit(), 8, 3);
+    let d = Diagram::new(
+        Distance::DuWang,
+        Domain::unit(),
+        sites,
+        MetricField::Uniform(t(3.0, 1.0, 1.0)),
+    )
+    .unwrap();
+    let coarse = certify(&d, &CertifyOptions::default(), &|_, _| {})
+        .unwrap()
+        .stats
+        .eps_upper;
+    let fine = certify(&d, &CertifyOptions::default().cover_depth(3), &|_, _| {})
+        .unwrap()
+        .stats
+        .eps_upper;
+    let sampled = sampled_cover(&d, &jittered_grid(d.domain(), 80, 9));
+    assert!(fine < coarse, "coarse {coarse}, fine {fine}");
+    assert!(fine >= sampled, "{fine} < {sampled}");
+    // the remaining excess is mostly the sampling's own gap to the true maximum
+    assert!(
+        fine - sampled < 0.6 * (coarse - sampled),
+        "coarse {coarse}, fine {fine}, sampled {sampled}"
+    );
+}

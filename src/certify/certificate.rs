@@ -118,12 +118,17 @@ pub struct Certificate {
 #[derive(Clone, Debug, PartialEq)]
 pub struct CertifyOptions {
     max_depth: u32,
+    cover_depth: u32,
 }
 
 impl Default for CertifyOptions {
-    /// Depth limit 10: a root cell may be refined into 4^10 (about a million) pieces.
+    /// Depth limit 10 (a root cell may be refined into 4^10, about a million, pieces);
+    /// no extra refinement for the cover bound.
     fn default() -> Self {
-        CertifyOptions { max_depth: 10 }
+        CertifyOptions {
+            max_depth: 10,
+            cover_depth: 0,
+        }
     }
 }
 
@@ -131,6 +136,14 @@ impl CertifyOptions {
     /// How many times a root cell may be split in four (default 10).
     pub fn max_depth(mut self, depth: u32) -> Self {
         self.max_depth = depth;
+        self
+    }
+
+    /// How many extra times each final cell is split in four only to tighten the cover
+    /// radius bound `eps_upper` (default 0; each level costs about 4x the enclosures of
+    /// the final cells, and typically halves the bound's excess).
+    pub fn cover_depth(mut self, depth: u32) -> Self {
+        self.cover_depth = depth;
         self
     }
 }
@@ -254,6 +267,7 @@ struct Run<'a> {
     model: Model,
     lambda_lo: f64,
     max_depth: u32,
+    cover_depth: u32,
     /// Second pass: record the leaves of these sites.
     record: Option<&'a HashSet<usize>>,
 }
@@ -446,6 +460,11 @@ impl Run<'_> {
             };
             if leaf {
                 out.leaves += 1;
+                let u = if self.cover_depth > 0 {
+                    self.cover_bound(&cell, &kept, self.cover_depth)
+                } else {
+                    u
+                };
                 out.eps2 = out.eps2.max(u);
                 if let Some(record) = self.record {
                     if kept.iter().any(|s| record.contains(s)) {
@@ -459,6 +478,23 @@ impl Run<'_> {
             }
         }
         out
+    }
+
+    /// An upper bound of `min_s d_s` over `cell`, from its quarters refined `depth` times
+    /// (every site that can be nearest in the cell is in `kept`).
+    fn cover_bound(&self, cell: &Cell, kept: &[usize], depth: u32) -> f64 {
+        let (c, h) = cell.centre();
+        if depth == 0 {
+            let local = self.local(cell, c, h);
+            return kept
+                .iter()
+                .map(|&s| self.distance_range(s, c, h, &local).hi())
+                .fold(f64::INFINITY, f64::min);
+        }
+        cell.split()
+            .iter()
+            .map(|child| self.cover_bound(child, kept, depth - 1))
+            .fold(0.0, f64::max)
     }
 
     /// Drops candidates proven strictly farther than another candidate on the whole box,
@@ -576,6 +612,7 @@ pub fn certify(
         model,
         lambda_lo,
         max_depth: options.max_depth,
+        cover_depth: options.cover_depth,
         record: None,
     };
     let roots = root_cells(diagram);

@@ -2,36 +2,11 @@
 //! Run: `cargo bench --bench walk`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use orphanfree::{jittered_grid, walk, Diagram, Distance, Domain, Mesh, MetricField, PiecewiseLinear, Tensor};
+use orphanfree::{jittered_grid, walk, Diagram, Distance, Domain, MetricField, Tensor};
 use std::time::Instant;
 
-fn smooth_pl(k: usize) -> MetricField {
-    let mut vertices = Vec::new();
-    for j in 0..=k {
-        for i in 0..=k {
-            vertices.push([i as f64 / k as f64, j as f64 / k as f64]);
-        }
-    }
-    let id = |i: usize, j: usize| j * (k + 1) + i;
-    let mut triangles = Vec::new();
-    for j in 0..k {
-        for i in 0..k {
-            triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    // anisotropy ratio up to 10, rotating slowly
-    let tensors = vertices
-        .iter()
-        .map(|p| {
-            let th = 1.5 * p[0] + 0.7 * p[1];
-            let (l1, l2) = (1.0 + 9.0 * p[1], 1.0);
-            let (c, s) = (th.cos(), th.sin());
-            Tensor::new(l1 * c * c + l2 * s * s, (l1 - l2) * c * s, l1 * s * s + l2 * c * c).unwrap()
-        })
-        .collect();
-    MetricField::PiecewiseLinear(PiecewiseLinear::new(Mesh::new(vertices, triangles).unwrap(), tensors).unwrap())
-}
+mod common;
+use common::smooth_pl;
 
 fn bench(crit: &mut Criterion) {
     let domain = Domain::unit();

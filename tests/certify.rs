@@ -16,21 +16,7 @@ fn run(d: &Diagram) -> orphanfree::certify::Certificate {
 }
 
 fn grid_mesh(k: usize) -> Mesh {
-    let mut vertices = Vec::new();
-    for j in 0..=k {
-        for i in 0..=k {
-            vertices.push([i as f64 / k as f64, j as f64 / k as f64]);
-        }
-    }
-    let id = |i: usize, j: usize| j * (k + 1) + i;
-    let mut triangles = Vec::new();
-    for j in 0..k {
-        for i in 0..k {
-            triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    Mesh::new(vertices, triangles).unwrap()
+    Mesh::grid([0.0, 0.0], [1.0, 1.0], k, k).unwrap()
 }
 
 /// The largest sampled `min_v D(v, q)`: a lower estimate of the cover radius.

@@ -15,21 +15,7 @@ fn scattered(n: usize, seed: u64) -> Vec<[f64; 2]> {
 
 /// A regular (k+1) x (k+1) vertex grid on the unit square, two triangles per cell.
 fn grid_mesh(k: usize) -> Mesh {
-    let mut vertices = Vec::new();
-    for j in 0..=k {
-        for i in 0..=k {
-            vertices.push([i as f64 / k as f64, j as f64 / k as f64]);
-        }
-    }
-    let id = |i: usize, j: usize| j * (k + 1) + i;
-    let mut triangles = Vec::new();
-    for j in 0..k {
-        for i in 0..k {
-            triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    Mesh::new(vertices, triangles).unwrap()
+    Mesh::grid([0.0, 0.0], [1.0, 1.0], k, k).unwrap()
 }
 
 #[test]

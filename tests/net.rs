@@ -20,21 +20,8 @@ fn t(a: f64, b: f64, c: f64) -> Tensor {
 
 /// A regular (k+1) x (k+1) vertex grid on the unit square, two triangles per cell.
 fn grid_mesh(k: usize) -> (Vec<[f64; 2]>, Mesh) {
-    let mut vertices = Vec::new();
-    for j in 0..=k {
-        for i in 0..=k {
-            vertices.push([i as f64 / k as f64, j as f64 / k as f64]);
-        }
-    }
-    let id = |i: usize, j: usize| j * (k + 1) + i;
-    let mut triangles = Vec::new();
-    for j in 0..k {
-        for i in 0..k {
-            triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    (vertices.clone(), Mesh::new(vertices, triangles).unwrap())
+    let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], k, k).unwrap();
+    (mesh.vertices().to_vec(), mesh)
 }
 
 /// Anisotropy ratio up to `ratio`, axes rotating slowly (as in benches/walk.rs).

@@ -182,6 +182,47 @@ impl Mesh {
         })
     }
 
+    /// A regular grid of `nx x ny` rectangles over the box `[min, max]`, each split into
+    /// two triangles along the diagonal from its lower-left to its upper-right corner.
+    /// Vertices are numbered row by row from `min`; the last row and column are exactly
+    /// `max`.
+    ///
+    /// ```
+    /// let m = orphanfree::Mesh::grid([0.0, 0.0], [1.0, 2.0], 3, 2)?;
+    /// assert_eq!((m.vertices().len(), m.num_triangles()), (12, 12));
+    /// assert_eq!(m.vertices()[11], [1.0, 2.0]);
+    /// # Ok::<(), orphanfree::InputError>(())
+    /// ```
+    pub fn grid(min: [f64; 2], max: [f64; 2], nx: usize, ny: usize) -> Result<Mesh, InputError> {
+        if nx == 0 || ny == 0 {
+            return Err(InputError::BadMesh {
+                reason: format!("a grid needs at least one cell per axis (got {nx} x {ny})"),
+            });
+        }
+        let at = |k: usize, i: usize, n: usize| {
+            if i == n {
+                max[k]
+            } else {
+                min[k] + (max[k] - min[k]) * (i as f64 / n as f64)
+            }
+        };
+        let mut vertices = Vec::with_capacity((nx + 1) * (ny + 1));
+        for j in 0..=ny {
+            for i in 0..=nx {
+                vertices.push([at(0, i, nx), at(1, j, ny)]);
+            }
+        }
+        let id = |i: usize, j: usize| j * (nx + 1) + i;
+        let mut triangles = Vec::with_capacity(2 * nx * ny);
+        for j in 0..ny {
+            for i in 0..nx {
+                triangles.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                triangles.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        Mesh::new(vertices, triangles)
+    }
+
     /// The vertices.
     pub fn vertices(&self) -> &[[f64; 2]] {
         &self.vertices

@@ -378,7 +378,13 @@ impl Run<'_> {
     /// Every site that can be nearest somewhere in `cell`.
     fn root_candidates(&self, cell: &Cell) -> Vec<usize> {
         let (c, h) = cell.centre();
-        let first = self.diagram.nearest_unchecked(c)[0];
+        // any site bounds the nearest distance; the nearest one bounds it best (a centre
+        // outside the exact point-location range falls back to site 0)
+        let first = if self.diagram.check_point(String::new, c).is_ok() {
+            self.diagram.nearest_unchecked(c)[0]
+        } else {
+            0
+        };
         let u = self.distance_range(first, c, h, &self.local(cell, c, h)).hi();
         let n = self.diagram.sites().len();
         if self.lambda_lo.is_nan() || self.lambda_lo <= 0.0 || !u.is_finite() {

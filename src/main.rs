@@ -1,7 +1,9 @@
 //! The `orphanfree` command line.
 //!
-//! Exit status: 0 when nothing was found, 1 when a violation was found, 2 for bad input
-//! or usage (with one line on stderr starting `error: `).
+//! Exit status: 0 when nothing was found (or the property holds), 1 when a violation was
+//! found (or the property fails), 2 for bad input or usage (with one line on stderr
+//! starting `error: `); `certify` also has 3 for undecided. Each subcommand's module
+//! documents its own.
 
 mod cli;
 
@@ -32,9 +34,38 @@ enum Command {
     /// Prove every region star-shaped over the whole domain, or find a witness.
     ///
     /// Exit 0 certified, 1 orphans or not star-shaped (with witnesses), 3 undecided
-    /// within the depth limit, 2 bad input. Supports Labelle/Shewchuk with every metric
-    /// and Du/Wang with a uniform metric.
+    /// within the depth limit, 2 bad input. Supports both distances with every metric.
     Certify(cli::certify::CertifyArgs),
+    /// Build a greedy asymmetric eps-net; write it as a complete INPUT.json.
+    ///
+    /// Greedy farthest-point insertion over a jittered candidate grid, seeded with the
+    /// input's sites. The output has the input's distance, domain and metric, the net as
+    /// `sites`, and `"net": {"eps", "eps_bound", "count"}`: `eps` is a rigorous cover
+    /// radius over the candidate points, `eps_bound` the certificate's rigorous cover
+    /// radius over the whole domain. --until-certified grows the net geometrically until
+    /// `certify` proves it orphan-free, then bisects to the smallest certified count of
+    /// that greedy sequence (certification is not monotone in the count, so this is not
+    /// a proven minimum) and reports the count and the number of certify runs on stderr.
+    /// Exit 0 written, 1 no certified net within --max-count (nothing written) or two
+    /// seeds violating the packing, 2 bad input.
+    Net(cli::net::NetArgs),
+    /// Decide whether the sites are an asymmetric eps-net for a given eps.
+    ///
+    /// Cover (every point of the domain within eps of a site): proven with the
+    /// certificate's rigorous bound, or refuted by a point decided exactly (searched on a
+    /// jittered grid); if neither, it is reported as not holding and stderr says so.
+    /// Packing (every pair has D(v, w) > eps or D(w, v) > eps): decided exactly. Exit 0
+    /// for a net, 1 if not, 2 bad input.
+    CheckNet(cli::check_net::CheckNetArgs),
+    /// Check whether Theorem 1 (Du/Wang) or 2 (Labelle/Shewchuk) applies a priori.
+    ///
+    /// eps is the certificate's rigorous whole-domain cover bound; the theorem applies
+    /// when the sites are an asymmetric eps-net (packing decided exactly) and eps times
+    /// a rigorous upper bound of the metric's maximum variation sigma is at most the
+    /// threshold (0.098684 for Du/Wang, 0.058456 for Labelle/Shewchuk). Exit 0 applies,
+    /// 1 does not, 2 bad input. A theorem that does not apply proves nothing against the
+    /// diagram.
+    Theorem(cli::theorem::TheoremArgs),
 }
 
 #[derive(Args)]
@@ -74,6 +105,9 @@ fn main() -> ExitCode {
     let outcome = match &cli.command {
         Command::Walk(args) => run_walk(args),
         Command::Certify(args) => run_certify(args),
+        Command::Net(args) => cli::net::run(args),
+        Command::CheckNet(args) => cli::check_net::run(args),
+        Command::Theorem(args) => cli::theorem::run(args),
     };
     match outcome {
         Ok(code) => code,

@@ -1,3 +1,80 @@
-//! Subcommands of the `orphanfree` binary beyond the walk.
+//! Subcommands of the `orphanfree` binary beyond the walk, and what they share.
 
 pub mod certify;
+pub mod check_net;
+pub mod net;
+pub mod theorem;
+
+use crate::Failure;
+use orphanfree::certify::{certify, Certificate, CertifyOptions};
+use orphanfree::Diagram;
+use serde::Serialize;
+use std::io::{IsTerminal, Write};
+
+/// The certificate without a progress bar (the commands built on it print their own
+/// result only).
+pub fn certify_quietly(diagram: &Diagram, max_depth: u32) -> Result<Certificate, orphanfree::InputError> {
+    certify(diagram, &CertifyOptions::default().max_depth(max_depth), &|_, _| {})
+}
+
+/// Prints `value` as one line of JSON on stdout (field order is key order).
+pub fn print_json<T: Serialize>(value: &T) -> Result<(), Failure> {
+    let text = serde_json::to_string(value).expect("plain structs serialize: this is a bug in orphanfree");
+    print_text(&format!("{text}\n"))
+}
+
+/// Prints `text` on stdout; a closed pipe (`| head`) is the reader's choice, not an error.
+pub fn print_text(text: &str) -> Result<(), Failure> {
+    let mut stdout = std::io::stdout().lock();
+    match stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(Failure(format!("cannot write to stdout: {e}"))),
+    }
+}
+
+/// A status line on stderr, rewritten in place, shown only when stderr is a terminal
+/// and erased when done (or dropped).
+pub struct Progress {
+    enabled: bool,
+    shown: bool,
+}
+
+/// Width the status line is padded to, so a shorter line hides a longer one.
+const STATUS_WIDTH: usize = 100;
+
+impl Progress {
+    /// Enabled when stderr is a terminal.
+    pub fn on_terminal() -> Progress {
+        Progress {
+            enabled: std::io::stderr().is_terminal(),
+            shown: false,
+        }
+    }
+
+    /// Replaces the status line (a courtesy: a failed write is ignored).
+    pub fn show(&mut self, message: &str) {
+        if self.enabled {
+            let mut stderr = std::io::stderr();
+            let _ = write!(stderr, "\r{message:STATUS_WIDTH$}");
+            let _ = stderr.flush();
+            self.shown = true;
+        }
+    }
+
+    /// Erases the status line.
+    pub fn clear(&mut self) {
+        if self.shown {
+            let mut stderr = std::io::stderr();
+            let _ = write!(stderr, "\r{:STATUS_WIDTH$}\r", "");
+            let _ = stderr.flush();
+            self.shown = false;
+        }
+    }
+}
+
+impl Drop for Progress {
+    fn drop(&mut self) {
+        self.clear();
+    }
+}

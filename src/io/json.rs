@@ -1,7 +1,9 @@
 //! The JSON readers: the serde shapes of `INPUT.json` and `SAMPLES.json` (private), and
-//! their conversion into library values through the validating constructors.
+//! their conversion into library values through the validating constructors; and the
+//! `INPUT.json` writer.
 
 use super::IoError;
+use crate::error::check_finite;
 use crate::{Diagram, Distance, Domain, InputError, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor};
 use serde::de::{value::MapAccessDeserializer, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
@@ -16,6 +18,39 @@ pub struct Input {
     pub diagram: Diagram,
     /// The `net` object, when present.
     pub net: Option<NetInfo>,
+}
+
+/// A parsed `INPUT.json` before any diagram is built: each part validated on its own,
+/// the sites kept as given.
+///
+/// Validated here: the distance name, the domain box ([`Domain::new`]) and the metric
+/// (every tensor positive definite, the mesh conforming, the tensor count per triangle
+/// or vertex). Not validated yet: the sites (in the domain, distinct, in the mesh range,
+/// matching a per-site metric's tensor count), which [`Diagram::new`] checks when a
+/// diagram is built from them ([`InputParts::into_input`]), and the `net` object, kept as
+/// given. This is what a command needs that may run without sites, such as building a
+/// net from a metric alone.
+#[derive(Clone, Debug)]
+pub struct InputParts {
+    /// The distance kind.
+    pub distance: Distance,
+    /// The domain box.
+    pub domain: Domain,
+    /// The `sites` list, `None` when the key is absent (an empty list is `Some`).
+    pub sites: Option<Vec<[f64; 2]>>,
+    /// The metric field.
+    pub metric: MetricField,
+    /// The `net` object, when present.
+    pub net: Option<NetInfo>,
+}
+
+impl InputParts {
+    /// Builds the diagram ([`Diagram::new`], which validates the sites and rejects a
+    /// missing or empty list as [`InputError::NoSites`]), keeping the `net` object.
+    pub fn into_input(self) -> Result<Input, InputError> {
+        let diagram = Diagram::new(self.distance, self.domain, self.sites.unwrap_or_default(), self.metric)?;
+        Ok(Input { diagram, net: self.net })
+    }
 }
 
 /// The optional `net` object of `INPUT.json`: an epsilon-net description. It is read
@@ -36,8 +71,8 @@ pub struct NetInfo {
 struct InputFile {
     distance: DistanceName,
     domain: [[f64; 2]; 2],
-    #[serde(default)]
-    sites: Vec<[f64; 2]>,
+    #[serde(default, deserialize_with = "present")]
+    sites: Option<Vec<[f64; 2]>>,
     #[serde(deserialize_with = "metric_object")]
     metric: MetricSpec,
     #[serde(default, deserialize_with = "net_object")]
@@ -86,12 +121,33 @@ struct SamplesFile {
 /// library rejects (see [`Diagram::new`], [`Mesh::new`], [`Tensor::named`]). A missing or
 /// empty `sites` list parses, and is then rejected as [`InputError::NoSites`].
 pub fn parse_input(text: &str) -> Result<Input, IoError> {
-    parse_input_from(text, None)
+    parse_parts(text)?.into_input().map_err(IoError::Input)
 }
 
 /// Reads a file with [`parse_input`]; errors name the file.
 pub fn read_input(path: &Path) -> Result<Input, IoError> {
-    parse_input_from(&read(path)?, Some(path))
+    read_parts(path)?.into_input().map_err(IoError::Input)
+}
+
+/// Parses the text of an `INPUT.json` into its validated parts without building a
+/// diagram (see [`InputParts`] for what is checked). Errors as for [`parse_input`],
+/// except that missing, empty or unusable sites are not errors here.
+///
+/// ```
+/// let parts = orphanfree::io::parse_parts(
+///     r#"{"distance": "dw", "domain": [[0, 0], [2, 1]], "metric": {"type": "uniform", "tensor": [4, 1, 1]}}"#,
+/// )?;
+/// assert!(parts.sites.is_none() && parts.net.is_none());
+/// assert_eq!(parts.domain.max(), [2.0, 1.0]);
+/// # Ok::<(), orphanfree::io::IoError>(())
+/// ```
+pub fn parse_parts(text: &str) -> Result<InputParts, IoError> {
+    parse_parts_from(text, None)
+}
+
+/// Reads a file with [`parse_parts`]; errors name the file.
+pub fn read_parts(path: &Path) -> Result<InputParts, IoError> {
+    parse_parts_from(&read(path)?, Some(path))
 }
 
 /// Parses the text of a `SAMPLES.json` (`{"samples": [[x, y], ...]}`). Whether the
@@ -113,9 +169,9 @@ fn read(path: &Path) -> Result<String, IoError> {
     })
 }
 
-fn parse_input_from(text: &str, path: Option<&Path>) -> Result<Input, IoError> {
+fn parse_parts_from(text: &str, path: Option<&Path>) -> Result<InputParts, IoError> {
     let file: InputFile = from_json(text, path, r#"an input object {"distance": ..., "domain": ..., ...}"#)?;
-    file.into_input().map_err(IoError::Input)
+    file.into_parts().map_err(IoError::Input)
 }
 
 fn parse_samples_from(text: &str, path: Option<&Path>) -> Result<Vec<[f64; 2]>, IoError> {
@@ -156,6 +212,11 @@ fn metric_object<'de, D: Deserializer<'de>>(d: D) -> Result<MetricSpec, D::Error
     object(d, r#"a metric object {"type": ..., ...}"#)
 }
 
+/// A present value (`null` is not one); absence is the field's `default`.
+fn present<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<Option<T>, D::Error> {
+    T::deserialize(d).map(Some)
+}
+
 fn net_object<'de, D: Deserializer<'de>>(d: D) -> Result<Option<NetInfo>, D::Error> {
     object(d, r#"a net object {"eps": ..., "eps_bound": ..., "count": ...}"#).map(Some)
 }
@@ -181,15 +242,20 @@ fn hint(text: &str, e: &serde_json::Error) -> Option<&'static str> {
 }
 
 impl InputFile {
-    fn into_input(self) -> Result<Input, InputError> {
+    fn into_parts(self) -> Result<InputParts, InputError> {
         let distance = match self.distance {
             DistanceName::Ls => Distance::LabelleShewchuk,
             DistanceName::Dw => Distance::DuWang,
         };
         let domain = Domain::new(self.domain[0], self.domain[1])?;
         let metric = self.metric.into_field()?;
-        let diagram = Diagram::new(distance, domain, self.sites, metric)?;
-        Ok(Input { diagram, net: self.net })
+        Ok(InputParts {
+            distance,
+            domain,
+            sites: self.sites,
+            metric,
+            net: self.net,
+        })
     }
 }
 
@@ -217,6 +283,131 @@ impl MetricSpec {
                 MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensor_list(&tensors, "vertex")?)?)
             }
         })
+    }
+}
+
+/// Writes the parts as the text of an `INPUT.json` (format in the [module docs](super)),
+/// with the keys in the order `distance`, `domain`, `sites` (omitted when `None`),
+/// `metric`, `net` (omitted when `None`), one site, vertex, triangle or tensor per line,
+/// and a final newline.
+///
+/// Every number is written in shortest round-trip form, so [`parse_parts`] reads back
+/// the same `f64` values, bit for bit. One thing is not kept as given: the mesh stores
+/// its triangles counter-clockwise ([`Mesh::triangle`]), and they are written that way
+/// (either orientation is accepted on input, so the metric is the same).
+///
+/// Errors ([`InputError::NonFinite`]) when a site or a `net` number is NaN or infinite:
+/// JSON has no such numbers. Everything else in the parts is finite by construction.
+///
+/// ```
+/// use orphanfree::io::{format_input, parse_parts, NetInfo};
+/// let mut parts = parse_parts(
+///     r#"{"distance": "ls", "domain": [[0, 0], [1, 1]], "metric": {"type": "uniform", "tensor": [4, 1, 1]}}"#,
+/// )?;
+/// parts.sites = Some(vec![[0.1, 0.30000000000000004]]);
+/// parts.net = Some(NetInfo { eps: 0.7, eps_bound: 0.75, count: 1 });
+/// let text = format_input(&parts)?;
+/// let back = parse_parts(&text)?;
+/// assert_eq!(back.sites, parts.sites);
+/// assert_eq!(back.net, parts.net);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn format_input(parts: &InputParts) -> Result<String, InputError> {
+    if let Some(sites) = &parts.sites {
+        for (i, s) in sites.iter().enumerate() {
+            check_finite(|| format!("site {i}"), s)?;
+        }
+    }
+    if let Some(net) = &parts.net {
+        check_finite(|| "net.eps".into(), &[net.eps])?;
+        check_finite(|| "net.eps_bound".into(), &[net.eps_bound])?;
+    }
+    let distance = match parts.distance {
+        Distance::LabelleShewchuk => "ls",
+        Distance::DuWang => "dw",
+    };
+    let (lo, hi) = (parts.domain.min(), parts.domain.max());
+    let mut out = String::from("{\n");
+    out += &format!("  \"distance\": \"{distance}\",\n");
+    out += &format!("  \"domain\": [{}, {}],\n", numbers(&lo), numbers(&hi));
+    if let Some(sites) = &parts.sites {
+        out += &format!("  \"sites\": {},\n", list(sites.iter().map(|s| numbers(s)), "  "));
+    }
+    out += &format!("  \"metric\": {}", metric(&parts.metric));
+    if let Some(net) = &parts.net {
+        out += &format!(
+            ",\n  \"net\": {{\"eps\": {}, \"eps_bound\": {}, \"count\": {}}}",
+            number(net.eps),
+            number(net.eps_bound),
+            net.count
+        );
+    }
+    out += "\n}\n";
+    Ok(out)
+}
+
+/// Writes [`format_input`]'s text to a file; errors name the file.
+pub fn write_input(path: &Path, parts: &InputParts) -> Result<(), IoError> {
+    let text = format_input(parts)?;
+    std::fs::write(path, text).map_err(|source| IoError::Write {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// A finite `f64` in shortest round-trip form (serde_json's).
+fn number(x: f64) -> String {
+    assert!(
+        x.is_finite(),
+        "non-finite number in the writer: this is a bug in orphanfree"
+    );
+    serde_json::to_string(&x).expect("a finite f64 serializes: this is a bug in orphanfree")
+}
+
+/// `[x, y, ...]` on one line.
+fn numbers(xs: &[f64]) -> String {
+    let parts: Vec<String> = xs.iter().map(|&x| number(x)).collect();
+    format!("[{}]", parts.join(", "))
+}
+
+/// A JSON list with one item per line, indented under `indent`; `[]` when empty.
+fn list(items: impl Iterator<Item = String>, indent: &str) -> String {
+    let lines: Vec<String> = items.map(|item| format!("{indent}  {item}")).collect();
+    if lines.is_empty() {
+        "[]".into()
+    } else {
+        format!("[\n{}\n{indent}]", lines.join(",\n"))
+    }
+}
+
+fn tensors(ts: &[Tensor]) -> String {
+    list(ts.iter().map(|t| numbers(&t.entries())), "    ")
+}
+
+fn metric(m: &MetricField) -> String {
+    let mesh_field = |kind: &str, mesh: &Mesh, ts: &[Tensor]| {
+        let vertices = list(mesh.vertices().iter().map(|v| numbers(v)), "    ");
+        let triangles = list(
+            (0..mesh.num_triangles()).map(|t| {
+                let [a, b, c] = mesh.triangle(t);
+                format!("[{a}, {b}, {c}]")
+            }),
+            "    ",
+        );
+        format!(
+            "{{\n    \"type\": \"{kind}\",\n    \"vertices\": {vertices},\n    \"triangles\": {triangles},\n    \
+             \"tensors\": {}\n  }}",
+            tensors(ts)
+        )
+    };
+    match m {
+        MetricField::Uniform(t) => format!("{{\"type\": \"uniform\", \"tensor\": {}}}", numbers(&t.entries())),
+        MetricField::PerSite(ts) => format!(
+            "{{\n    \"type\": \"per_site\",\n    \"tensors\": {}\n  }}",
+            tensors(ts)
+        ),
+        MetricField::PiecewiseConstant(f) => mesh_field("piecewise_constant", f.mesh(), f.tensors()),
+        MetricField::PiecewiseLinear(f) => mesh_field("piecewise_linear", f.mesh(), f.tensors()),
     }
 }
 
@@ -376,5 +567,117 @@ mod tests {
         assert_eq!(s, vec![[0.1, 0.2], [0.12310888693805211, 1e-300]]);
         assert!(parse_samples(r#"{"samples": [], "extra": 1}"#).is_err());
         assert_eq!(parse_samples(r#"{"samples": []}"#).unwrap(), Vec::<[f64; 2]>::new());
+    }
+
+    #[test]
+    fn parts_need_no_sites_and_null_is_not_absent() {
+        let metric = r#""metric": {"type": "uniform", "tensor": [1, 0, 1]}"#;
+        let absent = parse_parts(&format!(
+            r#"{{"distance": "ls", "domain": [[0, 0], [1, 1]], {metric}}}"#
+        ))
+        .unwrap();
+        assert_eq!(absent.sites, None);
+        let empty = parse_parts(&format!(
+            r#"{{"distance": "ls", "domain": [[0, 0], [1, 1]], "sites": [], {metric}}}"#
+        ))
+        .unwrap();
+        assert_eq!(empty.sites, Some(Vec::new()));
+        let e = parse_parts(&format!(
+            r#"{{"distance": "ls", "domain": [[0, 0], [1, 1]], "sites": null, {metric}}}"#
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("invalid type: null"), "{e}");
+        // sites are not checked until a diagram is built
+        let outside = parse_parts(&format!(
+            r#"{{"distance": "ls", "domain": [[0, 0], [1, 1]], "sites": [[2, 2]], {metric}}}"#
+        ))
+        .unwrap();
+        assert!(matches!(outside.into_input(), Err(InputError::OutsideDomain { .. })));
+    }
+
+    #[test]
+    fn the_writer_round_trips_every_metric_kind_bit_for_bit() {
+        let odd = [0.1 + 0.2, 1.0 / 3.0, 5e-324, 1e300, -0.0, 0.7];
+        let sites = format!("[[{:?}, {:?}], [{:?}, 0.5]]", odd[0], odd[1], odd[5]);
+        let metrics = [
+            format!(r#"{{"type": "uniform", "tensor": [{:?}, {:?}, 2]}}"#, odd[3], odd[4]),
+            r#"{"type": "per_site", "tensors": [[1, 0, 2], [2, 0.30000000000000004, 1]]}"#.to_string(),
+            // clockwise triangles: written back counter-clockwise
+            format!(
+                r#"{{"type": "piecewise_constant", "vertices": [[0, 0], [1, 0], [1, 1], [0, 1]], "triangles": [[0, 2, 1], [0, 3, 2]], "tensors": [[1, 0, 1], [{:?}, 0, 2]]}}"#,
+                odd[1]
+            ),
+            format!(
+                r#"{{"type": "piecewise_linear", {SQUARE}, "tensors": [[1, 0, 1], [2, 0, 1], [1, 0, 2], [3, {:?}, 1]]}}"#,
+                odd[2]
+            ),
+        ];
+        for (k, metric) in metrics.iter().enumerate() {
+            let text = input("ls", &sites, metric);
+            let mut parts = parse_parts(&text).unwrap();
+            if k == 0 {
+                parts.net = Some(NetInfo {
+                    eps: odd[0],
+                    eps_bound: odd[1],
+                    count: 2,
+                });
+            }
+            let written = format_input(&parts).unwrap();
+            assert!(written.ends_with("}\n"), "{written}");
+            let back = parse_parts(&written).unwrap_or_else(|e| panic!("{e}\n{written}"));
+            assert_eq!(format_input(&back).unwrap(), written, "a fixed point");
+            assert_eq!(back.sites, parts.sites);
+            assert_eq!(back.net, parts.net);
+            assert_eq!(back.domain, parts.domain);
+            let bits = |m: &MetricField| -> Vec<u64> {
+                let ts: Vec<Tensor> = match m {
+                    MetricField::Uniform(t) => vec![*t],
+                    MetricField::PerSite(ts) => ts.clone(),
+                    MetricField::PiecewiseConstant(f) => f.tensors().to_vec(),
+                    MetricField::PiecewiseLinear(f) => f.tensors().to_vec(),
+                };
+                ts.iter().flat_map(|t| t.entries()).map(f64::to_bits).collect()
+            };
+            assert_eq!(bits(&back.metric), bits(&parts.metric), "{written}");
+            if let (Some(a), Some(b)) = (back.metric.mesh(), parts.metric.mesh()) {
+                assert_eq!(a.vertices(), b.vertices());
+                for t in 0..a.num_triangles() {
+                    assert_eq!(a.triangle(t), b.triangle(t));
+                }
+            }
+            let keys: Vec<usize> = ["\"distance\"", "\"domain\"", "\"sites\"", "\"metric\"", "\"net\""]
+                .iter()
+                .filter_map(|key| written.find(key))
+                .collect();
+            assert!(keys.windows(2).all(|w| w[0] < w[1]), "key order: {written}");
+        }
+        let pc = parse_parts(&input("ls", &sites, &metrics[2])).unwrap();
+        assert!(format_input(&pc).unwrap().contains("[0, 1, 2]"), "counter-clockwise");
+    }
+
+    #[test]
+    fn the_writer_omits_absent_parts_and_rejects_non_finite_numbers() {
+        let mut parts = parse_parts(
+            r#"{"distance": "dw", "domain": [[-1, 0], [1, 2.5]], "metric": {"type": "uniform", "tensor": [1, 0, 1]}}"#,
+        )
+        .unwrap();
+        let text = format_input(&parts).unwrap();
+        assert_eq!(
+            text,
+            "{\n  \"distance\": \"dw\",\n  \"domain\": [[-1.0, 0.0], [1.0, 2.5]],\n  \
+             \"metric\": {\"type\": \"uniform\", \"tensor\": [1.0, 0.0, 1.0]}\n}\n"
+        );
+        parts.sites = Some(Vec::new());
+        assert!(format_input(&parts).unwrap().contains("\"sites\": [],\n"));
+        parts.sites = Some(vec![[0.5, f64::NAN]]);
+        assert!(matches!(format_input(&parts), Err(InputError::NonFinite { item }) if item == "site 0"));
+        parts.sites = None;
+        parts.net = Some(NetInfo {
+            eps: 0.1,
+            eps_bound: f64::INFINITY,
+            count: 1,
+        });
+        assert!(matches!(format_input(&parts), Err(InputError::NonFinite { item }) if item == "net.eps_bound"));
     }
 }

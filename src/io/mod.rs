@@ -1,4 +1,4 @@
-//! File formats: reading diagrams and sample sets from JSON.
+//! File formats: reading diagrams and sample sets from JSON, and writing diagrams back.
 //!
 //! This layer only translates text into the library's types. Every geometric check
 //! (positive definite tensors, a conforming mesh that covers the domain, distinct sites
@@ -22,9 +22,11 @@
 //!  "net": {"eps": e, "eps_bound": b, "count": n}}
 //! ```
 //!
-//! `net` is optional. The sample format (`SAMPLES.json`) is `{"samples": [[x, y], ...]}`.
-//! Unknown fields are rejected everywhere, so a misspelt key is an error rather than a
-//! silently ignored setting. Numbers are read with correct rounding (each decimal becomes
+//! `net` is optional, and so is `sites` for readers that need no diagram
+//! ([`parse_parts`]); [`format_input`] writes the format back, every number exactly. The
+//! sample format (`SAMPLES.json`) is `{"samples": [[x, y], ...]}`. Unknown fields are
+//! rejected everywhere, so a misspelt key is an error rather than a silently ignored
+//! setting. Numbers are read with correct rounding (each decimal becomes
 //! the nearest `f64`), so a value printed by `orphanfree` reads back exactly.
 //!
 //! ```
@@ -39,7 +41,10 @@
 
 mod json;
 
-pub use json::{parse_input, parse_samples, read_input, read_samples, Input, NetInfo};
+pub use json::{
+    format_input, parse_input, parse_parts, parse_samples, read_input, read_parts, read_samples, write_input, Input,
+    InputParts, NetInfo,
+};
 
 use crate::InputError;
 use std::fmt;
@@ -51,6 +56,13 @@ use std::path::PathBuf;
 pub enum IoError {
     /// The file could not be read.
     Read {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// The file could not be written.
+    Write {
         /// The file.
         path: PathBuf,
         /// The operating system's reason.
@@ -76,6 +88,7 @@ impl fmt::Display for IoError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             IoError::Read { path, source } => write!(f, "{}: cannot read the file: {source}", path.display()),
+            IoError::Write { path, source } => write!(f, "{}: cannot write the file: {source}", path.display()),
             IoError::Json { path, source, hint } => {
                 if let Some(path) = path {
                     write!(f, "{}: ", path.display())?;
@@ -98,7 +111,7 @@ impl fmt::Display for IoError {
 impl std::error::Error for IoError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
-            IoError::Read { source, .. } => Some(source),
+            IoError::Read { source, .. } | IoError::Write { source, .. } => Some(source),
             IoError::Json { source, .. } => Some(source),
             IoError::Input(e) => Some(e),
         }

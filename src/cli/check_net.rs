@@ -1,0 +1,188 @@
+//! `orphanfree check-net INPUT.json --eps E [--json]`: whether the sites are an
+//! asymmetric eps-net (paper, Definition 1) for a given `eps`.
+//!
+//! - Cover (`max_p min_v D(v, p) <= eps` over the whole domain): proven when the
+//!   certificate's rigorous bound `eps_upper` is at most `eps`; refuted by a point `p`
+//!   whose nearest sites are all farther than `eps`, decided exactly
+//!   ([`Diagram::compare_radius`]), searched for on a jittered grid. When neither
+//!   happens the cover is reported as not holding, with no counterexample, and stderr
+//!   says it was neither proven nor refuted.
+//! - Packing (every pair has `D(v, w) > eps` or `D(w, v) > eps`): decided exactly
+//!   ([`check_packing`]), with the smallest violating pair.
+
+use super::{certify_quietly, print_json, print_text};
+use crate::{io_failure, Failure};
+use clap::Args;
+use orphanfree::io::read_input;
+use orphanfree::net::{check_packing, cover_over_points, Packing};
+use orphanfree::{jittered_grid, Diagram, InputError};
+use serde::Serialize;
+use std::cmp::Ordering;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `check-net`.
+#[derive(Args)]
+pub struct CheckNetArgs {
+    /// The diagram (distance, domain, sites, metric) as JSON; a `net` object is ignored.
+    #[arg(value_name = "INPUT.json")]
+    pub input: PathBuf,
+    /// The radius to check (a distance D, not squared).
+    #[arg(long, value_name = "E", allow_negative_numbers = true)]
+    pub eps: f64,
+    /// Print one JSON object on stdout instead of a summary.
+    #[arg(long)]
+    pub json: bool,
+    /// When the cover is not proven, look for a counterexample on a jittered N x N grid
+    /// (plus the domain corners).
+    #[arg(long, value_name = "N", default_value_t = 256, value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub grid: u32,
+    /// Seed of that grid's jitter.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// Depth limit of the certificate that bounds the cover radius (as `certify`).
+    #[arg(long, value_name = "D", default_value_t = 10, value_parser = clap::value_parser!(u32).range(0..=30))]
+    pub max_depth: u32,
+}
+
+/// The cover half of the verdict.
+enum Cover {
+    /// The certificate's bound is at most `eps`.
+    Proven,
+    /// This point is farther than `eps` from every site (from its nearest sites,
+    /// decided exactly; the first one is named).
+    Refuted { point: [f64; 2], nearest: usize },
+    /// Neither: the bound exceeds `eps` and no sampled point is farther.
+    Open { samples: usize },
+}
+
+#[derive(Serialize)]
+struct CoverJson {
+    holds: bool,
+    bound: f64,
+    counterexample: Option<[f64; 2]>,
+}
+
+#[derive(Serialize)]
+struct PackingJson {
+    holds: bool,
+    pair: Option<[usize; 2]>,
+}
+
+/// The `--json` output; field order is key order.
+#[derive(Serialize)]
+struct CheckNetJson {
+    is_net: bool,
+    cover: CoverJson,
+    packing: PackingJson,
+}
+
+/// Runs `check-net`: exit 0 for an asymmetric eps-net, 1 if not (or if the cover was
+/// neither proven nor refuted), 2 for bad input.
+pub fn run(args: &CheckNetArgs) -> Result<ExitCode, Failure> {
+    let diagram = read_input(&args.input).map_err(|e| io_failure(&args.input, e))?.diagram;
+    let eps = args.eps;
+    if !(eps.is_finite() && eps >= 0.0) {
+        return Err(Failure(format!("--eps: {eps} is not a finite radius >= 0")));
+    }
+    let named = |e: InputError| Failure(format!("{}: {e}", args.input.display()));
+    let bound = certify_quietly(&diagram, args.max_depth)
+        .map_err(named)?
+        .stats
+        .eps_upper;
+    let cover = if bound <= eps {
+        Cover::Proven
+    } else {
+        let mut points = jittered_grid(diagram.domain(), args.grid as usize, args.seed);
+        let (lo, hi) = (diagram.domain().min(), diagram.domain().max());
+        points.extend([lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]]);
+        counterexample(&diagram, &points, eps).map_err(named)?
+    };
+    let packing = check_packing(&diagram, eps).map_err(named)?;
+    let is_net = matches!(cover, Cover::Proven) && packing.holds();
+    if let Cover::Open { samples } = cover {
+        eprintln!(
+            "check-net: the cover at eps = {eps} was neither proven nor refuted: the certificate bounds the \
+             cover radius by {bound} > eps, and none of {samples} sampled points is farther than eps from its \
+             nearest site; try a larger --max-depth or --grid"
+        );
+    }
+    if args.json {
+        print_json(&CheckNetJson {
+            is_net,
+            cover: CoverJson {
+                holds: matches!(cover, Cover::Proven),
+                bound,
+                counterexample: match cover {
+                    Cover::Refuted { point, .. } => Some(point),
+                    _ => None,
+                },
+            },
+            packing: PackingJson {
+                holds: packing.holds(),
+                pair: match packing {
+                    Packing::Holds => None,
+                    Packing::Violated { i, j } => Some([i, j]),
+                },
+            },
+        })?;
+    } else {
+        print_text(&summary(eps, bound, &cover, packing, is_net))?;
+    }
+    Ok(ExitCode::from(if is_net { 0 } else { 1 }))
+}
+
+/// A point of `points` with `min_v D(v, p) > eps`, decided exactly: the farthest point
+/// by the rigorous enclosures first, then the others in order.
+fn counterexample(diagram: &Diagram, points: &[[f64; 2]], eps: f64) -> Result<Cover, InputError> {
+    let farthest = cover_over_points(diagram, points)?.farthest.map(|(k, _)| k);
+    for k in farthest.into_iter().chain(0..points.len()) {
+        let p = points[k];
+        let nearest = diagram.nearest_sites(p)?;
+        let mut outside = true;
+        for &v in &nearest {
+            // the smallest distance is attained by a nearest site, so checking them all
+            // decides min_v D(v, p) > eps
+            if diagram.compare_radius(v, p, eps)? != Ordering::Greater {
+                outside = false;
+                break;
+            }
+        }
+        if outside {
+            return Ok(Cover::Refuted {
+                point: p,
+                nearest: nearest[0],
+            });
+        }
+    }
+    Ok(Cover::Open { samples: points.len() })
+}
+
+fn summary(eps: f64, bound: f64, cover: &Cover, packing: Packing, is_net: bool) -> String {
+    let mut out = format!(
+        "asymmetric eps-net at eps = {eps}: {}\n",
+        if is_net { "yes" } else { "no" }
+    );
+    out += &match cover {
+        Cover::Proven => format!(
+            "cover: holds: the certificate bounds max_p min_v D(v, p) by {bound} <= eps over the whole domain\n"
+        ),
+        Cover::Refuted { point: [x, y], nearest } => format!(
+            "cover: fails: the point ({x}, {y}) is farther than eps from its nearest site {nearest} \
+             (decided exactly); the certificate's bound is {bound}\n"
+        ),
+        Cover::Open { samples } => format!(
+            "cover: not decided: the certificate's bound {bound} exceeds eps, and none of {samples} sampled \
+             points is farther than eps\n"
+        ),
+    };
+    out += &match packing {
+        Packing::Holds => {
+            "packing: holds: every pair of sites has D(v, w) > eps or D(w, v) > eps (decided exactly)\n".to_string()
+        }
+        Packing::Violated { i, j } => format!(
+            "packing: fails: sites {i} and {j} have D({i}, {j}) <= eps and D({j}, {i}) <= eps (decided exactly)\n"
+        ),
+    };
+    out
+}

@@ -1,0 +1,382 @@
+//! `orphanfree net INPUT.json (--count N | --eps E | --until-certified) [-o OUT.json]`.
+//!
+//! Builds a greedy asymmetric eps-net ([`NetBuilder`]) over the input's domain and metric,
+//! seeded with the input's sites, and writes a complete `INPUT.json` with the net as
+//! `sites` and `"net": {"eps", "eps_bound", "count"}`: `eps` is the builder's rigorous
+//! cover radius over the candidate points, `eps_bound` the certificate's rigorous cover
+//! radius over the whole domain ([`orphanfree::certify::CertifyStats::eps_upper`]).
+//!
+//! `--until-certified` is the paper's practical algorithm (insert until the diagram is
+//! orphan-free), with the certificate deciding "orphan-free". The search is documented
+//! on [`until_certified`].
+
+use super::{certify_quietly, print_text, Progress};
+use crate::{io_failure, Failure};
+use clap::{ArgGroup, Args};
+use orphanfree::certify::{Certificate, Verdict};
+use orphanfree::io::{format_input, read_parts, write_input, InputParts, NetInfo};
+use orphanfree::net::{Candidates, Net, NetBuilder, Packing, StopAt};
+use orphanfree::Diagram;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Arguments of `net`.
+#[derive(Args)]
+#[command(group(ArgGroup::new("stop").required(true).args(["count", "eps", "until_certified"])))]
+pub struct NetArgs {
+    /// The domain, metric and distance as JSON; its sites, if any, seed the net.
+    #[arg(value_name = "INPUT.json")]
+    pub input: PathBuf,
+    /// Stop at N sites, seeds included (more only past exact ties of the farthest
+    /// distance, where the strict packing needs more insertions).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=MAX_SITES))]
+    pub count: Option<u64>,
+    /// Stop once the cover radius over the candidate points is at most E (a distance,
+    /// not squared). The whole-domain bound `eps_bound` may be larger.
+    #[arg(long, value_name = "E", allow_negative_numbers = true)]
+    pub eps: Option<f64>,
+    /// Grow the net until `certify` proves its diagram orphan-free, and report the
+    /// smallest certified count the search finds (not a proven minimum: certification
+    /// is not monotone in the count).
+    #[arg(long)]
+    pub until_certified: bool,
+    /// Write the result here instead of stdout.
+    #[arg(short = 'o', long = "output", value_name = "OUT.json")]
+    pub output: Option<PathBuf>,
+    /// Choose the net from a jittered grid of at least K points plus the domain corners
+    /// [default: about 10 per site, at least 1024; with --until-certified 65536, raised
+    /// to 524288 and 4194304 as the net grows].
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u64).range(1..=MAX_CANDIDATES))]
+    pub candidates: Option<u64>,
+    /// Seed of the candidate grid's jitter.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// With --until-certified: give up (exit 1) when no net of at most this many sites
+    /// is certified [default: 1000000].
+    #[arg(
+        long,
+        value_name = "N",
+        conflicts_with_all = ["count", "eps"],
+        value_parser = clap::value_parser!(u64).range(1..=MAX_SITES)
+    )]
+    pub max_count: Option<u64>,
+    /// Depth limit of the certificate runs (as `certify --max-depth`).
+    #[arg(long, value_name = "D", default_value_t = 10, value_parser = clap::value_parser!(u32).range(0..=30))]
+    pub max_depth: u32,
+}
+
+/// `--max-count` when not given.
+const DEFAULT_MAX_COUNT: u64 = 1_000_000;
+/// Largest `--count` and `--max-count`.
+const MAX_SITES: u64 = 1 << 24;
+/// Largest `--candidates`.
+const MAX_CANDIDATES: u64 = 1 << 24;
+/// `--until-certified` starts at this many sites (or the number of seeds, if larger).
+const START_COUNT: usize = 16;
+/// `--until-certified` multiplies the count by this factor until certified.
+const GROWTH: f64 = 1.5;
+/// The candidate counts `--until-certified` uses without `--candidates`: the smallest
+/// with at least [`PER_SITE`] candidates per site, or the last.
+const CANDIDATE_LEVELS: [usize; 3] = [1 << 16, 1 << 19, 1 << 22];
+/// Candidates per site that `--until-certified` keeps when it may choose.
+const PER_SITE: usize = 10;
+
+/// Runs `net`: exit 0 with the result written, 1 when `--until-certified` found no
+/// certified net (nothing written) or two seeds violate the packing (written anyway),
+/// 2 for bad input.
+pub fn run(args: &NetArgs) -> Result<ExitCode, Failure> {
+    let parts = read_parts(&args.input).map_err(|e| io_failure(&args.input, e))?;
+    let named = |e: &dyn std::fmt::Display| Failure(format!("{}: {e}", args.input.display()));
+    let seeds = parts.sites.clone().unwrap_or_default();
+    if !seeds.is_empty() {
+        // the sites as a diagram: errors name "site i", as every other command's do
+        Diagram::new(parts.distance, parts.domain, seeds.clone(), parts.metric.clone()).map_err(|e| named(&e))?;
+    }
+    if let Some(e) = args.eps {
+        if !(e.is_finite() && e >= 0.0) {
+            return Err(Failure(format!("--eps: {e} is not a finite radius >= 0")));
+        }
+    }
+    let max_count = args.max_count.unwrap_or(DEFAULT_MAX_COUNT);
+    if args.until_certified && seeds.len() as u64 > max_count {
+        return Err(Failure(format!(
+            "--max-count: {max_count} is less than the {} sites of {} that seed the net",
+            seeds.len(),
+            args.input.display()
+        )));
+    }
+    let setting = Setting {
+        parts: &parts,
+        seeds,
+        seed: args.seed,
+        max_depth: args.max_depth,
+    };
+    let (net, certificate) = if args.until_certified {
+        match until_certified(&setting, args.candidates, max_count as usize).map_err(|e| named(&e))? {
+            Search::Certified(found) => {
+                eprintln!(
+                    "net: certified at {} sites ({} candidates) after {}; the smallest certified count this search \
+                     found, not a proven minimum (certification is not monotone in the count)",
+                    found.net.count,
+                    found.net.candidates,
+                    runs(found.runs)
+                );
+                let found = *found;
+                (found.net, found.certificate)
+            }
+            Search::GaveUp(reason) => {
+                eprintln!("net: {reason}");
+                return Ok(ExitCode::from(1));
+            }
+        }
+    } else {
+        let stop = match (args.count, args.eps) {
+            (Some(n), _) => StopAt::Count(n as usize),
+            (None, Some(e)) => StopAt::Eps(e),
+            (None, None) => unreachable!("clap requires a stop rule: this is a bug in orphanfree"),
+        };
+        let candidates = match args.candidates {
+            Some(k) => Candidates::Count(k as usize),
+            None => Candidates::Auto,
+        };
+        let net = setting.build(candidates, stop).map_err(|e| named(&e))?;
+        let certificate = setting.certify(&net).map_err(|e| named(&e))?;
+        (net, certificate)
+    };
+    let out = InputParts {
+        sites: Some(net.sites.clone()),
+        net: Some(NetInfo {
+            eps: net.eps,
+            eps_bound: certificate.stats.eps_upper,
+            count: net.count,
+        }),
+        ..parts
+    };
+    write_out(&out, args.output.as_deref())?;
+    if let Packing::Violated { i, j } = net.packing {
+        eprintln!(
+            "net: seeds {i} and {j} are within eps = {} of each other both ways, so the sites are not an \
+             asymmetric eps-net (no insertion can fix two seeds)",
+            net.eps
+        );
+        return Ok(ExitCode::from(1));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes OUT.json to `path`, or to stdout.
+fn write_out(parts: &InputParts, path: Option<&Path>) -> Result<(), Failure> {
+    match path {
+        Some(path) => write_input(path, parts).map_err(|e| Failure(e.to_string())),
+        None => print_text(&format_input(parts).map_err(|e| Failure(format!("output: {e}")))?),
+    }
+}
+
+/// What every build and certificate of one `net` run shares.
+struct Setting<'a> {
+    parts: &'a InputParts,
+    seeds: Vec<[f64; 2]>,
+    seed: u64,
+    max_depth: u32,
+}
+
+impl Setting<'_> {
+    fn build(&self, candidates: Candidates, stop: StopAt) -> Result<Net, orphanfree::net::NetError> {
+        NetBuilder::new(self.parts.distance, self.parts.domain, &self.parts.metric)
+            .candidates(candidates)
+            .jitter_seed(self.seed)
+            .seeds(self.seeds.clone())
+            .stop(stop)
+            .build()
+    }
+
+    /// The certificate of the net's diagram (its `eps_upper` is the whole-domain bound).
+    fn certify(&self, net: &Net) -> Result<Certificate, orphanfree::InputError> {
+        let p = self.parts;
+        let diagram = Diagram::new(p.distance, p.domain, net.sites.clone(), p.metric.clone())?;
+        certify_quietly(&diagram, self.max_depth)
+    }
+}
+
+/// A certified net found by [`until_certified`].
+struct Found {
+    net: Net,
+    certificate: Certificate,
+    /// How many certificates were computed.
+    runs: usize,
+}
+
+/// The outcome of [`until_certified`].
+enum Search {
+    Certified(Box<Found>),
+    /// No certified net within the limits, and why.
+    GaveUp(String),
+}
+
+/// Grows the greedy net until its diagram is certified, then narrows down to the
+/// smallest certified count in the same greedy sequence.
+///
+/// The greedy order over a fixed candidate set is deterministic, so the nets built with
+/// `StopAt::Count(n)` for growing `n` are prefixes of one sequence of insertions (each
+/// extended, as [`NetBuilder`] documents, past exact ties). Each attempt builds afresh
+/// with `StopAt::Count(n)` and certifies the result ([`Verdict::Certified`] counts;
+/// orphans, witnesses and undecided cells do not).
+///
+/// 1. Grow: `n` starts at `max(seeds, 16)` and is multiplied by 1.5 (at least + 1, at
+///    most `--max-count`) until a net is certified. Without `--candidates` the candidate
+///    set is the smallest of 2^16, 2^19, 2^22 points with 10 per site (or 2^22); when
+///    it grows, the sequence changes and earlier failures no longer bracket.
+/// 2. Bracket: if no count of the current sequence below the certified one has failed,
+///    step down by the same factor until one fails (or the start is certified).
+/// 3. Bisect between the largest failing and the smallest certified count.
+///
+/// Certification is not monotone in the count in general (a net that is certified can
+/// lose its certificate after more insertions), so the result is the smallest certified
+/// count this search visits, not a proven minimum. Attempts that end at a site count
+/// already certified are not certified again. Cost: about `log_1.5(n) + log_2(n / 3)`
+/// builds and certificates.
+fn until_certified(
+    setting: &Setting,
+    candidates: Option<u64>,
+    max_count: usize,
+) -> Result<Search, Box<dyn std::error::Error>> {
+    let fixed = candidates.map(|k| k as usize);
+    let candidates_for = |n: usize| {
+        fixed.unwrap_or_else(|| {
+            CANDIDATE_LEVELS
+                .iter()
+                .copied()
+                .find(|&k| k >= PER_SITE * n)
+                .unwrap_or(CANDIDATE_LEVELS[CANDIDATE_LEVELS.len() - 1])
+        })
+    };
+    let start = setting.seeds.len().max(START_COUNT).min(max_count);
+    let mut search = Attempts {
+        setting,
+        verdicts: HashMap::new(),
+        runs: 0,
+        progress: Progress::on_terminal(),
+    };
+    // 1. grow
+    let mut k = candidates_for(start);
+    let mut n = start;
+    let mut failed: Option<usize> = None;
+    let mut best = loop {
+        if candidates_for(n) > k {
+            k = candidates_for(n);
+            failed = None;
+        }
+        let attempt = search.attempt(n, k)?;
+        if attempt.net.count < n {
+            return Ok(Search::GaveUp(format!(
+                "every one of the {} candidates is a site and the diagram is not certified (after {}); \
+                 raise --candidates",
+                attempt.net.candidates,
+                runs(search.runs)
+            )));
+        }
+        if attempt.certified() {
+            break (n, attempt);
+        }
+        failed = Some(n);
+        if n >= max_count {
+            return Ok(Search::GaveUp(format!(
+                "no certified net up to --max-count {max_count} sites (after {}; the last, at {} sites, was {})",
+                runs(search.runs),
+                attempt.net.count,
+                attempt.verdict.as_str()
+            )));
+        }
+        n = ((n as f64 * GROWTH).ceil() as usize).max(n + 1).min(max_count);
+    };
+    // 2. bracket from below, in the same sequence
+    while failed.is_none() && best.0 > start {
+        let lower = ((best.0 as f64 / GROWTH).floor() as usize).max(start).min(best.0 - 1);
+        let attempt = search.attempt(lower, k)?;
+        if attempt.certified() {
+            best = (lower, attempt);
+        } else {
+            failed = Some(lower);
+        }
+    }
+    // 3. bisect
+    while let Some(lo) = failed.filter(|&lo| best.0 - lo > 1) {
+        let mid = lo + (best.0 - lo) / 2;
+        let attempt = search.attempt(mid, k)?;
+        if attempt.certified() {
+            best = (mid, attempt);
+        } else {
+            failed = Some(mid);
+        }
+    }
+    let attempt = best.1;
+    let certificate = match attempt.certificate {
+        Some(c) => c,
+        // the verdict came from the cache: certify this exact net once more for its bound
+        None => setting.certify(&attempt.net)?,
+    };
+    Ok(Search::Certified(Box::new(Found {
+        net: attempt.net,
+        certificate,
+        runs: search.runs,
+    })))
+}
+
+/// `"1 certify run"`, `"2 certify runs"`.
+fn runs(n: usize) -> String {
+    format!("{n} certify run{}", if n == 1 { "" } else { "s" })
+}
+
+/// One net of the search and its certificate's verdict.
+struct Attempt {
+    net: Net,
+    verdict: Verdict,
+    /// `None` when the verdict was known from an earlier attempt with the same sites.
+    certificate: Option<Certificate>,
+}
+
+impl Attempt {
+    fn certified(&self) -> bool {
+        self.verdict == Verdict::Certified
+    }
+}
+
+/// The attempts of one search, with the verdicts by (candidate count, site count): two
+/// nets of the same sequence with the same count are the same net.
+struct Attempts<'a> {
+    setting: &'a Setting<'a>,
+    verdicts: HashMap<(usize, usize), Verdict>,
+    runs: usize,
+    progress: Progress,
+}
+
+impl Attempts<'_> {
+    fn attempt(&mut self, n: usize, candidates: usize) -> Result<Attempt, Box<dyn std::error::Error>> {
+        self.progress.show(&format!(
+            "net: building {n} sites from {candidates} candidates ({} so far)",
+            runs(self.runs)
+        ));
+        let net = self.setting.build(Candidates::Count(candidates), StopAt::Count(n))?;
+        if let Some(&verdict) = self.verdicts.get(&(candidates, net.count)) {
+            return Ok(Attempt {
+                net,
+                verdict,
+                certificate: None,
+            });
+        }
+        self.progress.show(&format!(
+            "net: certifying {} sites (certify run {})",
+            net.count,
+            self.runs + 1
+        ));
+        let certificate = self.setting.certify(&net)?;
+        self.runs += 1;
+        self.verdicts.insert((candidates, net.count), certificate.verdict);
+        Ok(Attempt {
+            net,
+            verdict: certificate.verdict,
+            certificate: Some(certificate),
+        })
+    }
+}

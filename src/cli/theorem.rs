@@ -1,0 +1,156 @@
+//! `orphanfree theorem INPUT.json [--json]`: whether Theorem 1 (Du/Wang) or Theorem 2
+//! (Labelle/Shewchuk) proves the diagram orphan-free a priori.
+//!
+//! `eps` is the certificate's rigorous bound of the whole-domain cover radius, so the
+//! cover half of the net property holds at `eps` by construction; [`TheoremCheck`]
+//! decides the packing at `eps` exactly, bounds sigma and compares `eps * sigma_upper`
+//! with the theorem's threshold.
+//!
+//! In the JSON output a number that is not finite is written as `null`, deliberately:
+//! `sigma_lower` is `null` when the samples prove sigma infinite (a piecewise-constant
+//! metric that jumps inside the domain) or sigma is undefined (a per-site metric); `sigma_upper` and `product` are `null` when no
+//! finite rigorous bound exists (such a jump, a per-site metric, or an overflowing
+//! bound).
+
+use super::{certify_quietly, print_json, print_text};
+use crate::{io_failure, Failure};
+use clap::Args;
+use orphanfree::io::read_input;
+use orphanfree::net::{Packing, TheoremCheck};
+use orphanfree::{Distance, InputError, MetricField};
+use serde::Serialize;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `theorem`.
+#[derive(Args)]
+pub struct TheoremArgs {
+    /// The diagram (distance, domain, sites, metric) as JSON; a `net` object is ignored.
+    #[arg(value_name = "INPUT.json")]
+    pub input: PathBuf,
+    /// Print one JSON object on stdout instead of a summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Depth limit of the certificate that bounds the cover radius (as `certify`).
+    #[arg(long, value_name = "D", default_value_t = 10, value_parser = clap::value_parser!(u32).range(0..=30))]
+    pub max_depth: u32,
+}
+
+/// The `--json` output; field order is key order.
+#[derive(Serialize)]
+struct TheoremJson {
+    eps: f64,
+    is_net: bool,
+    sigma_lower: Option<f64>,
+    sigma_upper: Option<f64>,
+    product: Option<f64>,
+    threshold: f64,
+    theorem_applies: bool,
+}
+
+/// `Some(x)` for a finite `x`, else `None` (written as `null`).
+fn finite(x: Option<f64>) -> Option<f64> {
+    x.filter(|x| x.is_finite())
+}
+
+/// The sampled lower estimate of sigma, `None` when sigma is infinite (proven by the
+/// samples) or undefined (a per-site metric, which [`TheoremCheck::compute`] reports as 0).
+fn sigma_lower(check: &TheoremCheck, metric: &MetricField) -> Option<f64> {
+    match metric {
+        MetricField::PerSite(_) => None,
+        _ => finite(Some(check.sigma_lower)),
+    }
+}
+
+/// Runs `theorem`: exit 0 when the theorem applies, 1 when not, 2 for bad input.
+pub fn run(args: &TheoremArgs) -> Result<ExitCode, Failure> {
+    let diagram = read_input(&args.input).map_err(|e| io_failure(&args.input, e))?.diagram;
+    let named = |e: InputError| Failure(format!("{}: {e}", args.input.display()));
+    let eps = certify_quietly(&diagram, args.max_depth)
+        .map_err(named)?
+        .stats
+        .eps_upper;
+    let check = TheoremCheck::compute(&diagram, eps).map_err(named)?;
+    if args.json {
+        print_json(&TheoremJson {
+            eps: check.eps,
+            is_net: check.is_net,
+            sigma_lower: sigma_lower(&check, diagram.metric()),
+            sigma_upper: finite(check.sigma_upper),
+            product: finite(check.product),
+            threshold: check.threshold,
+            theorem_applies: check.theorem_applies,
+        })?;
+    } else {
+        print_text(&summary(&check, diagram.metric()))?;
+    }
+    Ok(ExitCode::from(if check.theorem_applies { 0 } else { 1 }))
+}
+
+fn summary(c: &TheoremCheck, metric: &MetricField) -> String {
+    let (number, name) = match c.distance {
+        Distance::DuWang => (1, "Du/Wang"),
+        Distance::LabelleShewchuk => (2, "Labelle/Shewchuk"),
+    };
+    let mut out = format!(
+        "Theorem {number} ({name}): the diagram of an asymmetric eps-net is orphan-free (every region \
+         star-shaped) when eps * sigma <= {}\n",
+        c.threshold
+    );
+    out += &format!(
+        "eps = {}: the certificate's rigorous bound of the cover radius over the whole domain\n",
+        c.eps
+    );
+    out += &match c.packing {
+        Packing::Holds => {
+            "net: yes: the packing holds at that eps (decided exactly), and the cover by construction\n".to_string()
+        }
+        Packing::Violated { i, j } => {
+            format!("net: no: sites {i} and {j} have D({i}, {j}) <= eps and D({j}, {i}) <= eps (decided exactly)\n")
+        }
+    };
+    out += &match (sigma_lower(c, metric), c.sigma_upper.filter(|s| s.is_finite())) {
+        (Some(lower), Some(upper)) => format!("sigma: >= {lower} (sampled estimate), <= {upper} (rigorous)\n"),
+        (Some(lower), None) => format!(
+            "sigma: >= {lower} (sampled estimate); no finite rigorous upper bound: {}\n",
+            no_sigma(metric)
+        ),
+        (None, _) => format!("sigma: {}\n", no_sigma(metric)),
+    };
+    if let Some(p) = c.product.filter(|p| p.is_finite()) {
+        out += &format!("eps * sigma <= {p} (threshold {})\n", c.threshold);
+    }
+    let mut why_not = Vec::new();
+    if !c.is_net {
+        why_not.push("the sites are not an asymmetric eps-net at the certified eps".to_string());
+    }
+    match c.product.filter(|p| p.is_finite()) {
+        Some(p) if p > c.threshold => why_not.push(format!(
+            "eps * sigma_upper = {p} exceeds the threshold by a factor {:.3}",
+            p / c.threshold
+        )),
+        Some(_) => {}
+        None => why_not.push("sigma has no finite rigorous bound".to_string()),
+    }
+    let why_not = why_not.join(", and ");
+    if c.theorem_applies {
+        out += &format!("applies: yes: by Theorem {number} every region is star-shaped from its site, so no orphans\n");
+    } else {
+        out += &format!(
+            "applies: no: {why_not}; this proves nothing against the diagram (`orphanfree certify` decides it)\n"
+        );
+    }
+    out
+}
+
+/// Why a metric has no finite rigorous sigma bound.
+fn no_sigma(metric: &MetricField) -> &'static str {
+    match metric {
+        MetricField::PerSite(_) => "a per_site metric is not a field over the domain, so sigma is undefined",
+        MetricField::PiecewiseConstant(_) => {
+            "a piecewise-constant metric with different tensors jumps, so sigma is infinite (the theorems need \
+             a continuous metric)"
+        }
+        MetricField::Uniform(_) | MetricField::PiecewiseLinear(_) => "the bound overflowed",
+    }
+}

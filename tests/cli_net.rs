@@ -1,0 +1,538 @@
+//! The epsilon-net commands of the binary, end to end: `net` (its OUT.json re-reads,
+//! `certify` accepts it, `--count`, `--eps` and `--until-certified` keep their promises,
+//! checked with the library), `check-net` (cover and packing, with exact
+//! counterexamples) and `theorem` (the JSON contract, and that an applying theorem is
+//! never contradicted by the certificate), plus exit codes and bad input.
+//!
+//! Inputs are small (uniform metrics, the piecewise-linear Labelle/Shewchuk example with
+//! a few thousand candidates) so that the debug binary runs each case in seconds.
+
+use orphanfree::certify::{certify, CertifyOptions, Verdict};
+use orphanfree::io::{parse_input, parse_parts, Input};
+use orphanfree::net::{check_packing, Packing};
+use orphanfree::Diagram;
+use serde_json::Value;
+use std::cmp::Ordering;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::atomic::{AtomicUsize, Ordering as AtomicOrdering};
+
+struct Run {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn run(args: &[&str]) -> Run {
+    let out = Command::new(env!("CARGO_BIN_EXE_orphanfree"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs");
+    Run {
+        code: out.status.code().expect("exited normally, not by a signal"),
+        stdout: String::from_utf8(out.stdout).expect("utf-8 stdout"),
+        stderr: String::from_utf8(out.stderr).expect("utf-8 stderr"),
+    }
+}
+
+/// A fresh directory in the temp directory.
+fn temp_dir() -> PathBuf {
+    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+    let dir = std::env::temp_dir().join(format!(
+        "orphanfree-cli-net-{}-{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, AtomicOrdering::Relaxed)
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Writes `text` to a fresh file.
+fn temp_file(name: &str, text: &str) -> PathBuf {
+    let path = temp_dir().join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn s(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+const UNIFORM_LS: &str =
+    r#"{"distance": "ls", "domain": [[0, 0], [1, 1]], "metric": {"type": "uniform", "tensor": [1, 0, 1]}}"#;
+const ANISOTROPIC_DW: &str =
+    r#"{"distance": "dw", "domain": [[0, 0], [2, 1]], "metric": {"type": "uniform", "tensor": [4, 1, 1]}}"#;
+const PL_LS: &str = "examples/pl_metric_ls.json";
+
+/// Runs `net` on `input` with `extra`, expecting success with OUT.json on stdout and
+/// nothing on stderr; returns the text and the parsed result.
+fn net(input: &Path, extra: &[&str]) -> (String, Input) {
+    let mut args = vec!["net", s(input)];
+    args.extend_from_slice(extra);
+    let r = run(&args);
+    assert_eq!(r.code, 0, "{args:?}: {}", r.stderr);
+    assert!(r.stderr.is_empty(), "quiet without --until-certified: {}", r.stderr);
+    let parsed = parse_input(&r.stdout).unwrap_or_else(|e| panic!("OUT.json re-reads: {e}\n{}", r.stdout));
+    (r.stdout, parsed)
+}
+
+/// The `net` object of a result.
+fn info(out: &Input) -> orphanfree::io::NetInfo {
+    out.net.expect("OUT.json has a net object")
+}
+
+/// Parses stdout as exactly one line of JSON and checks its keys, in order.
+fn json(r: &Run, keys: &[&str]) -> Value {
+    assert_eq!(r.stdout.lines().count(), 1, "one line of JSON: {}", r.stdout);
+    let v: Value = serde_json::from_str(&r.stdout).unwrap_or_else(|e| panic!("{e}: {}", r.stdout));
+    let found: Vec<&str> = v.as_object().expect("an object").keys().map(String::as_str).collect();
+    let mut sorted = keys.to_vec();
+    sorted.sort_unstable();
+    assert_eq!(found, sorted, "exactly these keys: {}", r.stdout);
+    // `Value` sorts keys, so the declared order is checked on the text
+    let positions: Vec<usize> = keys
+        .iter()
+        .map(|k| r.stdout.find(&format!("\"{k}\":")).unwrap())
+        .collect();
+    assert!(
+        positions.windows(2).all(|w| w[0] < w[1]),
+        "key order {keys:?}: {}",
+        r.stdout
+    );
+    v
+}
+
+fn check_net(input: &Path, eps: f64, extra: &[&str]) -> (Run, Value) {
+    let eps = format!("{eps:?}");
+    let mut args = vec!["check-net", s(input), "--eps", &eps, "--json"];
+    args.extend_from_slice(extra);
+    let r = run(&args);
+    let v = json(&r, &["is_net", "cover", "packing"]);
+    let cover: Vec<&str> = v["cover"].as_object().unwrap().keys().map(String::as_str).collect();
+    assert_eq!(cover, ["bound", "counterexample", "holds"]);
+    assert!(r.stdout.contains(r#""cover":{"holds":"#) && r.stdout.contains(r#","packing":{"holds":"#));
+    let packing: Vec<&str> = v["packing"].as_object().unwrap().keys().map(String::as_str).collect();
+    assert_eq!(packing, ["holds", "pair"]);
+    let is_net = v["is_net"].as_bool().unwrap();
+    assert_eq!(
+        is_net,
+        v["cover"]["holds"].as_bool().unwrap() && v["packing"]["holds"].as_bool().unwrap()
+    );
+    assert_eq!(r.code, if is_net { 0 } else { 1 }, "{}", r.stderr);
+    (r, v)
+}
+
+const THEOREM_KEYS: [&str; 7] = [
+    "eps",
+    "is_net",
+    "sigma_lower",
+    "sigma_upper",
+    "product",
+    "threshold",
+    "theorem_applies",
+];
+
+fn theorem(input: &Path) -> Value {
+    let r = run(&["theorem", s(input), "--json"]);
+    let v = json(&r, &THEOREM_KEYS);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+    assert_eq!(r.code, if v["theorem_applies"].as_bool().unwrap() { 0 } else { 1 });
+    v
+}
+
+fn certificate(diagram: &Diagram) -> orphanfree::certify::Certificate {
+    certify(diagram, &CertifyOptions::default(), &|_, _| {}).unwrap()
+}
+
+#[test]
+fn net_count_gives_that_many_sites_with_the_packing_verified_by_the_library() {
+    for (text, n) in [(UNIFORM_LS, 12), (ANISOTROPIC_DW, 20)] {
+        let input = temp_file("metric.json", text);
+        let (_, out) = net(&input, &["--count", &n.to_string(), "--candidates", "600"]);
+        let sites = out.diagram.sites();
+        let net = info(&out);
+        // more than n only past exact ties of the farthest distance (NetBuilder's docs)
+        assert!(sites.len() >= n, "{} < {n}", sites.len());
+        assert_eq!(net.count, sites.len());
+        assert_eq!(check_packing(&out.diagram, net.eps).unwrap(), Packing::Holds);
+        // eps_bound is the certificate's rigorous whole-domain bound for these sites
+        assert_eq!(net.eps_bound, certificate(&out.diagram).stats.eps_upper);
+        // the whole domain holds the candidates: its bound cannot be below their radius
+        // (up to the enclosures' last-bit rounding)
+        assert!(net.eps_bound >= net.eps * (1.0 - 1e-12), "{net:?}");
+    }
+}
+
+#[test]
+fn out_json_keeps_the_input_reads_back_exactly_and_every_command_accepts_it() {
+    let input = temp_file("metric.json", ANISOTROPIC_DW);
+    let out_path = temp_dir().join("out.json");
+    let r = run(&[
+        "net",
+        s(&input),
+        "--count",
+        "9",
+        "--candidates",
+        "400",
+        "-o",
+        s(&out_path),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.is_empty() && r.stderr.is_empty(), "-o writes only the file");
+    let text = std::fs::read_to_string(&out_path).unwrap();
+    // the same result as on stdout, bit for bit
+    let (stdout_text, _) = net(&input, &["--count", "9", "--candidates", "400"]);
+    assert_eq!(text, stdout_text);
+    let keys: Vec<usize> = ["\"distance\"", "\"domain\"", "\"sites\"", "\"metric\"", "\"net\""]
+        .iter()
+        .map(|k| text.find(k).unwrap_or_else(|| panic!("{k} in {text}")))
+        .collect();
+    assert!(keys.windows(2).all(|w| w[0] < w[1]), "key order: {text}");
+    let parts = parse_parts(&text).unwrap();
+    let given = parse_parts(ANISOTROPIC_DW).unwrap();
+    assert_eq!(parts.distance, given.distance);
+    assert_eq!(parts.domain, given.domain);
+    assert_eq!(format!("{:?}", parts.metric), format!("{:?}", given.metric));
+    let net = parts.net.unwrap();
+    assert_eq!(net.count, parts.sites.as_ref().unwrap().len());
+    // certify reads it, and its bound is eps_bound, bit for bit
+    let r = run(&["certify", s(&out_path), "--json"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v: Value = serde_json::from_str(&r.stdout).unwrap();
+    assert_eq!(v["verdict"], "certified");
+    assert_eq!(v["stats"]["eps_upper"].as_f64().unwrap(), net.eps_bound);
+    assert_eq!(v["stats"]["sites"].as_u64().unwrap() as usize, net.count);
+    // the other commands accept the net object too
+    assert_eq!(run(&["walk", s(&out_path), "--grid", "8"]).code, 0);
+    assert_ne!(run(&["theorem", s(&out_path)]).code, 2);
+    assert_ne!(run(&["check-net", s(&out_path), "--eps", "0.5"]).code, 2);
+    // and a net can be grown from a net: its sites are the seeds
+    let (_, grown) = net_from(&out_path, 15);
+    assert_eq!(&grown.diagram.sites()[..9], &parts.sites.unwrap()[..]);
+}
+
+fn net_from(input: &Path, n: usize) -> (String, Input) {
+    net(input, &["--count", &n.to_string(), "--candidates", "400"])
+}
+
+#[test]
+fn input_sites_seed_the_net_and_growing_repeats_the_greedy_order() {
+    let seeded = temp_file(
+        "seeded.json",
+        &UNIFORM_LS.replace(r#""metric""#, r#""sites": [[0.1, 0.9], [0.8, 0.25]], "metric""#),
+    );
+    let (_, out) = net(&seeded, &["--count", "7", "--candidates", "300"]);
+    assert_eq!(&out.diagram.sites()[..2], &[[0.1, 0.9], [0.8, 0.25]]);
+    assert!(out.diagram.sites().len() >= 7);
+    // the greedy order over fixed candidates is deterministic, so a smaller net is a
+    // prefix of a larger one, and growing a net from its own sites gives the larger net:
+    // what `--until-certified` relies on
+    let pl = Path::new(PL_LS);
+    let (_, small) = net(pl, &["--count", "10", "--candidates", "2000"]);
+    let (_, large) = net(pl, &["--count", "25", "--candidates", "2000"]);
+    assert_eq!(&large.diagram.sites()[..10], small.diagram.sites());
+    let (small_text, _) = net(pl, &["--count", "10", "--candidates", "2000"]);
+    let (_, regrown) = net(
+        &temp_file("small.json", &small_text),
+        &["--count", "25", "--candidates", "2000"],
+    );
+    assert_eq!(regrown.diagram.sites(), large.diagram.sites());
+    assert_eq!(info(&regrown).eps, info(&large).eps);
+}
+
+#[test]
+fn net_eps_reaches_that_cover_radius_over_the_candidates() {
+    let input = temp_file("metric.json", ANISOTROPIC_DW);
+    for e in [0.5, 0.3] {
+        let (_, out) = net(&input, &["--eps", &e.to_string(), "--candidates", "800"]);
+        let net = info(&out);
+        assert!(net.eps <= e, "{} > {e}", net.eps);
+        assert_eq!(check_packing(&out.diagram, net.eps).unwrap(), Packing::Holds);
+    }
+}
+
+#[test]
+fn until_certified_finds_a_bracketed_smallest_count() {
+    // a uniform metric is certified at the start: 16 sites, one run
+    let input = temp_file("metric.json", UNIFORM_LS);
+    let r = run(&["net", s(&input), "--until-certified", "--candidates", "500"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+    assert!(r.stderr.starts_with("net: certified at 16 sites"), "{}", r.stderr);
+    assert!(r.stderr.contains("after 1 certify run;"), "{}", r.stderr);
+    assert_eq!(parse_input(&r.stdout).unwrap().diagram.sites().len(), 16);
+    // the anisotropic piecewise-linear example needs more; the result is certified and
+    // the count below it (in the same greedy sequence) is not
+    let out_path = temp_dir().join("certified.json");
+    let r = run(&[
+        "net",
+        PL_LS,
+        "--until-certified",
+        "--candidates",
+        "4096",
+        "-o",
+        s(&out_path),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.is_empty());
+    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+    assert!(r.stderr.contains("not a proven minimum"), "{}", r.stderr);
+    let out = parse_input(&std::fs::read_to_string(&out_path).unwrap()).unwrap();
+    let n = out.diagram.sites().len();
+    assert!(n > 16, "{n}");
+    assert!(
+        r.stderr.starts_with(&format!("net: certified at {n} sites (")),
+        "{}",
+        r.stderr
+    );
+    let c = certificate(&out.diagram);
+    assert_eq!(c.verdict, Verdict::Certified);
+    assert_eq!(info(&out).eps_bound, c.stats.eps_upper);
+    let (_, below) = net(
+        Path::new(PL_LS),
+        &["--count", &(n - 1).to_string(), "--candidates", "4096"],
+    );
+    assert_eq!(below.diagram.sites().len(), n - 1);
+    assert_ne!(certificate(&below.diagram).verdict, Verdict::Certified);
+    // a cap below that count: exit 1, nothing written, one line saying so
+    let r = run(&[
+        "net",
+        PL_LS,
+        "--until-certified",
+        "--candidates",
+        "4096",
+        "--max-count",
+        "17",
+    ]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(r.stdout.is_empty(), "{}", r.stdout);
+    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+    assert!(
+        r.stderr.starts_with("net: no certified net up to --max-count 17 sites"),
+        "{}",
+        r.stderr
+    );
+}
+
+#[test]
+fn check_net_proves_the_cover_at_a_greedy_nets_own_bound() {
+    let input = temp_file("metric.json", UNIFORM_LS);
+    // five sites (a central one and the four corners): the fifth insertion drops the
+    // cover radius from about 0.70 to about 0.49, so the packing still holds at the
+    // certificate's bound and the sites are a net at eps_bound
+    let (text, out) = net(&input, &["--count", "5", "--candidates", "2000"]);
+    let five = temp_file("five.json", &text);
+    let bound = info(&out).eps_bound;
+    let (_, v) = check_net(&five, bound, &[]);
+    assert_eq!(v["is_net"], true, "{v}");
+    assert_eq!(v["cover"]["bound"].as_f64().unwrap(), bound);
+    assert!(v["cover"]["counterexample"].is_null() && v["packing"]["pair"].is_null());
+    // in general the cover half always holds at a net's own bound (the same certificate);
+    // the packing at that larger radius is what the library decides
+    let (text, out) = net(&input, &["--count", "30", "--candidates", "2000"]);
+    let thirty = temp_file("thirty.json", &text);
+    let bound = info(&out).eps_bound;
+    let (_, v) = check_net(&thirty, bound, &[]);
+    assert_eq!(v["cover"]["holds"], true);
+    let packing = check_packing(&out.diagram, bound).unwrap();
+    assert_eq!(v["packing"]["holds"].as_bool().unwrap(), packing.holds());
+    if let Packing::Violated { i, j } = packing {
+        assert_eq!(v["packing"]["pair"], serde_json::json!([i, j]));
+    }
+}
+
+#[test]
+fn check_net_rejects_near_coincident_sites_and_finds_exact_counterexamples() {
+    let close = temp_file(
+        "close.json",
+        &UNIFORM_LS.replace(
+            r#""metric""#,
+            r#""sites": [[0.5, 0.5], [0.500000001, 0.5], [0.1, 0.1], [0.9, 0.9]], "metric""#,
+        ),
+    );
+    let (_, v) = check_net(&close, 0.1, &["--grid", "16"]);
+    assert_eq!(v["is_net"], false);
+    assert_eq!(v["packing"]["holds"], false);
+    assert_eq!(v["packing"]["pair"], serde_json::json!([0, 1]));
+    // four sites cannot cover the unit square at 0.1: a point farther than 0.1 from
+    // every site, which the library confirms exactly
+    assert_eq!(v["cover"]["holds"], false);
+    let p = v["cover"]["counterexample"].as_array().expect("a counterexample");
+    let p = [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()];
+    let diagram = parse_input(&std::fs::read_to_string(&close).unwrap()).unwrap().diagram;
+    for site in 0..diagram.sites().len() {
+        assert_eq!(diagram.compare_radius(site, p, 0.1).unwrap(), Ordering::Greater);
+    }
+    // the human summary says the same
+    let r = run(&["check-net", s(&close), "--eps", "0.1", "--grid", "16"]);
+    assert_eq!(r.code, 1);
+    assert!(
+        r.stdout.starts_with("asymmetric eps-net at eps = 0.1: no\n"),
+        "{}",
+        r.stdout
+    );
+    assert!(r.stdout.contains("cover: fails: the point ("), "{}", r.stdout);
+    assert!(r.stdout.contains("packing: fails: sites 0 and 1 have"), "{}", r.stdout);
+}
+
+#[test]
+fn check_net_says_when_the_cover_is_neither_proven_nor_refuted() {
+    // one site at the centre: the cover radius is sqrt(1/2), attained at the corners;
+    // the f64 nearest sqrt(1/2) lies above it but below the certificate's bound
+    let one = temp_file(
+        "one.json",
+        &UNIFORM_LS.replace(r#""metric""#, r#""sites": [[0.5, 0.5]], "metric""#),
+    );
+    let eps = 0.5f64.sqrt();
+    let (r, v) = check_net(&one, eps, &["--grid", "16"]);
+    assert_eq!(v["cover"]["holds"], false);
+    assert!(v["cover"]["counterexample"].is_null());
+    assert!(v["cover"]["bound"].as_f64().unwrap() > eps);
+    assert_eq!(v["packing"]["holds"], true);
+    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+    assert!(r.stderr.contains("neither proven nor refuted"), "{}", r.stderr);
+    // at the bound itself it is proven
+    let (_, v) = check_net(&one, v["cover"]["bound"].as_f64().unwrap(), &[]);
+    assert_eq!(v["is_net"], true);
+}
+
+#[test]
+fn theorem_json_and_an_applying_theorem_agrees_with_the_certificate() {
+    // uniform metric (sigma = 0) and a net at its own bound: Theorem 2 applies
+    let input = temp_file("metric.json", UNIFORM_LS);
+    let (text, out) = net(&input, &["--count", "5", "--candidates", "2000"]);
+    let five = temp_file("five.json", &text);
+    let v = theorem(&five);
+    assert_eq!(v["theorem_applies"], true, "{v}");
+    assert_eq!(v["eps"].as_f64().unwrap(), info(&out).eps_bound);
+    assert_eq!(v["sigma_lower"].as_f64(), Some(0.0));
+    assert_eq!(v["sigma_upper"].as_f64(), Some(0.0));
+    assert_eq!(v["product"].as_f64(), Some(0.0));
+    assert_eq!(v["threshold"].as_f64().unwrap(), orphanfree::net::ls_threshold());
+    let c = certificate(&out.diagram);
+    assert!(c.witnesses.is_empty() && c.orphans.is_empty(), "the theorem is a proof");
+    // the piecewise-linear example: a rigorous sigma, a finite product, and the theorem
+    // does not apply to a small net
+    let (text, _) = net(Path::new(PL_LS), &["--count", "24", "--candidates", "2000"]);
+    let pl = temp_file("pl.json", &text);
+    let v = theorem(&pl);
+    assert_eq!(v["theorem_applies"], false);
+    let (lower, upper) = (v["sigma_lower"].as_f64().unwrap(), v["sigma_upper"].as_f64().unwrap());
+    assert!(0.0 < lower && lower <= upper, "{v}");
+    assert!(v["product"].as_f64().unwrap() >= v["eps"].as_f64().unwrap() * upper * (1.0 - 1e-15));
+    // a piecewise-constant jump: sigma is infinite, written as null (valid JSON)
+    let v = theorem(Path::new("examples/pc_jump_dw.json"));
+    assert_eq!(v["theorem_applies"], false);
+    assert!(
+        v["sigma_lower"].is_null() && v["sigma_upper"].is_null() && v["product"].is_null(),
+        "{v}"
+    );
+    assert_eq!(v["threshold"].as_f64().unwrap(), orphanfree::net::dw_threshold());
+    // the summaries name the theorem and say why
+    let r = run(&["theorem", s(&five)]);
+    assert_eq!(r.code, 0);
+    assert!(r.stdout.starts_with("Theorem 2 (Labelle/Shewchuk)"), "{}", r.stdout);
+    assert!(r.stdout.contains("applies: yes"), "{}", r.stdout);
+    let r = run(&["theorem", "examples/pc_jump_dw.json"]);
+    assert_eq!(r.code, 1);
+    assert!(r.stdout.starts_with("Theorem 1 (Du/Wang)"), "{}", r.stdout);
+    assert!(
+        r.stdout.contains("applies: no: ") && r.stdout.contains("sigma is infinite"),
+        "{}",
+        r.stdout
+    );
+}
+
+/// Checks the bad-input contract: exit 2, nothing on stdout, one line on stderr
+/// starting `error: ` that contains every `needle`.
+fn assert_rejected(args: &[&str], needles: &[&str]) {
+    let r = run(args);
+    assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+    assert!(r.stdout.is_empty(), "stdout: {}", r.stdout);
+    assert_eq!(r.stderr.lines().count(), 1, "one line: {}", r.stderr);
+    assert!(r.stderr.starts_with("error: "), "{}", r.stderr);
+    for needle in needles {
+        assert!(r.stderr.contains(needle), "{needle:?} not in {}", r.stderr);
+    }
+    assert!(!r.stderr.contains("panicked"), "{}", r.stderr);
+}
+
+#[test]
+fn bad_input_exits_two_with_one_line_naming_the_item() {
+    let per_site = temp_file(
+        "per_site.json",
+        r#"{"distance": "ls", "domain": [[0, 0], [1, 1]], "sites": [[0.2, 0.5], [0.7, 0.5]],
+            "metric": {"type": "per_site", "tensors": [[1, 0, 1], [2, 0, 1]]}}"#,
+    );
+    assert_rejected(
+        &["net", s(&per_site), "--count", "5"],
+        &["per_site.json", "per_site metric"],
+    );
+    let outside = temp_file(
+        "outside.json",
+        &UNIFORM_LS.replace(r#""metric""#, r#""sites": [[0.2, 0.5], [1.7, 0.5]], "metric""#),
+    );
+    assert_rejected(
+        &["net", s(&outside), "--count", "5"],
+        &["outside.json", "site 1", "outside the domain"],
+    );
+    let duplicate = temp_file(
+        "duplicate.json",
+        &UNIFORM_LS.replace(r#""metric""#, r#""sites": [[0.2, 0.5], [0.2, 0.5]], "metric""#),
+    );
+    assert_rejected(
+        &["net", s(&duplicate), "--until-certified"],
+        &["site 1", "coincides with site 0"],
+    );
+    let uniform = temp_file("uniform.json", UNIFORM_LS);
+    assert_rejected(&["net", s(&uniform), "--eps", "NaN"], &["--eps"]);
+    assert_rejected(&["net", s(&uniform), "--eps", "-1"], &["--eps"]);
+    assert_rejected(&["check-net", s(&uniform), "--eps", "0.1"], &["uniform.json", "sites"]);
+    assert_rejected(&["check-net", "examples/uniform.json", "--eps", "inf"], &["--eps"]);
+    assert_rejected(&["theorem", s(&uniform)], &["uniform.json", "sites"]);
+    let malformed = temp_file(
+        "malformed.json",
+        "{\"distance\": \"ls\",\n \"domain\": [[0, 0] [1, 1]]}",
+    );
+    for command in ["net", "check-net", "theorem"] {
+        let mut args = vec![command, s(&malformed)];
+        match command {
+            "net" => args.extend(["--count", "3"]),
+            "check-net" => args.extend(["--eps", "0.1"]),
+            _ => {}
+        }
+        assert_rejected(&args, &["malformed.json", "invalid JSON", "line 2 column"]);
+    }
+    assert_rejected(
+        &["net", "no/such/file.json", "--count", "3"],
+        &["no/such/file.json", "cannot read"],
+    );
+    assert_rejected(
+        &["net", s(&uniform), "--count", "3", "-o", "no/such/dir/out.json"],
+        &["no/such/dir/out.json", "cannot write"],
+    );
+}
+
+#[test]
+fn usage_errors_exit_two_and_help_exits_zero() {
+    for command in ["net", "check-net", "theorem"] {
+        let r = run(&[command, "--help"]);
+        assert_eq!(r.code, 0);
+        assert!(r.stdout.contains("Usage: orphanfree "), "{}", r.stdout);
+    }
+    let uniform = "examples/uniform.json";
+    for args in [
+        vec!["net", uniform],
+        vec!["net", uniform, "--count", "3", "--eps", "0.1"],
+        vec!["net", uniform, "--count", "3", "--max-count", "9"],
+        vec!["net", uniform, "--count", "0"],
+        vec!["check-net", uniform],
+        vec!["theorem"],
+    ] {
+        let r = run(&args);
+        assert_eq!(r.code, 2, "{args:?}");
+        assert!(r.stdout.is_empty());
+        assert!(r.stderr.starts_with("error:"), "{}", r.stderr);
+    }
+}

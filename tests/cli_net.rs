@@ -142,7 +142,8 @@ fn theorem(input: &Path) -> Value {
 }
 
 fn certificate(diagram: &Diagram) -> orphanfree::certify::Certificate {
-    certify(diagram, &CertifyOptions::default(), &|_, _| {}).unwrap()
+    // the CLI refines final cells twice more for the cover bound
+    certify(diagram, &CertifyOptions::default().cover_depth(2), &|_, _| {}).unwrap()
 }
 
 #[test]

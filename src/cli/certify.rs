@@ -21,6 +21,10 @@ pub struct CertifyArgs {
     /// How many times a root cell may be split in four.
     #[arg(long, value_name = "D", default_value_t = 10, value_parser = clap::value_parser!(u32).range(0..=30))]
     pub max_depth: u32,
+    /// Extra refinement of the final cells, only to tighten the cover-radius bound
+    /// `eps_upper` (each level costs about 4x their enclosures).
+    #[arg(long, value_name = "K", default_value_t = super::COVER_DEPTH, value_parser = clap::value_parser!(u32).range(0..=8))]
+    pub cover_depth: u32,
 }
 
 #[derive(Serialize)]
@@ -82,7 +86,7 @@ pub fn run(diagram: &Diagram, args: &CertifyArgs) -> Result<(Certificate, f64), 
         );
     }
     let start = Instant::now();
-    let options = CertifyOptions::default().max_depth(args.max_depth);
+    let options = CertifyOptions::default().max_depth(args.max_depth).cover_depth(args.cover_depth);
     let result = certify(diagram, &options, &|done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);

@@ -11,10 +11,15 @@ use orphanfree::Diagram;
 use serde::Serialize;
 use std::io::{IsTerminal, Write};
 
+/// Extra refinement of the certificate's final cells for the cover bound `eps_upper`
+/// that every command reports (see `CertifyOptions::cover_depth`); `certify --cover-depth`
+/// overrides it.
+pub const COVER_DEPTH: u32 = 2;
+
 /// The certificate without a progress bar (the commands built on it print their own
 /// result only).
 pub fn certify_quietly(diagram: &Diagram, max_depth: u32) -> Result<Certificate, orphanfree::InputError> {
-    certify(diagram, &CertifyOptions::default().max_depth(max_depth), &|_, _| {})
+    certify(diagram, &CertifyOptions::default().max_depth(max_depth).cover_depth(COVER_DEPTH), &|_, _| {})
 }
 
 /// Prints `value` as one line of JSON on stdout (field order is key order).

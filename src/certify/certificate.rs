@@ -570,7 +570,7 @@ fn root_cells(diagram: &Diagram) -> Vec<Cell> {
 /// Every combination of distance and metric is supported. The radial criterion covers
 /// the continuous ones (Labelle/Shewchuk with every metric, Du/Wang with a uniform or
 /// piecewise-linear metric). Du/Wang with a piecewise-constant metric is decided on the
-/// element boundaries ([`super::jumps`]).
+/// element boundaries (module `certify::jumps`, private; see its docs in the source).
 /// `progress(done, total)` is called from worker threads as root cells finish.
 /// Cost: about O(1) cells per site when the regions are comfortably star-shaped; cells
 /// are processed in parallel (rayon).

@@ -86,7 +86,9 @@ pub fn run(diagram: &Diagram, args: &CertifyArgs) -> Result<(Certificate, f64), 
         );
     }
     let start = Instant::now();
-    let options = CertifyOptions::default().max_depth(args.max_depth).cover_depth(args.cover_depth);
+    let options = CertifyOptions::default()
+        .max_depth(args.max_depth)
+        .cover_depth(args.cover_depth);
     let result = certify(diagram, &options, &|done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);

@@ -19,7 +19,11 @@ pub const COVER_DEPTH: u32 = 2;
 /// The certificate without a progress bar (the commands built on it print their own
 /// result only).
 pub fn certify_quietly(diagram: &Diagram, max_depth: u32) -> Result<Certificate, orphanfree::InputError> {
-    certify(diagram, &CertifyOptions::default().max_depth(max_depth).cover_depth(COVER_DEPTH), &|_, _| {})
+    certify(
+        diagram,
+        &CertifyOptions::default().max_depth(max_depth).cover_depth(COVER_DEPTH),
+        &|_, _| {},
+    )
 }
 
 /// Prints `value` as one line of JSON on stdout (field order is key order).

@@ -348,3 +348,35 @@ fn cover_refinement_tightens_the_bound_and_keeps_it_above_samples() {
         "coarse {coarse}, fine {fine}, sampled {sampled}"
     );
 }
+
+/// Regression: near-coincident sites under one tensor used to need refinement down to
+/// their separation along the whole bisector, and ended undecided at the depth limit.
+/// With identical tensors the radial criterion holds identically on the bisector.
+#[test]
+fn near_coincident_sites_with_one_tensor_are_certified_without_refinement() {
+    let mut sites = jittered_grid(&Domain::unit(), 10, 17);
+    sites.push([0.5, 0.5]);
+    sites.push([0.5 + 1e-9, 0.5]);
+    sites.push([0.5, 0.5f64.next_up()]);
+    for distance in [Distance::LabelleShewchuk, Distance::DuWang] {
+        let d = Diagram::new(
+            distance,
+            Domain::unit(),
+            sites.clone(),
+            MetricField::Uniform(t(4.0, 1.0, 1.0)),
+        )
+        .unwrap();
+        let c = run(&d);
+        assert_eq!(
+            c.verdict,
+            Verdict::Certified,
+            "{distance:?}: {} undecided",
+            c.undecided.len()
+        );
+        assert_eq!(c.stats.deepest, 0);
+    }
+    // per-site tensors that happen to be equal count as one tensor too
+    let metric = MetricField::PerSite(vec![t(2.0, 0.3, 1.0); sites.len()]);
+    let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, metric).unwrap();
+    assert_eq!(run(&d).verdict, Verdict::Certified);
+}

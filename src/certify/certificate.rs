@@ -268,6 +268,8 @@ struct Run<'a> {
     lambda_lo: f64,
     max_depth: u32,
     cover_depth: u32,
+    /// Sites with the same class have the same (plain, input) tensor.
+    tensor_class: Vec<u32>,
     /// Second pass: record the leaves of these sites.
     record: Option<&'a HashSet<usize>>,
 }
@@ -365,6 +367,12 @@ impl Run<'_> {
         if g.is_negative() {
             return Pair::Dominated(v);
         }
+        if self.tensor_class[v] == self.tensor_class[w] {
+            // one tensor Q for both: g_vw = 2 (p - v)^T Q f + f^T Q f with f = v - w, so on
+            // the bisector the half radial derivative (p - v)^T Q f is -f^T Q f / 2 < 0,
+            // and likewise for w: the criterion holds identically
+            return Pair::Safe;
+        }
         // half the radial derivatives: (p-w)^T Qw (p-v) - (p-v)^T Qv (p-v), and the mirror
         let safe = Centered::bilinear(qw, &a, &b).sub(&dv).range(h).is_negative()
             && Centered::bilinear(qv, &b, &a).sub(&dw).range(h).is_negative();
@@ -432,12 +440,14 @@ impl Run<'_> {
             let local = self.local(&cell, c, h);
             let ranges: Vec<Interval> = cands.iter().map(|&s| self.distance_range(s, c, h, &local)).collect();
             let u = ranges.iter().map(|r| r.hi()).fold(f64::INFINITY, f64::min);
-            let kept: Vec<usize> = cands
+            let mut by_bound: Vec<(f64, usize)> = cands
                 .iter()
                 .zip(&ranges)
                 .filter(|(_, r)| r.lo() <= u)
-                .map(|(&s, _)| s)
+                .map(|(&s, r)| (r.hi(), s))
                 .collect();
+            by_bound.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            let kept: Vec<usize> = by_bound.into_iter().map(|(_, s)| s).collect();
             let (kept, failing) = self.sift(kept, c, h, &local);
             let leaf = match failing {
                 // piecewise-constant Du/Wang: nothing to prove inside cells, but shared
@@ -512,19 +522,26 @@ impl Run<'_> {
         h: [f64; 2],
         local: &[LocalMetric],
     ) -> (Vec<usize>, Option<(usize, usize)>) {
+        // `kept` comes sorted by upper bound, so strong sites dominate weak ones early and
+        // a dominated site's remaining pairs are skipped: it is nearest nowhere in the box
         let mut dominated = vec![false; kept.len()];
-        let mut fails = Vec::new();
+        let mut open = Vec::new();
         for i in 0..kept.len() {
             for j in i + 1..kept.len() {
+                if dominated[i] {
+                    break;
+                }
+                if dominated[j] {
+                    continue;
+                }
                 match self.pair(kept[i], kept[j], c, h, local) {
                     Pair::Dominated(s) => dominated[if s == kept[i] { i } else { j }] = true,
                     Pair::Safe => {}
-                    Pair::Fails => fails.push((i, j)),
+                    Pair::Fails => open.push((i, j)),
                 }
             }
         }
-        // a dominated site is nearest nowhere in the box, so its pairs cannot matter
-        let failing = fails
+        let failing = open
             .into_iter()
             .find(|&(i, j)| !dominated[i] && !dominated[j])
             .map(|(i, j)| (kept[i], kept[j]));
@@ -536,6 +553,26 @@ impl Run<'_> {
             .collect();
         (alive, failing)
     }
+}
+
+/// Equal classes mean identical plain tensors (Labelle/Shewchuk site tensors, or the one
+/// tensor of a uniform Du/Wang metric); interpolated tensors get classes of their own.
+fn tensor_classes(diagram: &Diagram) -> Vec<u32> {
+    let n = diagram.sites().len();
+    if diagram.distance() == Distance::DuWang {
+        return vec![0; n];
+    }
+    let mut seen: std::collections::HashMap<[u64; 3], u32> = std::collections::HashMap::new();
+    (0..n)
+        .map(|s| match &diagram.site_tensor(s).source {
+            crate::metric::TensorSource::Plain(t) => {
+                let key = t.entries().map(|x| (x + 0.0).to_bits());
+                let next = seen.len() as u32;
+                *seen.entry(key).or_insert(next)
+            }
+            crate::metric::TensorSource::Interpolated { .. } => u32::MAX - s as u32,
+        })
+        .collect()
 }
 
 /// The root grid: about one cell per site, shaped like the domain.
@@ -619,6 +656,7 @@ pub fn certify(
         lambda_lo,
         max_depth: options.max_depth,
         cover_depth: options.cover_depth,
+        tensor_class: tensor_classes(diagram),
         record: None,
     };
     let roots = root_cells(diagram);

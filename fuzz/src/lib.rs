@@ -1,0 +1,128 @@
+//! Fuzz inputs and property checks for `orphanfree`, shared by the cargo-fuzz targets in
+//! `fuzz_targets/`.
+//!
+//! Each target is one line: build an input with [`arbitrary`], call its `check` function
+//! here. The inputs are raw *specifications* (which number, which point nudged by how
+//! many ulps, which tensor shape); they are resolved into concrete `f64` values before
+//! anything is checked. Their `Debug` output prints the resolved values as Rust code
+//! (`let v = [0.3, 0.7];`, `Diagram::new(...)`), so a crash printed by `cargo fuzz run`
+//! or `cargo fuzz fmt` pastes straight into a regression test (spade does the same).
+//!
+//! Every check asserts properties, not only the absence of panics:
+//!
+//! - [`predicates`]: every cascade decision equals exact-only evaluation and an
+//!   independent exact oracle, and every `Approx` bound encloses the exact value;
+//! - [`walk`]: witnesses re-verify, the walk equals the exact-only walk, nearest sites
+//!   equal brute force;
+//! - [`certify`]: witnesses re-verify, orphans are owned, a `Certified` verdict admits
+//!   no walk violation;
+//! - [`json`]: the reader never panics and a parsed diagram finds each site nearest to
+//!   itself.
+
+#![forbid(unsafe_code)]
+
+pub mod certify;
+pub mod diagram;
+pub mod json;
+pub mod num;
+pub mod oracle;
+pub mod predicates;
+pub mod walk;
+
+/// An `f64` as a Rust expression: the shortest round-trip literal (so the value reads
+/// back bit for bit), or the named constant for the non-finite values.
+pub fn lit(x: f64) -> String {
+    if x.is_nan() {
+        "f64::NAN".into()
+    } else if x == f64::INFINITY {
+        "f64::INFINITY".into()
+    } else if x == f64::NEG_INFINITY {
+        "f64::NEG_INFINITY".into()
+    } else {
+        format!("{x:?}")
+    }
+}
+
+/// A point as a Rust array expression.
+pub fn lit2(p: [f64; 2]) -> String {
+    format!("[{}, {}]", lit(p[0]), lit(p[1]))
+}
+
+/// A tensor as a Rust expression.
+pub fn lit_tensor(t: &orphanfree::Tensor) -> String {
+    let [a, b, c] = t.entries();
+    format!("Tensor::new({}, {}, {}).unwrap()", lit(a), lit(b), lit(c))
+}
+
+/// A list of points as a `vec![...]` expression.
+pub fn lit_points(ps: &[[f64; 2]]) -> String {
+    let items: Vec<String> = ps.iter().map(|&p| lit2(p)).collect();
+    format!("vec![{}]", items.join(", "))
+}
+
+#[cfg(test)]
+mod smoke {
+    //! Runs every check on a few hundred deterministic pseudo-random inputs, without
+    //! libFuzzer: `cargo test --lib` in `fuzz/`.
+
+    use arbitrary::{Arbitrary, Unstructured};
+
+    fn bytes(seed: u64, len: usize) -> Vec<u8> {
+        // xorshift64*
+        let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        (0..len)
+            .map(|_| {
+                x ^= x >> 12;
+                x ^= x << 25;
+                x ^= x >> 27;
+                (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 56) as u8
+            })
+            .collect()
+    }
+
+    fn run<T: for<'a> Arbitrary<'a>>(cases: u64, len: usize, check: impl Fn(&T)) {
+        for seed in 0..cases {
+            let data = bytes(seed, len);
+            if let Ok(input) = T::arbitrary(&mut Unstructured::new(&data)) {
+                check(&input);
+            }
+        }
+    }
+
+    #[test]
+    fn predicates() {
+        run(2000, 256, crate::predicates::check);
+    }
+
+    #[test]
+    fn walk() {
+        run(200, 512, crate::walk::check);
+    }
+
+    #[test]
+    fn certify() {
+        run(40, 512, crate::certify::check);
+    }
+
+    #[test]
+    fn json_examples() {
+        for name in ["uniform", "crossing_ls", "pc_jump_dw", "pl_smooth", "samples"] {
+            let path = format!("{}/../examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
+            let text = std::fs::read(&path).unwrap();
+            crate::json::check(&text);
+        }
+        run(500, 256, |b: &Vec<u8>| crate::json::check(b));
+    }
+
+    #[test]
+    fn debug_output_is_rust() {
+        let data = bytes(7, 512);
+        let input = crate::walk::WalkInput::arbitrary(&mut Unstructured::new(&data)).unwrap();
+        let text = format!("{input:?}");
+        println!("{text}");
+        assert!(text.contains("Diagram::new(") || text.contains("skipped"), "{text}");
+        let data = bytes(3, 256);
+        let input = crate::predicates::PredicateInput::arbitrary(&mut Unstructured::new(&data)).unwrap();
+        println!("{input:?}");
+    }
+}

@@ -1,7 +1,7 @@
 //! Sites, a metric field and a distance kind: the anisotropic Voronoi diagram, queried
 //! exactly.
 
-use crate::arith::{Approx, Sign};
+use crate::arith::{round_down, round_up, Approx, Exact, Sign};
 use crate::error::{check_finite, InputError};
 use crate::index::SiteGrid;
 use crate::metric::{check_mesh_range, lift2, Location, MetricField, Tensor, TensorAt, TensorSource};
@@ -223,14 +223,7 @@ impl Diagram {
     /// Checks that a query point is usable: finite, in the domain and, for mesh fields,
     /// in the exact point-location range.
     pub fn check_point(&self, item: impl Fn() -> String, p: [f64; 2]) -> Result<(), InputError> {
-        check_finite(&item, &p)?;
-        if !self.domain.contains(p) {
-            return Err(InputError::OutsideDomain { item: item(), point: p });
-        }
-        if self.metric.mesh().is_some() {
-            check_mesh_range(&item, p)?;
-        }
-        Ok(())
+        check_query_point(&self.domain, &self.metric, item, p)
     }
 
     /// The ways distances are compared at `p` (see [`View`]).
@@ -369,31 +362,7 @@ impl Diagram {
     }
 
     fn distance_bounds_in(&self, view: &View, p: [f64; 2], s: usize) -> (f64, f64) {
-        let t = self.view_tensor(view, s);
-        let [dx, dy] = diff(&lift2::<Approx>(p), &lift2(self.sites[s]));
-        let scaled = <Approx as Lift>::tensor(t);
-        let num = quad(&scaled.n, &dx, &dy);
-        let fast = match &scaled.den {
-            None => num.lower().zip(num.upper()),
-            Some(d) => match (num.lower(), num.upper(), d.lower(), d.upper()) {
-                (Some(nl), Some(nh), Some(dl), Some(dh)) if dl > 0.0 => {
-                    Some(((nl.max(0.0) / dh).next_down(), (nh / dl).next_up()))
-                }
-                _ => None,
-            },
-        };
-        let (lo, hi) = fast.unwrap_or_else(|| {
-            // exact, then rounded outward
-            let e = t.exact();
-            let [dx, dy] = diff(&lift2::<crate::arith::Exact>(p), &lift2(self.sites[s]));
-            let mut value = quad(&e.n, &dx, &dy).0;
-            if let Some(d) = e.den {
-                value /= d.0;
-            }
-            let x = value.to_f64();
-            (x.next_down(), x.next_up())
-        });
-        (lo.max(0.0), hi)
+        distance_enclosure(self.view_tensor(view, s), p, self.sites[s])
     }
 
     fn site_index(&self, v: usize) -> Result<[f64; 2], InputError> {
@@ -544,6 +513,52 @@ impl Diagram {
         let view = &self.views_at(p)[0];
         Ok(self.gap_in_view(view, p, v, w).flip().as_ordering())
     }
+}
+
+/// Checks that `p` is usable as a query point of a field over `domain`: finite, in the
+/// domain and, for mesh fields, in the exact point-location range.
+pub(crate) fn check_query_point(
+    domain: &Domain,
+    metric: &MetricField,
+    item: impl Fn() -> String,
+    p: [f64; 2],
+) -> Result<(), InputError> {
+    check_finite(&item, &p)?;
+    if !domain.contains(p) {
+        return Err(InputError::OutsideDomain { item: item(), point: p });
+    }
+    if metric.mesh().is_some() {
+        check_mesh_range(&item, p)?;
+    }
+    Ok(())
+}
+
+/// A rigorous enclosure `(lo, hi)` of the squared distance `(p - v)^T Q (p - v)` under
+/// the tensor `t`: the filter's error bound when it is available, else exact arithmetic
+/// rounded outward.
+pub(crate) fn distance_enclosure(t: &TensorAt, p: [f64; 2], v: [f64; 2]) -> (f64, f64) {
+    let [dx, dy] = diff(&lift2::<Approx>(p), &lift2(v));
+    let scaled = <Approx as Lift>::tensor(t);
+    let num = quad(&scaled.n, &dx, &dy);
+    let fast = match &scaled.den {
+        None => num.lower().zip(num.upper()),
+        Some(d) => match (num.lower(), num.upper(), d.lower(), d.upper()) {
+            (Some(nl), Some(nh), Some(dl), Some(dh)) if dl > 0.0 => {
+                Some(((nl.max(0.0) / dh).next_down(), (nh / dl).next_up()))
+            }
+            _ => None,
+        },
+    };
+    let (lo, hi) = fast.unwrap_or_else(|| {
+        let e = t.exact();
+        let [dx, dy] = diff(&lift2::<Exact>(p), &lift2(v));
+        let mut value = quad(&e.n, &dx, &dy).0;
+        if let Some(d) = e.den {
+            value /= d.0;
+        }
+        (round_down(&value), round_up(&value))
+    });
+    (lo.max(0.0), hi.max(0.0))
 }
 
 /// The closed triangles containing a point that lies in the mesh.

@@ -50,3 +50,23 @@ impl Scalar for Exact {
         Exact(Rational::from(&self.0 * 2u32))
     }
 }
+
+/// The smallest `f64` at least the exact rational (an upper bound, equal when exact).
+pub fn round_up(r: &Rational) -> f64 {
+    let x = r.to_f64();
+    if *r == x {
+        x
+    } else {
+        x.next_up()
+    }
+}
+
+/// The largest `f64` at most the exact rational (a lower bound, equal when exact).
+pub fn round_down(r: &Rational) -> f64 {
+    let x = r.to_f64();
+    if *r == x {
+        x
+    } else {
+        x.next_down()
+    }
+}

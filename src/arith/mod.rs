@@ -17,7 +17,7 @@ pub use cascade::{
     decide, decide_all, decide_staged, decide_traced, reset_stage_counts, stage_counts, with_exact_only, Stage,
     StageCounts,
 };
-pub use exact::Exact;
+pub use exact::{round_down, round_up, Exact};
 pub use interval::Interval;
 
 use std::cmp::Ordering;

@@ -18,8 +18,9 @@
 
 use super::check::{packing, Packing};
 use super::grid::{box_around, pruning_radius, CellGrid, MaxTree};
-use super::tensors::{approx_entries, quad_bounds, quad_f64, refs_at, source, RefLambda, SiteTensors, UNIFORM};
+use super::tensors::{approx_entries, quad_f64, refs_at, source, RefLambda, SiteTensors, UNIFORM};
 use super::{sqrt_up, StopAt};
+use crate::diagram::distance_enclosure as quad_bounds;
 use crate::metric::{MetricField, TensorAt};
 use crate::{Distance, Domain};
 use std::ops::Range;

@@ -7,7 +7,8 @@ use super::check::Packing;
 use super::farthest::Farthest;
 use super::tensors::{approx_entries, refs_at, source};
 use super::NetError;
-use crate::error::{check_finite, InputError};
+use crate::diagram::check_query_point;
+use crate::error::InputError;
 use crate::metric::{check_mesh_range, MetricField};
 use crate::{jittered_grid, Distance, Domain};
 
@@ -240,14 +241,7 @@ impl<'a> NetBuilder<'a> {
     }
 
     fn check_point(&self, item: impl Fn() -> String, p: [f64; 2]) -> Result<(), InputError> {
-        check_finite(&item, &p)?;
-        if !self.domain.contains(p) {
-            return Err(InputError::OutsideDomain { item: item(), point: p });
-        }
-        if self.metric.mesh().is_some() {
-            check_mesh_range(&item, p)?;
-        }
-        Ok(())
+        check_query_point(&self.domain, self.metric, item, p)
     }
 
     /// Under Labelle/Shewchuk a site on a piecewise-constant boundary between different

@@ -16,8 +16,8 @@
 //! The proof of the upper bound is on [`sigma_upper_piecewise_linear`].
 
 use super::sqrt_up;
-use super::tensors::{approx_entries, lambda_min_lower, rational_up, refs_at, source};
-use crate::arith::{Exact, Scalar};
+use super::tensors::{approx_entries, lambda_min_lower, refs_at, source};
+use crate::arith::{round_up, Exact, Scalar};
 use crate::metric::{Location, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear};
 use crate::Domain;
 use rug::Rational;
@@ -218,7 +218,7 @@ fn element_bound_squared(field: &PiecewiseLinear, t: usize, lambda_t: f64) -> f6
         }
     }
     let den = Rational::from(&a2 * &a2) * Exact::from_f64(lambda_t).0 * 4u32;
-    rational_up(&(num / den))
+    round_up(&(num / den))
 }
 
 /// The ratio `rho(M_b M_a^-1 - I) / ||M_a (a - b)||` for one pair, in plain `f64`

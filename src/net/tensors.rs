@@ -6,11 +6,9 @@
 //! the index of a mesh triangle (a piecewise-constant triangle's tensor, or the
 //! piecewise-linear interpolation on that triangle at the point in question).
 
-use crate::arith::{Approx, Exact, Scalar};
+use crate::arith::{round_down, round_up, Exact, Scalar};
 use crate::error::InputError;
 use crate::metric::{interpolate, lift2, MetricField, Tensor, TensorAt, TensorSource};
-use crate::predicates::forms::{diff, quad};
-use crate::predicates::Lift;
 use rug::Rational;
 
 /// The reference of the single tensor of a uniform field.
@@ -132,8 +130,8 @@ pub fn lambda_min_lower(t: &Tensor) -> f64 {
     let amc = Rational::from(&a - &c);
     let disc = Rational::from(&amc * &amc) + Rational::from(&b * &b) * 4u32;
     let trace = Rational::from(&a + &c);
-    let lmax_up = ((rational_up(&trace) + sqrt_up_f(rational_up(&disc))).next_up() / 2.0).next_up();
-    let det_lo = rational_down(&det).max(0.0);
+    let lmax_up = ((round_up(&trace) + sqrt_up_f(round_up(&disc))).next_up() / 2.0).next_up();
+    let det_lo = round_down(&det).max(0.0);
     (det_lo / lmax_up).next_down().max(0.0)
 }
 
@@ -141,59 +139,10 @@ fn sqrt_up_f(x: f64) -> f64 {
     super::sqrt_up(x)
 }
 
-/// An `f64` at least the exact rational: the conversion itself when it is exact,
-/// else one step up (`to_f64` truncates toward zero, and any conversion within one ulp
-/// would do).
-pub(crate) fn rational_up(r: &Rational) -> f64 {
-    let x = r.to_f64();
-    if *r == x {
-        x
-    } else {
-        x.next_up()
-    }
-}
-
-/// An `f64` at most the exact rational (see [`rational_up`]).
-pub(crate) fn rational_down(r: &Rational) -> f64 {
-    let x = r.to_f64();
-    if *r == x {
-        x
-    } else {
-        x.next_down()
-    }
-}
-
 /// `n0 dx^2 + 2 n1 dx dy + n2 dy^2` in plain `f64` (an estimate).
 #[inline(always)]
 pub(crate) fn quad_f64(q: &[f64; 3], dx: f64, dy: f64) -> f64 {
     q[0] * dx * dx + 2.0 * q[1] * dx * dy + q[2] * dy * dy
-}
-
-/// A rigorous enclosure `(lo, hi)` of `(p - v)^T Q (p - v)` for the tensor `t`: the
-/// filter's error bound when it is available, else exact arithmetic rounded outward.
-pub(crate) fn quad_bounds(t: &TensorAt, p: [f64; 2], v: [f64; 2]) -> (f64, f64) {
-    let [dx, dy] = diff(&lift2::<Approx>(p), &lift2(v));
-    let scaled = <Approx as Lift>::tensor(t);
-    let num = quad(&scaled.n, &dx, &dy);
-    let fast = match &scaled.den {
-        None => num.lower().zip(num.upper()),
-        Some(d) => match (num.lower(), num.upper(), d.lower(), d.upper()) {
-            (Some(nl), Some(nh), Some(dl), Some(dh)) if dl > 0.0 => {
-                Some(((nl.max(0.0) / dh).next_down(), (nh / dl).next_up()))
-            }
-            _ => None,
-        },
-    };
-    let (lo, hi) = fast.unwrap_or_else(|| {
-        let e = t.exact();
-        let [dx, dy] = diff(&lift2::<Exact>(p), &lift2(v));
-        let mut value = quad(&e.n, &dx, &dy).0;
-        if let Some(d) = e.den {
-            value /= d.0;
-        }
-        (rational_down(&value), rational_up(&value))
-    });
-    (lo.max(0.0), hi.max(0.0))
 }
 
 /// The tensors that measure distances from each site, for packing checks: `D(v, w)`

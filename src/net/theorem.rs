@@ -6,8 +6,7 @@
 
 use super::check::{check_packing, Packing};
 use super::sigma::{sigma_lower, sigma_upper, SigmaSamples};
-use super::tensors::rational_up;
-use crate::arith::{Exact, Scalar};
+use crate::arith::{round_up, Exact, Scalar};
 use crate::error::{check_finite, InputError};
 use crate::{Diagram, Distance};
 use rug::Rational;
@@ -182,7 +181,7 @@ impl TheoremCheck {
             .filter(|s| s.is_finite())
             .map(|s| Rational::from(&Exact::from_f64(eps).0 * &Exact::from_f64(s).0));
         let product = match (&exact_product, sigma_upper) {
-            (Some(p), _) => Some(rational_up(p)),
+            (Some(p), _) => Some(round_up(p)),
             (None, Some(_)) => Some(f64::INFINITY),
             (None, None) => None,
         };

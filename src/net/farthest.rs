@@ -20,7 +20,7 @@ use super::check::{packing, Packing};
 use super::grid::{box_around, pruning_radius, CellGrid, MaxTree};
 use super::tensors::{approx_entries, quad_f64, refs_at, source, RefLambda, SiteTensors, UNIFORM};
 use super::{sqrt_up, StopAt};
-use crate::diagram::distance_enclosure as quad_bounds;
+use crate::diagram::distance_enclosure;
 use crate::metric::{MetricField, TensorAt};
 use crate::{Distance, Domain};
 use std::ops::Range;
@@ -215,10 +215,10 @@ impl<'a> Farthest<'a> {
             let s = self.owner[c] as usize;
             let (p, v) = (self.pos[c], self.sites[s]);
             let upper = match &self.measure {
-                Measure::PerSite => quad_bounds(&site_tensors[s], p, v).1,
+                Measure::PerSite => distance_enclosure(&site_tensors[s], p, v).1,
                 Measure::PerCandidate(pc) => pc
                     .range(c)
-                    .map(|t| quad_bounds(&TensorAt::new(source(self.metric, pc.refs[t], p)), p, v).1)
+                    .map(|t| distance_enclosure(&TensorAt::new(source(self.metric, pc.refs[t], p)), p, v).1)
                     .fold(f64::INFINITY, f64::min),
             };
             eps = eps.max(sqrt_up(upper));

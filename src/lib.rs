@@ -13,6 +13,7 @@ pub mod metric;
 pub mod net;
 pub mod predicates;
 mod samples;
+mod scaling;
 
 pub use arith::Sign;
 pub use certify::{verify_witness, walk, SegmentVerdict, Violation, WalkReport, Witness};

@@ -262,6 +262,75 @@ mod tests {
         assert_eq!(t.mul(&t).certain_sign(), None);
     }
 
+    fn edge_values() -> Vec<f64> {
+        let tiny = f64::from_bits(1);
+        let mut v = vec![
+            0.0,
+            tiny,
+            5.0 * tiny,
+            f64::MIN_POSITIVE,
+            MIN_PRODUCT_PERMANENT,
+            1e-160,
+            0.1,
+            1.0,
+            3.0,
+            1e160,
+            2f64.powi(1023),
+            f64::MAX,
+        ];
+        let negatives: Vec<f64> = v.iter().map(|x| -x).collect();
+        v.extend(negatives);
+        v
+    }
+
+    fn exact_sign(r: &rug::Rational) -> Sign {
+        match r.cmp0() {
+            std::cmp::Ordering::Less => Sign::Negative,
+            std::cmp::Ordering::Equal => Sign::Zero,
+            std::cmp::Ordering::Greater => Sign::Positive,
+        }
+    }
+
+    /// A claimed sign must be the exact one, and claimed bounds must enclose the exact
+    /// value, for every operation at the overflow and underflow boundaries.
+    #[test]
+    fn signs_and_bounds_are_rigorous_at_overflow_and_underflow() {
+        use rug::Rational;
+        let v = edge_values();
+        let r = |x: f64| Rational::from_f64(x).expect("finite");
+        let check = |what: &str, a: Approx, exact: Rational| {
+            if let Some(s) = a.certain_sign() {
+                assert_eq!(s, exact_sign(&exact), "{what}: {a:?}");
+            }
+            if let Some(hi) = a.upper() {
+                assert!(r(hi) >= exact, "{what}: upper {hi} below the exact value");
+            }
+            if let Some(lo) = a.lower() {
+                assert!(r(lo) <= exact, "{what}: lower {lo} above the exact value");
+            }
+        };
+        for &x in &v {
+            for &y in &v {
+                let (a, b) = (Approx::from_f64(x), Approx::from_f64(y));
+                let (ra, rb) = (r(x), r(y));
+                check("a + b", a.add(&b), Rational::from(&ra + &rb));
+                check("a - b", a.sub(&b), Rational::from(&ra - &rb));
+                check("a * b", a.mul(&b), Rational::from(&ra * &rb));
+                check("2(a * b)", a.mul(&b).double(), Rational::from(&ra * &rb) * 2u32);
+                check("-(a - b)", a.sub(&b).neg(), Rational::from(&rb - &ra));
+                for &z in &[0.5, -3.0, 1e-300, 2f64.powi(1000)] {
+                    let (c, rc) = (Approx::from_f64(z), r(z));
+                    let exact = Rational::from(&ra * &rb) - Rational::from(&rc * &rc);
+                    check("a b - c c", a.mul(&b).sub(&c.mul(&c)), exact);
+                    let exact = Rational::from(&ra + &rb) * &rc;
+                    check("(a + b) c", a.add(&b).mul(&c), exact);
+                    let exact = Rational::from(&ra - &rc) * Rational::from(&rb - &rc) * 2u32;
+                    check("2 (a - c)(b - c)", a.sub(&c).mul(&b.sub(&c)).double(), exact);
+                }
+            }
+        }
+    }
+
     #[test]
     fn overflow_is_uncertain() {
         let t = Approx::from_f64(1e200);

@@ -5,6 +5,19 @@
 //! outward by one ulp (`next_down` / `next_up`), which encloses the exact result since
 //! a correctly rounded result is within half an ulp. A NaN endpoint (from `inf - inf`
 //! or `0 * inf`) widens the interval to the whole line, so an enclosure is never lost.
+//!
+//! # Infinite ends
+//!
+//! An infinite end means "unbounded on that side", never a value: a lower end is at
+//! most `f64::MAX` and an upper end at least `-f64::MAX`. Every interval is built by
+//! [`Interval::new`] (or [`Scalar::from_f64`]), which widens a lower end of `+inf` to
+//! `f64::MAX` and an upper end of `-inf` to `-f64::MAX`. That is what keeps overflow
+//! sound: when an end's exact value exceeds `f64::MAX` it rounds to `f64::MAX` or to
+//! `+inf`, and either way `f64::MAX` is a valid lower bound of it. Exact operations
+//! (negation, doubling) may overflow too, and go through the same normalisation.
+//! Underflow needs no special case: a subnormal result of `+`, `-` or doubling is exact,
+//! and one of `*` or `/` errs by at most half the smallest subnormal, which the outward
+//! step of one ulp covers.
 
 use super::Scalar;
 
@@ -22,10 +35,17 @@ impl Interval {
         hi: f64::INFINITY,
     };
 
-    /// `[lo, hi]`; the whole line if either end is NaN or `lo > hi`.
+    /// `[lo, hi]`; the whole line if either end is NaN or `lo > hi`. A lower end of
+    /// `+inf` becomes `f64::MAX` and an upper end of `-inf` becomes `-f64::MAX` (see the
+    /// module docs: an infinite end means unbounded, and a rounded `+inf` stands for a
+    /// finite value above `f64::MAX`).
+    #[inline]
     pub fn new(lo: f64, hi: f64) -> Interval {
         if lo <= hi {
-            Interval { lo, hi }
+            Interval {
+                lo: lo.min(f64::MAX),
+                hi: hi.max(-f64::MAX),
+            }
         } else {
             Interval::ENTIRE
         }
@@ -121,7 +141,7 @@ fn hull(c: [f64; 4]) -> Interval {
 
 impl Scalar for Interval {
     fn from_f64(x: f64) -> Self {
-        Interval { lo: x, hi: x }
+        Interval::new(x, x)
     }
 
     fn add(&self, rhs: &Self) -> Self {
@@ -144,10 +164,8 @@ impl Scalar for Interval {
     }
 
     fn double(&self) -> Self {
-        Interval {
-            lo: 2.0 * self.lo,
-            hi: 2.0 * self.hi,
-        }
+        // exact, except that an end may overflow: `new` keeps the enclosure
+        Interval::new(2.0 * self.lo, 2.0 * self.hi)
     }
 
     fn square(&self) -> Self {
@@ -178,6 +196,113 @@ mod tests {
                 assert!(contains(&ia.square(), &Rational::from(&ra * &ra)));
             }
         }
+    }
+
+    /// Values at the edges of the `f64` range: zero, subnormals, the smallest normal,
+    /// moderate values, and values whose doubles, sums or squares overflow.
+    fn edge_values() -> Vec<f64> {
+        let tiny = f64::from_bits(1); // 2^-1074
+        let mut v = vec![
+            0.0,
+            tiny,
+            3.0 * tiny,
+            f64::MIN_POSITIVE,
+            f64::MIN_POSITIVE - tiny,
+            1e-300,
+            1.0 / 3.0,
+            1.0,
+            2f64.powi(511),
+            2f64.powi(1022),
+            2f64.powi(1023),
+            1.5 * 2f64.powi(1023),
+            f64::MAX,
+        ];
+        let negatives: Vec<f64> = v.iter().map(|x| -x).collect();
+        v.extend(negatives);
+        v
+    }
+
+    fn rational(x: f64) -> Rational {
+        Rational::from_f64(x).expect("edge values are finite")
+    }
+
+    /// Every interval `[a, b]` with ends from [`edge_values`].
+    fn edge_intervals() -> Vec<Interval> {
+        let v = edge_values();
+        let mut out = Vec::new();
+        for &a in &v {
+            for &b in &v {
+                if a <= b {
+                    out.push(Interval::new(a, b));
+                }
+            }
+        }
+        out
+    }
+
+    /// An infinite end must mean "unbounded", never a finite value's bound.
+    fn assert_well_formed(i: &Interval) {
+        assert!(i.lo() <= i.hi(), "{i:?}");
+        assert!(i.lo() <= f64::MAX && i.hi() >= -f64::MAX, "an infinite end that is not unbounded: {i:?}");
+    }
+
+    #[test]
+    fn operations_enclose_exact_results_at_overflow_and_underflow() {
+        let intervals = edge_intervals();
+        for x in &intervals {
+            let ends = [rational(x.lo()), rational(x.hi())];
+            let neg = x.neg();
+            let dbl = x.double();
+            let sq = x.square();
+            for r in [&neg, &dbl, &sq] {
+                assert_well_formed(r);
+            }
+            for e in &ends {
+                assert!(contains(&neg, &Rational::from(-e)), "-{e} not in {neg:?}");
+                assert!(contains(&dbl, &Rational::from(e * 2u32)), "2 * {e} not in {dbl:?} (from {x:?})");
+                assert!(contains(&sq, &Rational::from(e * e)), "{e}^2 not in {sq:?}");
+            }
+            for y in &intervals {
+                let yends = [rational(y.lo()), rational(y.hi())];
+                let (sum, diff, prod) = (x.add(y), x.sub(y), x.mul(y));
+                for r in [&sum, &diff, &prod] {
+                    assert_well_formed(r);
+                }
+                for a in &ends {
+                    for b in &yends {
+                        assert!(contains(&sum, &Rational::from(a + b)), "{x:?} + {y:?} = {sum:?}");
+                        assert!(contains(&diff, &Rational::from(a - b)), "{x:?} - {y:?} = {diff:?}");
+                        assert!(contains(&prod, &Rational::from(a * b)), "{x:?} * {y:?} = {prod:?}");
+                    }
+                }
+                if y.lo() > 0.0 {
+                    let quo = x.div_positive(y);
+                    assert_well_formed(&quo);
+                    for a in &ends {
+                        for b in &yends {
+                            assert!(contains(&quo, &Rational::from(a / b)), "{x:?} / {y:?} = {quo:?}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn an_overflowing_double_stays_an_enclosure() {
+        // the defect that once made a certificate unsound: 2 * [2^1023, 2^1023] became
+        // [inf, inf], and adding a negative number then gave a finite lower end that
+        // exceeded the exact value
+        let big = Interval::from_f64(2f64.powi(1023));
+        let d = big.double();
+        assert_eq!(d.lo(), f64::MAX);
+        assert_eq!(d.hi(), f64::INFINITY);
+        let shifted = d.add(&Interval::from_f64(-f64::MAX));
+        let exact = Rational::from(rational(2f64.powi(1023)) * 2u32) - rational(f64::MAX);
+        assert!(contains(&shifted, &exact), "{shifted:?}");
+        // an infinite f64 can only stand for an unbounded value
+        assert_eq!(Interval::from_f64(f64::INFINITY).lo(), f64::MAX);
+        assert_eq!(Interval::from_f64(f64::NEG_INFINITY).hi(), -f64::MAX);
     }
 
     #[test]

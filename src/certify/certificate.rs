@@ -31,19 +31,22 @@
 //! the exact `f64` input. The cells also give an upper bound on the cover radius: every
 //! point of `C` is within `min_s hi(d_s, C)` of some site.
 
+use super::budget::{Budget, Exhausted};
 use super::centered::Centered;
 use super::jumps::check_boundaries;
 use super::linear::{self, LinearModel, LocalMetric};
 use super::orphans::orphans_of;
-use super::walk::{segment_verdict, SegmentVerdict};
+use super::probe::Probe;
 use super::witness::Witness;
 use crate::arith::{Interval, Scalar};
 use crate::diagram::{Diagram, Distance};
 use crate::error::InputError;
 use crate::metric::{MetricField, ScaledTensor};
+use crate::scaling::Scale;
 use rayon::prelude::*;
 use std::collections::HashSet;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Duration;
 
 /// What the certificate proved.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -97,6 +100,10 @@ pub struct CertifyStats {
     pub deepest: u32,
     /// The depth limit used.
     pub max_depth: u32,
+    /// Which limit of the budget stopped the run, if one did. The verdict is then
+    /// `Undecided` (every cell not examined is listed as undecided) unless a witness was
+    /// found, and orphans are not searched for.
+    pub exhausted: Option<Exhausted>,
 }
 
 /// The outcome of [`certify`].
@@ -119,15 +126,21 @@ pub struct Certificate {
 pub struct CertifyOptions {
     max_depth: u32,
     cover_depth: u32,
+    max_cells: Option<u64>,
+    time_limit: Option<Duration>,
 }
 
 impl Default for CertifyOptions {
     /// Depth limit 10 (a root cell may be refined into 4^10, about a million, pieces);
-    /// no extra refinement for the cover bound.
+    /// no extra refinement for the cover bound; a budget of
+    /// [`CertifyOptions::DEFAULT_CELLS_PER_SITE`] cells per site plus
+    /// [`CertifyOptions::DEFAULT_CELLS_BASE`]; no time limit.
     fn default() -> Self {
         CertifyOptions {
             max_depth: 10,
             cover_depth: 0,
+            max_cells: None,
+            time_limit: None,
         }
     }
 }
@@ -145,6 +158,40 @@ impl CertifyOptions {
     pub fn cover_depth(mut self, depth: u32) -> Self {
         self.cover_depth = depth;
         self
+    }
+
+    /// Cells per site in the default cell budget. Certificates of orphan-free diagrams
+    /// typically examine 20 to 100 cells per site; the budget is a safety net against
+    /// inputs that would refine whole areas to the depth limit.
+    pub const DEFAULT_CELLS_PER_SITE: u64 = 1000;
+
+    /// The fixed part of the default cell budget.
+    pub const DEFAULT_CELLS_BASE: u64 = 1_000_000;
+
+    /// The most cells the run may examine (both passes together; default
+    /// `DEFAULT_CELLS_PER_SITE * sites + DEFAULT_CELLS_BASE`; `u64::MAX` for no limit).
+    /// When it is reached, every cell not yet examined is reported undecided and
+    /// [`CertifyStats::exhausted`] says so.
+    pub fn max_cells(mut self, cells: u64) -> Self {
+        self.max_cells = Some(cells);
+        self
+    }
+
+    /// The longest the run may take (default: no limit), with the same effect as the
+    /// cell limit when it is reached. Checked before each cell, so a run overshoots it
+    /// by at most one cell's work per thread.
+    pub fn time_limit(mut self, limit: Duration) -> Self {
+        self.time_limit = Some(limit);
+        self
+    }
+
+    /// The cell budget for a diagram of `sites` sites.
+    fn cells_for(&self, sites: usize) -> u64 {
+        self.max_cells.unwrap_or_else(|| {
+            (sites as u64)
+                .saturating_mul(Self::DEFAULT_CELLS_PER_SITE)
+                .saturating_add(Self::DEFAULT_CELLS_BASE)
+        })
     }
 }
 
@@ -242,6 +289,17 @@ struct Partial {
     suspects: Vec<usize>,
     /// Leaves whose candidates include a recorded site (second pass only).
     recorded: Vec<Leaf>,
+    /// The budget ran out before this root cell was finished.
+    stopped: bool,
+}
+
+impl Partial {
+    /// A cell left unexamined because the budget ran out: undecided, and with no bound
+    /// on the cover radius.
+    fn open(&mut self, cell: &Cell) {
+        self.undecided.push([cell.lo, cell.hi]);
+        self.eps2 = f64::INFINITY;
+    }
 }
 
 /// A leaf cell and the sites that can be nearest in it.
@@ -250,6 +308,14 @@ pub(crate) struct Leaf {
     pub lo: [f64; 2],
     pub hi: [f64; 2],
     pub kept: Vec<usize>,
+}
+
+/// What happens to a cell after its candidates are sifted.
+enum Step {
+    /// Refine it into quarters.
+    Split,
+    /// Keep it as a final cell.
+    Leaf,
 }
 
 /// What a candidate pair does in a cell.
@@ -263,7 +329,10 @@ enum Pair {
 }
 
 struct Run<'a> {
+    /// The diagram worked on: the input rescaled by `probe.scale`.
     diagram: &'a Diagram,
+    /// Finds witnesses and reports them in the input's coordinates.
+    probe: Probe<'a>,
     model: Model,
     lambda_lo: f64,
     max_depth: u32,
@@ -272,6 +341,8 @@ struct Run<'a> {
     tensor_class: Vec<u32>,
     /// Second pass: record the leaves of these sites.
     record: Option<&'a HashSet<usize>>,
+    /// Cells and time left.
+    budget: Budget,
 }
 
 fn offset(c: [f64; 2], s: [f64; 2]) -> [Interval; 2] {
@@ -414,86 +485,150 @@ impl Run<'_> {
     }
 
     fn witness_in(&self, cell: &Cell, pair: (usize, usize)) -> Option<Witness> {
-        for q in cell.points() {
-            if self.diagram.check_point(String::new, q).is_err() {
-                continue;
-            }
-            for v in self.diagram.nearest_unchecked(q) {
-                if v != pair.0 && v != pair.1 {
-                    continue;
-                }
-                if let SegmentVerdict::Leaves(w) = segment_verdict(self.diagram, v, q) {
-                    return Some(w);
-                }
-            }
-        }
-        None
+        cell.points()
+            .into_iter()
+            .find_map(|q| self.probe.witness(pair.0, q).or_else(|| self.probe.witness(pair.1, q)))
     }
 
     fn root(&self, root: Cell) -> Partial {
         let mut out = Partial::default();
-        let mut stack = vec![(root, self.root_candidates(&root))];
+        let candidates = self.root_candidates(&root);
+        if self.record.is_some_and(|r| !candidates.iter().any(|s| r.contains(s))) {
+            // second pass: only roots where a recorded site can be nearest matter
+            return out;
+        }
+        // pairs of this root cell with a witness already: their cells are not refined
+        // further (first pass only; the set is per root cell, so the result does not
+        // depend on the order in which threads finish)
+        let mut explained: HashSet<(usize, usize)> = HashSet::new();
+        let mut stack = vec![(root, candidates)];
         while let Some((cell, cands)) = stack.pop() {
+            if !self.budget.charge() {
+                out.stopped = true;
+                out.open(&cell);
+                for (rest, _) in stack.drain(..) {
+                    out.open(&rest);
+                }
+                break;
+            }
             out.cells += 1;
             out.deepest = out.deepest.max(cell.depth);
             let (c, h) = cell.centre();
             let local = self.local(&cell, c, h);
-            let ranges: Vec<Interval> = cands.iter().map(|&s| self.distance_range(s, c, h, &local)).collect();
-            let u = ranges.iter().map(|r| r.hi()).fold(f64::INFINITY, f64::min);
-            let mut by_bound: Vec<(f64, usize)> = cands
-                .iter()
-                .zip(&ranges)
-                .filter(|(_, r)| r.lo() <= u)
-                .map(|(&s, r)| (r.hi(), s))
-                .collect();
-            by_bound.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            let kept: Vec<usize> = by_bound.into_iter().map(|(_, s)| s).collect();
+            let (kept, u) = self.cell_candidates(&cands, c, h, &local);
             let (kept, failing) = self.sift(kept, c, h, &local);
-            let leaf = match failing {
-                // piecewise-constant Du/Wang: nothing to prove inside cells, but shared
-                // cells are refined a little to tighten the cover-radius bound
-                None if self.refine_for_cover(&cell, &kept) => {
+            match self.step(&cell, &kept, failing, &mut explained, &mut out) {
+                Step::Split => {
                     for child in cell.split() {
                         stack.push((child, kept.clone()));
                     }
-                    false
                 }
-                None => true,
-                Some(pair) if cell.depth >= self.max_depth => {
-                    out.suspects.extend([pair.0, pair.1]);
-                    match self.witness_in(&cell, pair) {
-                        Some(w) => out.witnesses.push(w),
-                        None => out.undecided.push([cell.lo, cell.hi]),
-                    }
-                    true
-                }
-                Some(_) => {
-                    for child in cell.split() {
-                        stack.push((child, kept.clone()));
-                    }
-                    false
-                }
-            };
-            if leaf {
-                out.leaves += 1;
-                let u = if self.cover_depth > 0 {
-                    self.cover_bound(&cell, &kept, self.cover_depth)
-                } else {
-                    u
-                };
-                out.eps2 = out.eps2.max(u);
-                if let Some(record) = self.record {
-                    if kept.iter().any(|s| record.contains(s)) {
-                        out.recorded.push(Leaf {
-                            lo: cell.lo,
-                            hi: cell.hi,
-                            kept,
-                        });
-                    }
-                }
+                Step::Leaf => self.leaf(&cell, kept, u, &mut out),
             }
         }
         out
+    }
+
+    /// The candidates of the box `c ± h` among `cands`, sorted by upper bound, and the
+    /// smallest upper bound of `min_s d_s` over the box.
+    fn cell_candidates(
+        &self,
+        cands: &[usize],
+        c: [f64; 2],
+        h: [f64; 2],
+        local: &[LocalMetric],
+    ) -> (Vec<usize>, f64) {
+        let ranges: Vec<Interval> = cands.iter().map(|&s| self.distance_range(s, c, h, local)).collect();
+        let u = ranges.iter().map(|r| r.hi()).fold(f64::INFINITY, f64::min);
+        let mut by_bound: Vec<(f64, usize)> = cands
+            .iter()
+            .zip(&ranges)
+            .filter(|(_, r)| r.lo() <= u)
+            .map(|(&s, r)| (r.hi(), s))
+            .collect();
+        by_bound.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        (by_bound.into_iter().map(|(_, s)| s).collect(), u)
+    }
+
+    /// Whether a cell is split or becomes a leaf, recording witnesses, suspects and
+    /// undecided cells on the way.
+    fn step(
+        &self,
+        cell: &Cell,
+        kept: &[usize],
+        failing: Option<(usize, usize)>,
+        explained: &mut HashSet<(usize, usize)>,
+        out: &mut Partial,
+    ) -> Step {
+        if let Some(record) = self.record {
+            // second pass: refine only where a recorded site competes, as deep as the
+            // first pass could, so its pieces are separated as finely as possible
+            let competes = kept.len() > 1 && kept.iter().any(|s| record.contains(s));
+            let refine = competes && (failing.is_some() || self.refine_for_cover(cell, kept));
+            return if refine && cell.depth < self.max_depth {
+                Step::Split
+            } else {
+                Step::Leaf
+            };
+        }
+        let Some(pair) = failing else {
+            // piecewise-constant Du/Wang: nothing to prove inside cells, but shared
+            // cells are refined a little to tighten the cover-radius bound
+            return if self.refine_for_cover(cell, kept) {
+                Step::Split
+            } else {
+                Step::Leaf
+            };
+        };
+        if explained.contains(&pair) {
+            // the region is already proven not star-shaped here: refining this pair
+            // further would prove nothing new
+            out.suspects.extend([pair.0, pair.1]);
+            return Step::Leaf;
+        }
+        if cell.depth >= self.max_depth {
+            out.suspects.extend([pair.0, pair.1]);
+            match self.witness_in(cell, pair) {
+                Some(w) => {
+                    explained.insert(pair);
+                    out.witnesses.push(w);
+                }
+                None => out.undecided.push([cell.lo, cell.hi]),
+            }
+            return Step::Leaf;
+        }
+        // probe the centre at every level: a region that is not star-shaped is usually
+        // refuted long before the depth limit
+        let (c, _) = cell.centre();
+        match self.probe.witness(pair.0, c).or_else(|| self.probe.witness(pair.1, c)) {
+            Some(w) => {
+                out.suspects.extend([pair.0, pair.1]);
+                explained.insert(pair);
+                out.witnesses.push(w);
+                Step::Leaf
+            }
+            None => Step::Split,
+        }
+    }
+
+    /// Records a final cell: the cover bound, and its candidates in the second pass.
+    fn leaf(&self, cell: &Cell, kept: Vec<usize>, u: f64, out: &mut Partial) {
+        out.leaves += 1;
+        let u = if self.cover_depth > 0 {
+            self.cover_bound(cell, &kept, self.cover_depth)
+        } else {
+            u
+        };
+        out.eps2 = out.eps2.max(u);
+        if let Some(record) = self.record {
+            if kept.iter().any(|s| record.contains(s)) {
+                out.recorded.push(Leaf {
+                    lo: cell.lo,
+                    hi: cell.hi,
+                    kept,
+                });
+            }
+        }
     }
 
     /// An upper bound of `min_s d_s` over `cell`, from its quarters refined `depth` times
@@ -627,7 +762,32 @@ pub fn certify(
     options: &CertifyOptions,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<Certificate, InputError> {
-    let model = match (diagram.distance(), diagram.metric()) {
+    // work on an exact power-of-two rescaling whose magnitudes are near 1, so that the
+    // floating-point stages keep their precision at every scale (module `scaling`)
+    let scale = Scale::normalizing(diagram);
+    let rescaled;
+    let work = if scale.is_identity() {
+        diagram
+    } else {
+        rescaled = scale
+            .apply(diagram)
+            .expect("an exact power-of-two rescaling is a valid diagram: this is a bug in orphanfree");
+        &rescaled
+    };
+    let probe = Probe {
+        work,
+        input: diagram,
+        scale,
+    };
+    let mut certificate = certify_work(probe, options, progress);
+    certificate.undecided = certificate.undecided.into_iter().map(|b| scale.box_to_input(b)).collect();
+    certificate.stats.eps_upper = scale.distance_to_input_up(certificate.stats.eps_upper);
+    Ok(certificate)
+}
+
+/// The interval model of the metric that the enclosures use.
+fn model(diagram: &Diagram) -> Model {
+    match (diagram.distance(), diagram.metric()) {
         (Distance::LabelleShewchuk, _) => Model::PerSite(
             (0..diagram.sites().len())
                 .map(|s| divided(diagram.site_tensor(s).source.lift::<Interval>()))
@@ -645,25 +805,33 @@ pub fn certify(
         (Distance::DuWang, MetricField::PerSite(_)) => {
             unreachable!("per-site metrics are rejected for Du/Wang: this is a bug in orphanfree")
         }
-    };
+    }
+}
+
+/// [`certify`] on `probe.work`; witnesses and orphans come out in the input's
+/// coordinates, undecided boxes and the cover bound in the work diagram's.
+fn certify_work(probe: Probe<'_>, options: &CertifyOptions, progress: &(dyn Fn(usize, usize) + Sync)) -> Certificate {
+    let diagram = probe.work;
     let lambda_lo = match diagram.distance() {
         Distance::LabelleShewchuk => diagram.site_lambda_lo(),
         Distance::DuWang => diagram.field_eigenvalue_bounds().0,
     };
     let mut run = Run {
         diagram,
-        model,
+        probe,
+        model: model(diagram),
         lambda_lo,
         max_depth: options.max_depth,
         cover_depth: options.cover_depth,
         tensor_class: tensor_classes(diagram),
         record: None,
+        budget: Budget::new(options.cells_for(diagram.sites().len()), options.time_limit),
     };
     let roots = root_cells(diagram);
     let mut partials = run.all(&roots, progress);
     if let MetricField::PiecewiseConstant(f) = diagram.metric() {
         if diagram.distance() == Distance::DuWang {
-            let jumps = check_boundaries(diagram, f, lambda_lo);
+            let jumps = check_boundaries(&run.probe, f, lambda_lo);
             partials.push(Partial {
                 witnesses: jumps.witnesses,
                 undecided: jumps.undecided,
@@ -674,25 +842,30 @@ pub fn certify(
     }
     let suspects: HashSet<usize> = partials.iter().flat_map(|p| p.suspects.iter().copied()).collect();
     let mut certificate = assemble(partials, diagram.sites().len(), options.max_depth);
-    if !suspects.is_empty() {
+    if !suspects.is_empty() && run.budget.exhausted().is_none() {
         // second pass: keep the leaves of the suspect sites and look for cut-off pieces
         run.record = Some(&suspects);
-        let leaves: Vec<Leaf> = run
-            .all(&roots, &|_, _| {})
-            .into_iter()
-            .flat_map(|p| p.recorded)
-            .collect();
+        let partials = run.all(&roots, &|_, _| {});
+        certificate.stats.cells += partials.iter().map(|p| p.cells).sum::<u64>();
+        // a second pass cut short lacks cells, and components of what it has could be
+        // joined by the missing ones: it proves nothing
+        let complete = partials.iter().all(|p| !p.stopped);
+        let leaves: Vec<Leaf> = partials.into_iter().flat_map(|p| p.recorded).collect();
         let mut sorted: Vec<usize> = suspects.iter().copied().collect();
         sorted.sort_unstable();
-        certificate.orphans = sorted
-            .into_iter()
-            .flat_map(|v| orphans_of(diagram, v, &leaves))
-            .collect();
+        if complete {
+            certificate.orphans = sorted
+                .into_iter()
+                .flat_map(|v| orphans_of(&run.probe, v, &leaves))
+                .collect();
+        }
         if !certificate.orphans.is_empty() {
             certificate.verdict = Verdict::Orphans;
         }
     }
-    Ok(certificate)
+    certificate.stats.cells_per_site = certificate.stats.cells as f64 / diagram.sites().len().max(1) as f64;
+    certificate.stats.exhausted = run.budget.exhausted();
+    certificate
 }
 
 impl Run<'_> {
@@ -741,6 +914,7 @@ fn assemble(partials: Vec<Partial>, sites: usize, max_depth: u32) -> Certificate
         orphans: Vec::new(),
         undecided,
         stats: CertifyStats {
+            exhausted: None,
             cells,
             leaves,
             cells_per_site: cells as f64 / sites.max(1) as f64,

@@ -34,7 +34,7 @@
 //! an exact walk from `v` to points just past the boundary, looking for a witness.
 
 use super::centered::Centered;
-use super::walk::{segment_verdict, SegmentVerdict};
+use super::probe::Probe;
 use super::witness::Witness;
 use crate::arith::{Interval, Scalar};
 use crate::diagram::{Diagram, View};
@@ -67,6 +67,7 @@ fn orient_sign(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
 
 struct Checker<'a> {
     diagram: &'a Diagram,
+    probe: &'a Probe<'a>,
     field: &'a PiecewiseConstant,
     lambda_lo: f64,
 }
@@ -124,13 +125,8 @@ impl Checker<'_> {
         for k in 1..=40 {
             let s = 0.5f64.powi(k);
             let q = [e[0] + (inside[0] - e[0]) * s, e[1] + (inside[1] - e[1]) * s];
-            if self.diagram.check_point(String::new, q).is_err() {
-                continue;
-            }
-            if self.diagram.nearest_unchecked(q).contains(&v) {
-                if let SegmentVerdict::Leaves(w) = segment_verdict(self.diagram, v, q) {
-                    return Some(w);
-                }
+            if let Some(w) = self.probe.witness(v, q) {
+                return Some(w);
             }
         }
         None
@@ -251,9 +247,10 @@ impl Checker<'_> {
 /// Checks every element boundary of a piecewise-constant Du/Wang metric (see the module
 /// docs). An empty report (no witnesses, no undecided boxes) proves that no ray from a
 /// site re-enters its region at a boundary.
-pub(crate) fn check_boundaries(diagram: &Diagram, field: &PiecewiseConstant, lambda_lo: f64) -> JumpReport {
+pub(crate) fn check_boundaries(probe: &Probe<'_>, field: &PiecewiseConstant, lambda_lo: f64) -> JumpReport {
     let checker = Checker {
-        diagram,
+        diagram: probe.work,
+        probe,
         field,
         lambda_lo,
     };

@@ -19,6 +19,7 @@
 
 use crate::arith::{Interval, Scalar};
 use crate::metric::{lift2, orient, PiecewiseConstant, PiecewiseLinear, Tensor};
+use crate::predicates::triangle_meets_box;
 
 /// `a^T Q b` over intervals.
 pub(crate) fn form(q: &[Interval; 3], a: &[Interval; 2], b: &[Interval; 2]) -> Interval {
@@ -148,18 +149,18 @@ impl LinearModel {
         })
     }
 
-    /// Every triangle whose bounding box meets the box `[lo, hi]` (a superset of the
-    /// triangles meeting it; buckets are widened so rounding drops none).
+    /// Every triangle that meets the closed box `[lo, hi]`, decided exactly. The buckets
+    /// only propose: [`LinearModel::bucket`] is monotone in each coordinate (a rounded
+    /// subtraction, a division by a positive constant and `floor` all are), so a triangle
+    /// whose bounding box overlaps the box sits in a bucket the box's range visits.
     fn meeting(&self, lo: [f64; 2], hi: [f64; 2]) -> Vec<usize> {
-        let slack = [self.cell[0] * 1e-6, self.cell[1] * 1e-6];
-        let a = self.bucket([lo[0] - slack[0], lo[1] - slack[1]]);
-        let b = self.bucket([hi[0] + slack[0], hi[1] + slack[1]]);
+        let (a, b) = (self.bucket(lo), self.bucket(hi));
         let mut out = Vec::new();
         for y in a[1]..=b[1] {
             for x in a[0]..=b[0] {
                 for &t in &self.buckets[y * self.dims[0] + x] {
                     let e = &self.elements[t as usize];
-                    if (0..2).all(|k| e.lo[k] <= hi[k] && lo[k] <= e.hi[k]) {
+                    if triangle_meets_box(&e.corners, lo, hi) {
                         out.push(t as usize);
                     }
                 }

@@ -1,14 +1,17 @@
 //! Orphan tests: the exact segment walk, the whole-domain certificate, and witnesses.
 
+mod budget;
 mod centered;
 mod certificate;
 mod edge;
 mod jumps;
 mod linear;
 mod orphans;
+mod probe;
 mod walk;
 mod witness;
 
+pub use budget::Exhausted;
 pub use certificate::{certify, Certificate, CertifyOptions, CertifyStats, Orphan, Verdict};
 pub use walk::{verify_witness, walk, SegmentVerdict, Violation, WalkReport};
 pub use witness::Witness;

@@ -8,7 +8,7 @@
 //! `R_v`, and `R_v` is disconnected. That is an orphan.
 
 use super::certificate::{Leaf, Orphan};
-use crate::diagram::Diagram;
+use super::probe::Probe;
 
 fn find(parent: &mut [usize], mut i: usize) -> usize {
     while parent[i] != i {
@@ -49,7 +49,8 @@ fn area(b: &([f64; 2], [f64; 2])) -> f64 {
 /// The orphans of site `v` provable from `leaves`: one per cut-off component with an
 /// exactly verified point. The area counts cells where `v` is the only candidate fully
 /// and shared cells by half (an estimate).
-pub(crate) fn orphans_of(diagram: &Diagram, v: usize, leaves: &[Leaf]) -> Vec<Orphan> {
+pub(crate) fn orphans_of(probe: &Probe<'_>, v: usize, leaves: &[Leaf]) -> Vec<Orphan> {
+    let diagram = probe.work;
     let mine: Vec<&Leaf> = leaves.iter().filter(|l| l.kept.contains(&v)).collect();
     let boxes: Vec<([f64; 2], [f64; 2])> = mine.iter().map(|l| (l.lo, l.hi)).collect();
     let comp = components(&boxes);
@@ -82,13 +83,22 @@ pub(crate) fn orphans_of(diagram: &Diagram, v: usize, leaves: &[Leaf]) -> Vec<Or
                 0.5 * boxes[i].0[0] + 0.5 * boxes[i].1[0],
                 0.5 * boxes[i].0[1] + 0.5 * boxes[i].1[1],
             ];
-            (diagram.check_point(String::new, c).is_ok() && diagram.nearest_unchecked(c).contains(&v)).then_some(c)
+            // the snapped point may leave the box only by rounding, and stays in the
+            // component's closed cells only if it stays in the box: require both
+            probe
+                .point(c)
+                .filter(|&q| contains(&boxes[i], q) && diagram.nearest_unchecked(q).contains(&v))
         });
         if let Some(point) = point {
+            let point = probe.scale.to_input(point);
+            assert!(
+                probe.input.nearest_unchecked(point).contains(&v),
+                "an orphan point failed exact re-verification on the input diagram: this is a bug in orphanfree"
+            );
             out.push(Orphan {
                 site: v,
                 point,
-                area: estimate,
+                area: probe.scale.area_to_input(estimate),
             });
         }
     }

@@ -547,3 +547,36 @@ pub fn edge_implication(x: [f64; 2], y: [f64; 2], v: [f64; 2], w: [f64; 2], far:
         (false, true) => !(near_at_root_negative || bad1),
     }
 }
+
+/// The orientation of `(a, b, p)`: `Positive` when `p` lies strictly left of the directed
+/// line from `a` to `b` (counter-clockwise turn), `Negative` strictly right, `Zero` on
+/// the line (exactly). Exact for every finite input, including magnitudes outside the
+/// range of mesh point location.
+pub fn orientation(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> Sign {
+    use crate::metric::orient;
+    decide(
+        || orient(&lift2::<Approx>(a), &lift2(b), &lift2(p)),
+        || orient(&lift2::<Exact>(a), &lift2(b), &lift2(p)),
+    )
+}
+
+/// Whether the closed counter-clockwise triangle `corners` and the closed box
+/// `[lo, hi]` share a point, decided exactly. Two compact convex polygons are disjoint
+/// iff a line parallel to an edge of one of them separates them strictly: for the box
+/// that is a coordinate comparison, for a triangle edge it means that every box corner
+/// lies strictly on the outer side of the edge's line.
+pub fn triangle_meets_box(corners: &[[f64; 2]; 3], lo: [f64; 2], hi: [f64; 2]) -> bool {
+    let overlaps_box = (0..2).all(|k| {
+        let tmin = corners[0][k].min(corners[1][k]).min(corners[2][k]);
+        let tmax = corners[0][k].max(corners[1][k]).max(corners[2][k]);
+        tmin <= hi[k] && lo[k] <= tmax
+    });
+    if !overlaps_box {
+        return false;
+    }
+    let box_corners = [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]];
+    (0..3).all(|k| {
+        let (a, b) = (corners[k], corners[(k + 1) % 3]);
+        !box_corners.iter().all(|&p| orientation(a, b, p) == Sign::Negative)
+    })
+}

@@ -59,7 +59,10 @@ fn exact_scaling(x: f64, k: i32) -> bool {
 
 /// `2^k` for `-1022 <= k <= 1023`; callers split larger shifts.
 fn pow2_exact(k: i32) -> f64 {
-    debug_assert!((-1022..=1023).contains(&k), "exponent out of range: this is a bug in orphanfree");
+    debug_assert!(
+        (-1022..=1023).contains(&k),
+        "exponent out of range: this is a bug in orphanfree"
+    );
     2f64.powi(k)
 }
 
@@ -159,13 +162,13 @@ impl Scale {
     }
 
     /// Whether this is the identity.
-    pub fn is_identity(&self) -> bool {
-        *self == Scale::IDENTITY
+    pub fn is_identity(self) -> bool {
+        self == Scale::IDENTITY
     }
 
     /// The rescaled diagram. Errors only if the rescaling was not exact, which
     /// [`Scale::normalizing`] rules out.
-    pub fn apply(&self, diagram: &Diagram) -> Result<Diagram, InputError> {
+    pub fn apply(self, diagram: &Diagram) -> Result<Diagram, InputError> {
         let p = |q: &[f64; 2]| q.map(|x| mul_pow2(x, self.coords));
         let t = |q: &Tensor| {
             let [a, b, c] = q.entries().map(|x| mul_pow2(x, self.tensors));
@@ -197,7 +200,7 @@ impl Scale {
 
     /// A point of the rescaled diagram mapped back to the input's coordinates (exact for
     /// points that [`Scale::snap`] returned).
-    pub fn to_input(&self, p: [f64; 2]) -> [f64; 2] {
+    pub fn to_input(self, p: [f64; 2]) -> [f64; 2] {
         p.map(|x| mul_pow2(x, -self.coords))
     }
 
@@ -206,12 +209,12 @@ impl Scale {
     /// rounding. Of the two maps one scales up, which is exact, so the result is the
     /// exact image of [`Scale::to_input`] of it. Rounding is monotone and the domain's
     /// corners are exact images, so a point of the domain stays in the domain.
-    pub fn snap(&self, p: [f64; 2]) -> [f64; 2] {
+    pub fn snap(self, p: [f64; 2]) -> [f64; 2] {
         self.to_input(p).map(|x| mul_pow2(x, self.coords))
     }
 
     /// `[lo, hi]` of the rescaled diagram mapped back, rounded outward.
-    pub fn box_to_input(&self, b: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
+    pub fn box_to_input(self, b: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
         let down = |x: f64| {
             let y = mul_pow2(x, -self.coords);
             if mul_pow2(y, self.coords) == x {
@@ -233,7 +236,7 @@ impl Scale {
 
     /// A distance `D = sqrt(d)` of the rescaled diagram mapped back, rounded up (an
     /// upper bound stays an upper bound; `inf` means unbounded).
-    pub fn distance_to_input_up(&self, x: f64) -> f64 {
+    pub fn distance_to_input_up(self, x: f64) -> f64 {
         let k = -(self.coords + self.tensors / 2);
         let y = mul_pow2(x, k);
         if y.is_finite() && mul_pow2(y, -k) == x {
@@ -244,7 +247,7 @@ impl Scale {
     }
 
     /// An area of the rescaled diagram mapped back (approximate: for display).
-    pub fn area_to_input(&self, x: f64) -> f64 {
+    pub fn area_to_input(self, x: f64) -> f64 {
         mul_pow2(x, -2 * self.coords)
     }
 }
@@ -256,7 +259,18 @@ mod tests {
 
     #[test]
     fn exponent_brackets_the_value() {
-        for x in [1.0, 1.5, 0.75, 3.0, 1e-300, 1e300, f64::MAX, f64::MIN_POSITIVE, f64::from_bits(1), 5e-324 * 7.0] {
+        for x in [
+            1.0,
+            1.5,
+            0.75,
+            3.0,
+            1e-300,
+            1e300,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            f64::from_bits(1),
+            5e-324 * 7.0,
+        ] {
             let e = exponent(x);
             assert!(mul_pow2(1.0, e) <= x || e < -1022, "{x} {e}");
             assert_eq!(exponent(-x), e);

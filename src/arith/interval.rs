@@ -243,7 +243,10 @@ mod tests {
     /// An infinite end must mean "unbounded", never a finite value's bound.
     fn assert_well_formed(i: &Interval) {
         assert!(i.lo() <= i.hi(), "{i:?}");
-        assert!(i.lo() <= f64::MAX && i.hi() >= -f64::MAX, "an infinite end that is not unbounded: {i:?}");
+        assert!(
+            i.lo() <= f64::MAX && i.hi() >= -f64::MAX,
+            "an infinite end that is not unbounded: {i:?}"
+        );
     }
 
     #[test]
@@ -259,7 +262,10 @@ mod tests {
             }
             for e in &ends {
                 assert!(contains(&neg, &Rational::from(-e)), "-{e} not in {neg:?}");
-                assert!(contains(&dbl, &Rational::from(e * 2u32)), "2 * {e} not in {dbl:?} (from {x:?})");
+                assert!(
+                    contains(&dbl, &Rational::from(e * 2u32)),
+                    "2 * {e} not in {dbl:?} (from {x:?})"
+                );
                 assert!(contains(&sq, &Rational::from(e * e)), "{e}^2 not in {sq:?}");
             }
             for y in &intervals {
@@ -298,7 +304,7 @@ mod tests {
         assert_eq!(d.lo(), f64::MAX);
         assert_eq!(d.hi(), f64::INFINITY);
         let shifted = d.add(&Interval::from_f64(-f64::MAX));
-        let exact = Rational::from(rational(2f64.powi(1023)) * 2u32) - rational(f64::MAX);
+        let exact = rational(2f64.powi(1023)) * 2u32 - rational(f64::MAX);
         assert!(contains(&shifted, &exact), "{shifted:?}");
         // an infinite f64 can only stand for an unbounded value
         assert_eq!(Interval::from_f64(f64::INFINITY).lo(), f64::MAX);

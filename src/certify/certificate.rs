@@ -531,13 +531,7 @@ impl Run<'_> {
 
     /// The candidates of the box `c ± h` among `cands`, sorted by upper bound, and the
     /// smallest upper bound of `min_s d_s` over the box.
-    fn cell_candidates(
-        &self,
-        cands: &[usize],
-        c: [f64; 2],
-        h: [f64; 2],
-        local: &[LocalMetric],
-    ) -> (Vec<usize>, f64) {
+    fn cell_candidates(&self, cands: &[usize], c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> (Vec<usize>, f64) {
         let ranges: Vec<Interval> = cands.iter().map(|&s| self.distance_range(s, c, h, local)).collect();
         let u = ranges.iter().map(|r| r.hi()).fold(f64::INFINITY, f64::min);
         let mut by_bound: Vec<(f64, usize)> = cands
@@ -780,7 +774,11 @@ pub fn certify(
         scale,
     };
     let mut certificate = certify_work(probe, options, progress);
-    certificate.undecided = certificate.undecided.into_iter().map(|b| scale.box_to_input(b)).collect();
+    certificate.undecided = certificate
+        .undecided
+        .into_iter()
+        .map(|b| scale.box_to_input(b))
+        .collect();
     certificate.stats.eps_upper = scale.distance_to_input_up(certificate.stats.eps_upper);
     Ok(certificate)
 }

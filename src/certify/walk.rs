@@ -314,8 +314,21 @@ fn ls_witness(diagram: &Diagram, v: usize, q: [f64; 2], w: usize) -> Witness {
             };
         }
     }
-    // the dip is narrower than the f64 spacing: the exact vertex is in it
+    // the f64 estimate of the vertex missed (it can underflow or lose precision); the
+    // exact vertex lies in the dip, and so may the f64s next to it
     let exact = ls_vertex_exact(vp, q, tv, wp, tw);
+    for t in candidates(exact.to_f64(), 0.5) {
+        if (0.0..=1.0).contains(&t) && ls_sign_at(vp, q, tv, wp, tw, &ParamValue::Float(t)) == Sign::Negative {
+            return Witness {
+                site: v,
+                point: q,
+                t,
+                t_exact: None,
+                competitor: w,
+            };
+        }
+    }
+    // the dip is narrower than the f64 spacing
     Witness {
         site: v,
         point: q,
@@ -362,6 +375,18 @@ fn dw_witness(v: usize, q: [f64; 2], w: usize, wp: [f64; 2], vp: [f64; 2], piece
             (-h.b.0) / (h.a.0 * 2u32)
         }
     };
+    if let Some(t) = candidates(start.to_f64(), mid)
+        .into_iter()
+        .find(|&t| inside(&ParamValue::Float(t)))
+    {
+        return Witness {
+            site: v,
+            point: q,
+            t,
+            t_exact: None,
+            competitor: w,
+        };
+    }
     let emid = rug::Rational::from(&elo + &ehi) / 2u32;
     let mut step = rug::Rational::from(&emid - &start);
     let mut t = start.clone();

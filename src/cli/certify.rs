@@ -1,4 +1,4 @@
-//! `orphanfree certify INPUT.json [--json] [--max-depth D]`.
+//! `orphanfree certify INPUT.json [--json] [--max-depth D] [--max-cells N] [--time-limit SECONDS]`.
 
 use clap::Args;
 use orphanfree::certify::{certify, Certificate, CertifyOptions, Verdict};
@@ -25,6 +25,22 @@ pub struct CertifyArgs {
     /// `eps_upper` (each level costs about 4x their enclosures).
     #[arg(long, value_name = "K", default_value_t = super::COVER_DEPTH, value_parser = clap::value_parser!(u32).range(0..=8))]
     pub cover_depth: u32,
+    /// The most cells to examine before stopping with what is proven so far (default:
+    /// 1000 per site plus a million).
+    #[arg(long, value_name = "N")]
+    pub max_cells: Option<u64>,
+    /// The most seconds to spend before stopping with what is proven so far (default:
+    /// no limit).
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    pub time_limit: Option<std::time::Duration>,
+}
+
+/// A non-negative, finite number of seconds.
+fn parse_seconds(text: &str) -> Result<std::time::Duration, String> {
+    let secs: f64 = text
+        .parse()
+        .map_err(|_| format!("{text:?} is not a number of seconds"))?;
+    std::time::Duration::try_from_secs_f64(secs).map_err(|_| format!("{text:?}: seconds must be finite and >= 0"))
 }
 
 #[derive(Serialize)]
@@ -53,6 +69,8 @@ struct StatsJson {
     eps_upper: f64,
     deepest: u32,
     max_depth: u32,
+    /// `"cells"` or `"time"` when the budget stopped the run, `null` otherwise.
+    exhausted: Option<&'static str>,
     seconds: f64,
 }
 
@@ -86,9 +104,15 @@ pub fn run(diagram: &Diagram, args: &CertifyArgs) -> Result<(Certificate, f64), 
         );
     }
     let start = Instant::now();
-    let options = CertifyOptions::default()
+    let mut options = CertifyOptions::default()
         .max_depth(args.max_depth)
         .cover_depth(args.cover_depth);
+    if let Some(n) = args.max_cells {
+        options = options.max_cells(n);
+    }
+    if let Some(t) = args.time_limit {
+        options = options.time_limit(t);
+    }
     let result = certify(diagram, &options, &|done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
@@ -129,6 +153,7 @@ fn to_json(c: &Certificate, seconds: f64) -> CertificateJson {
             eps_upper: c.stats.eps_upper,
             deepest: c.stats.deepest,
             max_depth: c.stats.max_depth,
+            exhausted: c.stats.exhausted.map(|e| e.as_str()),
             seconds,
         },
     }
@@ -148,6 +173,9 @@ pub fn write(c: &Certificate, seconds: f64, json: bool) -> std::io::Result<()> {
         Verdict::Orphans => "some region is proven disconnected",
         Verdict::NotStarShaped => {
             "some region is proven not star-shaped (a witness below); no disconnection was proven"
+        }
+        Verdict::Undecided if c.stats.exhausted.is_some() => {
+            "no proof and no witness within the budget; raise --max-cells or --time-limit"
         }
         Verdict::Undecided => "no proof and no witness within the depth limit; try a larger --max-depth",
     };
@@ -172,7 +200,17 @@ pub fn write(c: &Certificate, seconds: f64, json: bool) -> std::io::Result<()> {
         "cells: {} ({:.2} per site, {} leaves, deepest level {} of {})",
         s.cells, s.cells_per_site, s.leaves, s.deepest, s.max_depth
     )?;
-    writeln!(out, "cover radius: eps <= {} (rigorous)", s.eps_upper)?;
+    if let Some(e) = s.exhausted {
+        let limit = match e {
+            orphanfree::certify::Exhausted::Cells => "cell limit (--max-cells)",
+            orphanfree::certify::Exhausted::Time => "time limit (--time-limit)",
+        };
+        writeln!(
+            out,
+            "stopped: the {limit} was reached; cells not examined are undecided"
+        )?;
+    }
+    writeln!(out, "cover radius: eps <= {:e} (rigorous)", s.eps_upper)?;
     writeln!(out, "time: {seconds:.3} s")?;
     out.flush()
 }

@@ -1,0 +1,278 @@
+//! Regression tests for inputs a new user tried: a false `certified` at the top of the
+//! `f64` range, an orphan-free net left undecided, slow answers on diagrams that are not
+//! star-shaped, and scale-dependent results. Each verdict is checked against exact
+//! evidence (witnesses and orphan points re-verified, certified diagrams walked densely).
+
+use orphanfree::certify::{certify, Certificate, CertifyOptions, Exhausted, Verdict};
+use orphanfree::{jittered_grid, verify_witness, walk, Diagram, Distance, Domain, MetricField, Tensor, Witness};
+use std::path::Path;
+use std::time::Duration;
+
+fn load(name: &str) -> Diagram {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name);
+    orphanfree::io::read_input(&path).expect("a valid test input").diagram
+}
+
+fn run(d: &Diagram) -> Certificate {
+    certify(d, &CertifyOptions::default(), &|_, _| {}).unwrap()
+}
+
+/// Every witness and orphan point of a certificate verifies exactly on the diagram, and
+/// the verdict agrees with them.
+fn assert_evidence_verifies(d: &Diagram, c: &Certificate) {
+    for w in &c.witnesses {
+        assert!(verify_witness(d, w), "{w:?}");
+    }
+    for o in &c.orphans {
+        assert!(d.nearest_sites(o.point).unwrap().contains(&o.site), "{o:?}");
+    }
+    match c.verdict {
+        Verdict::Certified => assert!(c.witnesses.is_empty() && c.undecided.is_empty()),
+        Verdict::Orphans => assert!(!c.orphans.is_empty()),
+        Verdict::NotStarShaped => assert!(!c.witnesses.is_empty() && c.orphans.is_empty()),
+        Verdict::Undecided => assert!(c.witnesses.is_empty()),
+    }
+}
+
+/// A dense exact walk finds no violation (what a certified verdict implies).
+fn assert_dense_walk_clean(d: &Diagram, n: usize) {
+    let report = walk(d, &jittered_grid(d.domain(), n, 5), |_| {}).unwrap();
+    assert!(report.no_violation(), "{:?}", report.violations.first());
+}
+
+/// The same diagram with every tensor multiplied by `2^k` (identical regions).
+fn with_tensors_scaled(d: &Diagram, k: i32) -> Diagram {
+    let s = |t: &Tensor| {
+        let [a, b, c] = t.entries().map(|x| x * 2f64.powi(k));
+        Tensor::new(a, b, c).unwrap()
+    };
+    let metric = match d.metric() {
+        MetricField::Uniform(t) => MetricField::Uniform(s(t)),
+        MetricField::PerSite(ts) => MetricField::PerSite(ts.iter().map(s).collect()),
+        MetricField::PiecewiseLinear(f) => MetricField::PiecewiseLinear(
+            orphanfree::PiecewiseLinear::new(f.mesh().clone(), f.tensors().iter().map(s).collect()).unwrap(),
+        ),
+        MetricField::PiecewiseConstant(f) => MetricField::PiecewiseConstant(
+            orphanfree::PiecewiseConstant::new(f.mesh().clone(), f.tensors().iter().map(s).collect()).unwrap(),
+        ),
+    };
+    Diagram::new(d.distance(), *d.domain(), d.sites().to_vec(), metric).unwrap()
+}
+
+#[test]
+fn tensors_near_the_top_of_the_f64_range_are_not_falsely_certified() {
+    // once `certified` because an overflowing interval end lost its enclosure
+    let d = load("overflow_dw_pl.json");
+    let known = Witness {
+        site: 1,
+        point: [0.894775390625, -0.61328125],
+        t: 0.9869675252489416,
+        t_exact: None,
+        competitor: 0,
+    };
+    assert!(verify_witness(&d, &known));
+    let c = run(&d);
+    assert!(
+        matches!(c.verdict, Verdict::NotStarShaped | Verdict::Orphans),
+        "{:?}",
+        c.verdict
+    );
+    assert_evidence_verifies(&d, &c);
+    // the same regions with tensors divided by 2^1022: the same verdict
+    let small = with_tensors_scaled(&d, -1022);
+    assert!(verify_witness(&small, &known));
+    assert_eq!(run(&small).verdict, c.verdict);
+}
+
+#[test]
+fn an_orphan_free_net_of_a_rotating_metric_is_certified() {
+    let d = load("rotating_dw_pl_net160.json");
+    let c = run(&d);
+    assert_eq!(c.verdict, Verdict::Certified, "{} undecided cells", c.undecided.len());
+    assert_dense_walk_clean(&d, 150);
+}
+
+#[test]
+fn small_random_diagrams_that_are_not_star_shaped_are_refuted() {
+    for k in 0..4 {
+        let d = load(&format!("random_dw_pl_{k}.json"));
+        let c = run(&d);
+        assert!(
+            matches!(c.verdict, Verdict::NotStarShaped | Verdict::Orphans),
+            "case {k}: {:?}",
+            c.verdict
+        );
+        assert_eq!(c.stats.exhausted, None, "case {k}");
+        assert_evidence_verifies(&d, &c);
+    }
+}
+
+#[test]
+fn scaling_by_1e_minus_300_keeps_the_verdict() {
+    let (a, b) = (
+        load("scaled_crossing_ls_1.json"),
+        load("scaled_crossing_ls_1e-300.json"),
+    );
+    let (ca, cb) = (run(&a), run(&b));
+    assert_eq!(ca.verdict, Verdict::Orphans);
+    assert_eq!(cb.verdict, ca.verdict);
+    assert_evidence_verifies(&a, &ca);
+    assert_evidence_verifies(&b, &cb);
+}
+
+/// The diagram with coordinates multiplied by `2^k` (exact for these inputs).
+fn with_coordinates_scaled(d: &Diagram, k: i32) -> Diagram {
+    let s = |p: [f64; 2]| p.map(|x| x * 2f64.powi(k / 2) * 2f64.powi(k - k / 2));
+    let domain = Domain::new(s(d.domain().min()), s(d.domain().max())).unwrap();
+    let sites = d.sites().iter().map(|&p| s(p)).collect();
+    Diagram::new(d.distance(), domain, sites, d.metric().clone()).unwrap()
+}
+
+#[test]
+fn power_of_two_scalings_give_the_same_certificate() {
+    // regions are invariant under exact rescaling, and the certificate works on a
+    // normalised copy, so everything but the units is identical
+    let base = load("scaled_crossing_ls_1.json");
+    let c0 = run(&base);
+    for k in [-1074 + 60, -1000, -142, -1, 1, 201, 1000, 1020] {
+        let d = with_coordinates_scaled(&base, k);
+        let c = run(&d);
+        assert_eq!(c.verdict, c0.verdict, "2^{k}");
+        assert_eq!(c.stats.cells, c0.stats.cells, "2^{k}");
+        assert_eq!(c.witnesses.len(), c0.witnesses.len(), "2^{k}");
+        for (w, w0) in c.witnesses.iter().zip(&c0.witnesses) {
+            assert_eq!((w.site, w.competitor, w.t), (w0.site, w0.competitor, w0.t), "2^{k}");
+            let back = w.point.map(|x| x * 2f64.powi(-k / 2) * 2f64.powi(-(k - k / 2)));
+            assert_eq!(back, w0.point, "2^{k}");
+        }
+        assert_evidence_verifies(&d, &c);
+    }
+    for k in [-1000, -600, 600, 1000] {
+        let d = with_tensors_scaled(&base, k);
+        let c = run(&d);
+        assert_eq!(
+            (c.verdict, c.stats.cells),
+            (c0.verdict, c0.stats.cells),
+            "tensors 2^{k}"
+        );
+        assert_evidence_verifies(&d, &c);
+    }
+}
+
+#[test]
+fn a_tiny_domain_and_huge_coordinates_get_verdicts() {
+    let d = load("tiny_domain_dw_pc.json");
+    let c = run(&d);
+    assert_ne!(c.verdict, Verdict::Undecided);
+    assert_evidence_verifies(&d, &c);
+    let d = load("huge_coords_dw_uniform.json");
+    let c = run(&d);
+    // one uniform tensor: an affine image of an ordinary Voronoi diagram
+    assert_eq!(c.verdict, Verdict::Certified);
+}
+
+#[test]
+fn the_budget_stops_a_run_with_what_is_proven() {
+    let d = load("random_dw_pl_1.json");
+    let c = certify(&d, &CertifyOptions::default().max_cells(200), &|_, _| {}).unwrap();
+    assert_eq!(c.stats.exhausted, Some(Exhausted::Cells));
+    assert!(c.stats.cells <= 200);
+    assert!(c.orphans.is_empty(), "a cut-short run proves no orphan");
+    assert!(c.stats.eps_upper.is_infinite(), "unexamined cells bound nothing");
+    assert_evidence_verifies(&d, &c);
+    let net = load("rotating_dw_pl_net160.json");
+    let c = certify(&net, &CertifyOptions::default().time_limit(Duration::ZERO), &|_, _| {}).unwrap();
+    assert_eq!(c.stats.exhausted, Some(Exhausted::Time));
+    assert_eq!(c.verdict, Verdict::Undecided);
+    assert!(!c.undecided.is_empty());
+}
+
+/// A small deterministic generator (SplitMix64) for the random diagrams below.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// A tensor with eigenvalues in `[1, ratio]` and a random axis.
+    fn tensor(&mut self, ratio: f64) -> Tensor {
+        let (l1, l2) = (1.0 + (ratio - 1.0) * self.next(), 1.0 + (ratio - 1.0) * self.next());
+        let th = std::f64::consts::PI * self.next();
+        let (c, s) = (th.cos(), th.sin());
+        Tensor::new(l1 * c * c + l2 * s * s, (l1 - l2) * c * s, l1 * s * s + l2 * c * c).unwrap()
+    }
+
+    fn sites(&mut self, n: usize) -> Vec<[f64; 2]> {
+        (0..n).map(|_| [self.next(), self.next()]).collect()
+    }
+}
+
+#[test]
+fn random_du_wang_diagrams_on_coarse_meshes_are_certified_only_when_a_dense_walk_agrees() {
+    let mut rng = Rng(2026);
+    let mut certified = 0;
+    let mut refuted = 0;
+    for case in 0..24 {
+        let k = 2 + case % 2;
+        let mesh = orphanfree::Mesh::grid([0.0, 0.0], [1.0, 1.0], k, k).unwrap();
+        // mild fields are mostly orphan-free, strong ones mostly not
+        let ratio = if case % 3 == 0 { 30.0 } else { 3.0 };
+        let metric = if case % 4 < 2 {
+            let ts = (0..mesh.vertices().len()).map(|_| rng.tensor(ratio)).collect();
+            MetricField::PiecewiseLinear(orphanfree::PiecewiseLinear::new(mesh, ts).unwrap())
+        } else {
+            let ts = (0..mesh.num_triangles()).map(|_| rng.tensor(ratio)).collect();
+            MetricField::PiecewiseConstant(orphanfree::PiecewiseConstant::new(mesh, ts).unwrap())
+        };
+        let sites = rng.sites(4 + case % 5);
+        let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
+        let c = certify(&d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap();
+        assert_evidence_verifies(&d, &c);
+        match c.verdict {
+            Verdict::Certified => {
+                certified += 1;
+                assert_dense_walk_clean(&d, 120);
+            }
+            Verdict::Orphans | Verdict::NotStarShaped => refuted += 1,
+            Verdict::Undecided => {}
+        }
+    }
+    // the test means something only if both kinds of verdict occurred
+    assert!(
+        certified >= 3 && refuted >= 3,
+        "certified {certified}, refuted {refuted}"
+    );
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+
+    /// Scaling coordinates (with the domain) and tensors by powers of two leaves the
+    /// regions unchanged, so the certificate must not change either.
+    #[test]
+    fn power_of_two_scaling_never_changes_the_certificate(
+        seed in 0u64..1_000_000,
+        coords in -960i32..1000,
+        tensors in -1000i32..1000,
+    ) {
+        let mut rng = Rng(seed);
+        let n = 3 + (seed % 3) as usize;
+        let metric = MetricField::PerSite((0..n).map(|_| rng.tensor(40.0)).collect());
+        let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), rng.sites(n), metric).unwrap();
+        let options = CertifyOptions::default().max_depth(6);
+        let c0 = certify(&d, &options, &|_, _| {}).unwrap();
+        let scaled = with_tensors_scaled(&with_coordinates_scaled(&d, coords), tensors);
+        let c = certify(&scaled, &options, &|_, _| {}).unwrap();
+        proptest::prop_assert_eq!(c.verdict, c0.verdict);
+        proptest::prop_assert_eq!(c.stats.cells, c0.stats.cells);
+        proptest::prop_assert_eq!(c.witnesses.len(), c0.witnesses.len());
+        proptest::prop_assert_eq!(c.orphans.len(), c0.orphans.len());
+        assert_evidence_verifies(&scaled, &c);
+    }
+}

@@ -25,6 +25,11 @@ fn form(q: &[Interval; 3], a: &[Interval; 2], b: &[Interval; 2]) -> Interval {
 }
 
 impl Centered {
+    /// `k0 + k1·δ + δ^T K2 δ` from its coefficients.
+    pub fn new(k0: Interval, k1: [Interval; 2], k2: [Interval; 3]) -> Centered {
+        Centered { k0, k1, k2 }
+    }
+
     /// `(a + δ)^T Q (b + δ) = a^T Q b + (Q (a + b))·δ + δ^T Q δ`.
     pub fn bilinear(q: &[Interval; 3], a: &[Interval; 2], b: &[Interval; 2]) -> Centered {
         let s = [a[0].add(&b[0]), a[1].add(&b[1])];
@@ -54,6 +59,51 @@ impl Centered {
                 self.k2[2].sub(&rhs.k2[2]),
             ],
         }
+    }
+
+    /// The derivative of `f` along the ray from a point `s`, `∇f(p)·(p - s)`, as a
+    /// centred form, where `u = c - s`. With `∇f(c + δ) = k1 + 2 K2 δ` and
+    /// `p - s = u + δ` it is exactly `k1·u + (k1 + 2 K2 u)·δ + 2 δ^T K2 δ`.
+    pub fn radial(&self, u: &[Interval; 2]) -> Centered {
+        let k2u = [
+            self.k2[0].mul(&u[0]).add(&self.k2[1].mul(&u[1])),
+            self.k2[1].mul(&u[0]).add(&self.k2[2].mul(&u[1])),
+        ];
+        Centered {
+            k0: self.k1[0].mul(&u[0]).add(&self.k1[1].mul(&u[1])),
+            k1: [self.k1[0].add(&k2u[0].double()), self.k1[1].add(&k2u[1].double())],
+            k2: self.k2.map(|k| k.double()),
+        }
+    }
+
+    /// Encloses `self` over the part of the box `c ± h` where `gap` vanishes (and
+    /// beyond: the enclosure holds on the whole box for `self - alpha gap`).
+    ///
+    /// Where `gap = 0`, `self` equals `self - alpha gap` for every `alpha`, so enclosing
+    /// the latter over the box encloses `self` on the zero set of `gap` whatever `alpha`
+    /// is: the choice affects tightness only, never soundness. `alpha` is taken so the
+    /// combination's gradient at the centre is orthogonal to `gap`'s (its variation
+    /// across the zero set cancels to first order). For the radial derivative of a Du/Wang
+    /// gap under one constant tensor the combination with `alpha = 1` is the constant
+    /// `-f^T Q f`, so a cell of any size is cleared at once.
+    pub fn range_where_zero(&self, gap: &Centered, h: [f64; 2]) -> Interval {
+        let d = [self.k1[0].mid(), self.k1[1].mid()];
+        let g = [gap.k1[0].mid(), gap.k1[1].mid()];
+        let gg = g[0] * g[0] + g[1] * g[1];
+        let alpha = (d[0] * g[0] + d[1] * g[1]) / gg;
+        let alpha = if alpha.is_finite() { alpha } else { 0.0 };
+        let a = Interval::from_f64(alpha);
+        let scaled = |x: &Interval, y: &Interval| x.sub(&a.mul(y));
+        Centered {
+            k0: scaled(&self.k0, &gap.k0),
+            k1: [scaled(&self.k1[0], &gap.k1[0]), scaled(&self.k1[1], &gap.k1[1])],
+            k2: [
+                scaled(&self.k2[0], &gap.k2[0]),
+                scaled(&self.k2[1], &gap.k2[1]),
+                scaled(&self.k2[2], &gap.k2[2]),
+            ],
+        }
+        .range(h)
     }
 
     /// Encloses `{f(c + δ) : |δx| <= h[0], |δy| <= h[1]}`.

@@ -397,7 +397,8 @@ impl Run<'_> {
     ) -> Pair {
         let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
         let f = offset(self.site(v), self.site(w));
-        let gaps: Vec<Interval> = local.iter().map(|l| linear::gap(l, &a, &b, &f, h)).collect();
+        let forms: Vec<Centered> = local.iter().map(|l| linear::gap_form(l, &a, &b, &f)).collect();
+        let gaps: Vec<Interval> = forms.iter().map(|g| g.range(h)).collect();
         if !gaps.is_empty() && gaps.iter().all(Interval::is_positive) {
             return Pair::Dominated(w);
         }
@@ -409,12 +410,9 @@ impl Run<'_> {
             // boundaries are checked separately
             return Pair::Safe;
         }
-        // radial criterion for v: ∇g_vw·(p - v) < 0; for w: ∇g_vw·(p - w) > 0
-        let safe = !local.is_empty()
-            && local.iter().all(|l| {
-                linear::directional(l, &b, &a, &b, &f, h).is_negative()
-                    && linear::directional(l, &a, &a, &b, &f, h).is_positive()
-            });
+        // radial criterion on the bisector, under every triangle meeting the cell:
+        // ∇g_vw·(p - v) < 0 for v and ∇g_vw·(p - w) > 0 for w
+        let safe = !forms.is_empty() && forms.iter().all(|g| radial_criterion(g, &a, &b, h));
         if safe {
             Pair::Safe
         } else {
@@ -444,9 +442,7 @@ impl Run<'_> {
             // and likewise for w: the criterion holds identically
             return Pair::Safe;
         }
-        // half the radial derivatives: (p-w)^T Qw (p-v) - (p-v)^T Qv (p-v), and the mirror
-        let safe = Centered::bilinear(qw, &a, &b).sub(&dv).range(h).is_negative()
-            && Centered::bilinear(qv, &b, &a).sub(&dw).range(h).is_negative();
+        let safe = radial_criterion(&dw.sub(&dv), &a, &b, h);
         if safe {
             Pair::Safe
         } else {
@@ -682,6 +678,16 @@ impl Run<'_> {
             .collect();
         (alive, failing)
     }
+}
+
+/// The radial criterion for the pair `(v, w)` on the box `c ± h`, given `g_vw` as a
+/// centred form, `a = c - w` and `b = c - v`: on the bisector (`g_vw = 0`) the
+/// derivative along the ray from `v`, `∇g_vw·(p - v)`, is negative, and the one along
+/// the ray from `w`, `∇g_vw·(p - w)`, is positive (`g_wv = -g_vw` decreases along it).
+/// Only bisector points matter, since `R_v ∩ R_w` lies on it, which
+/// [`Centered::range_where_zero`] exploits.
+fn radial_criterion(g: &Centered, a: &[Interval; 2], b: &[Interval; 2], h: [f64; 2]) -> bool {
+    g.radial(b).range_where_zero(g, h).is_negative() && g.radial(a).range_where_zero(g, h).is_positive()
 }
 
 /// Equal classes mean identical plain tensors (Labelle/Shewchuk site tensors, or the one

@@ -17,16 +17,10 @@
 //! which the radial criterion needs for `u = p - v` and, with the sign flipped, for
 //! `u = p - w`.
 
+use super::centered::Centered;
 use crate::arith::{Interval, Scalar};
 use crate::metric::{lift2, orient, PiecewiseConstant, PiecewiseLinear, Tensor};
 use crate::predicates::triangle_meets_box;
-
-/// `a^T Q b` over intervals.
-pub(crate) fn form(q: &[Interval; 3], a: &[Interval; 2], b: &[Interval; 2]) -> Interval {
-    q[0].mul(&a[0].mul(&b[0]))
-        .add(&q[1].mul(&a[0].mul(&b[1]).add(&a[1].mul(&b[0]))))
-        .add(&q[2].mul(&a[1].mul(&b[1])))
-}
 
 fn add2(a: &[Interval; 2], b: &[Interval; 2]) -> [Interval; 2] {
     [a[0].add(&b[0]), a[1].add(&b[1])]
@@ -46,6 +40,8 @@ struct Element {
 pub(crate) struct LocalMetric {
     /// Encloses `Q_T(p)` for `p` in the cell.
     pub q: [Interval; 3],
+    /// Encloses `Q_T(c)` at the cell's centre `c`.
+    pub q0: [Interval; 3],
     /// `∂Q/∂x` on `T`.
     pub dx: [Interval; 3],
     /// `∂Q/∂y` on `T`.
@@ -182,42 +178,56 @@ impl LinearModel {
                 let [a, b, cc] = e.corners.map(lift2::<Interval>);
                 let den = orient(&a, &b, &cc);
                 let lambda = [orient(&lc, &b, &cc), orient(&a, &lc, &cc), orient(&a, &b, &lc)];
-                let q = [0, 1, 2].map(|k| {
-                    let at_centre = lambda[0]
+                let q0 = [0, 1, 2].map(|k| {
+                    lambda[0]
                         .mul(&e.tensors[0][k])
                         .add(&lambda[1].mul(&e.tensors[1][k]))
                         .add(&lambda[2].mul(&e.tensors[2][k]))
-                        .div_positive(&den);
-                    at_centre.add(&e.dx[k].mul(&hx)).add(&e.dy[k].mul(&hy))
+                        .div_positive(&den)
                 });
-                LocalMetric { q, dx: e.dx, dy: e.dy }
+                let q = [0, 1, 2].map(|k| q0[k].add(&e.dx[k].mul(&hx)).add(&e.dy[k].mul(&hy)));
+                LocalMetric {
+                    q,
+                    q0,
+                    dx: e.dx,
+                    dy: e.dy,
+                }
             })
             .collect()
     }
 }
 
-/// Encloses `g_vw` over the cell under one triangle; `a = c - w`, `b = c - v`,
-/// `f = v - w`.
-pub(crate) fn gap(m: &LocalMetric, a: &[Interval; 2], b: &[Interval; 2], f: &[Interval; 2], h: [f64; 2]) -> Interval {
-    let delta2 = [Interval::symmetric(2.0 * h[0]), Interval::symmetric(2.0 * h[1])];
-    form(&m.q, f, &add2(&add2(a, b), &delta2))
+/// `Q v` for a symmetric interval tensor.
+fn apply(q: &[Interval; 3], v: &[Interval; 2]) -> [Interval; 2] {
+    [
+        q[0].mul(&v[0]).add(&q[1].mul(&v[1])),
+        q[1].mul(&v[0]).add(&q[2].mul(&v[1])),
+    ]
 }
 
-/// Encloses `∇g_vw(p)·(p - s)` over the cell under one triangle, where `u = c - s`.
-pub(crate) fn directional(
-    m: &LocalMetric,
-    u: &[Interval; 2],
-    a: &[Interval; 2],
-    b: &[Interval; 2],
-    f: &[Interval; 2],
-    h: [f64; 2],
-) -> Interval {
-    let delta = [Interval::symmetric(h[0]), Interval::symmetric(h[1])];
-    let delta2 = [Interval::symmetric(2.0 * h[0]), Interval::symmetric(2.0 * h[1])];
-    let p_s = add2(u, &delta);
-    let mid = add2(&add2(a, b), &delta2);
-    form(&m.q, &p_s, f)
-        .double()
-        .add(&p_s[0].mul(&form(&m.dx, f, &mid)))
-        .add(&p_s[1].mul(&form(&m.dy, f, &mid)))
+fn dot(a: &[Interval; 2], b: &[Interval; 2]) -> Interval {
+    a[0].mul(&b[0]).add(&a[1].mul(&b[1]))
+}
+
+/// `g_vw` under one triangle's affine field as a centred form around the cell centre `c`
+/// (exact algebra: the form equals `g_vw` under `T`'s affine extension everywhere), with
+/// `a = c - w`, `b = c - v`, `f = v - w`.
+///
+/// With `p = c + δ`, `Q(p) = Q0 + δx Qx + δy Qy` and `2p - v - w = M0 + 2δ`, `M0 = a + b`:
+///
+/// ```text
+/// g = f^T Q0 M0 + (2 Q0 f + (f^T Qx M0, f^T Qy M0))·δ
+///     + 2 δx (Qx f)·δ + 2 δy (Qy f)·δ
+/// ```
+///
+/// so `K2 = [[2 (Qx f)_x, (Qx f)_y + (Qy f)_x], [., 2 (Qy f)_y]]`.
+pub(crate) fn gap_form(m: &LocalMetric, a: &[Interval; 2], b: &[Interval; 2], f: &[Interval; 2]) -> Centered {
+    let m0 = add2(a, b);
+    let q0f = apply(&m.q0, f);
+    let (qxf, qyf) = (apply(&m.dx, f), apply(&m.dy, f));
+    Centered::new(
+        dot(&q0f, &m0),
+        [q0f[0].double().add(&dot(&qxf, &m0)), q0f[1].double().add(&dot(&qyf, &m0))],
+        [qxf[0].double(), qxf[1].add(&qyf[0]), qyf[1].double()],
+    )
 }

@@ -106,16 +106,28 @@ impl Centered {
         .range(h)
     }
 
-    /// Encloses `{f(c + δ) : |δx| <= h[0], |δy| <= h[1]}`.
+    /// Encloses `{f(c + δ) : |δx| <= h[0], |δy| <= h[1]}` for `h >= 0`.
+    ///
+    /// Term by term: `k1·δ` and the mixed term `2 k2[1] δx δy` lie in `±spread` with
+    /// `spread = |k1x| hx + |k1y| hy + 2 |k2[1]| hx hy` (`|k|` the larger end's magnitude),
+    /// and `k2[0] δx^2` in `[min(lo, 0) hx^2, max(hi, 0) hx^2]` since `δx^2` is in
+    /// `[0, hx^2]` (likewise in `y`). Each product and sum of these non-negative (or
+    /// non-positive) quantities is stepped one ulp up (down), which keeps every bound on
+    /// its side of the exact value; NaN (from `0 * inf`) widens the result to the whole
+    /// line.
     pub fn range(&self, h: [f64; 2]) -> Interval {
-        let dx = Interval::symmetric(h[0]);
-        let dy = Interval::symmetric(h[1]);
+        let up = |x: f64| x.next_up();
+        let down = |x: f64| x.next_down();
+        let mag = |k: &Interval| k.lo().abs().max(k.hi().abs());
+        let (hx, hy) = (h[0], h[1]);
+        let (hx2, hy2, hxy) = (up(hx * hx), up(hy * hy), up(hx * hy));
+        let linear = up(up(mag(&self.k1[0]) * hx) + up(mag(&self.k1[1]) * hy));
+        let spread = up(linear + up(2.0 * up(mag(&self.k2[1]) * hxy)));
+        let [xx, _, yy] = self.k2;
+        let square_lo = down(down(xx.lo().min(0.0) * hx2) + down(yy.lo().min(0.0) * hy2));
+        let square_hi = up(up(xx.hi().max(0.0) * hx2) + up(yy.hi().max(0.0) * hy2));
         self.k0
-            .add(&self.k1[0].mul(&dx))
-            .add(&self.k1[1].mul(&dy))
-            .add(&self.k2[0].mul(&dx.square()))
-            .add(&self.k2[1].mul(&dx.mul(&dy)).double())
-            .add(&self.k2[2].mul(&dy.square()))
+            .add(&Interval::new(down(square_lo - spread), up(square_hi + spread)))
     }
 }
 
@@ -150,5 +162,45 @@ mod tests {
         }
         // only second-order overestimation: |K2| (hx + hy)^2 is about 0.01 here
         assert!(r.hi() - r.lo() < (hi - lo) + 0.02, "{r:?} vs sampled [{lo}, {hi}]");
+    }
+    #[test]
+    fn range_encloses_exact_values_at_corners_edges_and_centre() {
+        use rug::Rational;
+        let r = |x: f64| Rational::from_f64(x).unwrap();
+        let mut state = 12345u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        for scale in [1e-200, 1e-3, 1.0, 1e100] {
+            for _ in 0..200 {
+                let k: Vec<f64> = (0..6).map(|_| next() * scale).collect();
+                let f = Centered::new(
+                    Interval::from_f64(k[0]),
+                    [Interval::from_f64(k[1]), Interval::from_f64(k[2])],
+                    [
+                        Interval::from_f64(k[3]),
+                        Interval::from_f64(k[4]),
+                        Interval::from_f64(k[5]),
+                    ],
+                );
+                let h = [next().abs() * 0.3, next().abs() * 0.3];
+                let range = f.range(h);
+                for sx in [-1.0, -0.5, 0.0, 0.5, 1.0] {
+                    for sy in [-1.0, -0.3, 0.0, 1.0] {
+                        let (dx, dy) = (r(sx * h[0]), r(sy * h[1]));
+                        let exact = r(k[0])
+                            + r(k[1]) * dx.clone()
+                            + r(k[2]) * dy.clone()
+                            + r(k[3]) * dx.clone() * dx.clone()
+                            + r(k[4]) * dx.clone() * dy.clone() * 2u32
+                            + r(k[5]) * dy.clone() * dy.clone();
+                        assert!(r(range.lo()) <= exact && exact <= r(range.hi()), "{range:?}");
+                    }
+                }
+            }
+        }
     }
 }

@@ -227,7 +227,10 @@ pub(crate) fn gap_form(m: &LocalMetric, a: &[Interval; 2], b: &[Interval; 2], f:
     let (qxf, qyf) = (apply(&m.dx, f), apply(&m.dy, f));
     Centered::new(
         dot(&q0f, &m0),
-        [q0f[0].double().add(&dot(&qxf, &m0)), q0f[1].double().add(&dot(&qyf, &m0))],
+        [
+            q0f[0].double().add(&dot(&qxf, &m0)),
+            q0f[1].double().add(&dot(&qyf, &m0)),
+        ],
         [qxf[0].double(), qxf[1].add(&qyf[0]), qyf[1].double()],
     )
 }

@@ -1,4 +1,5 @@
-//! File formats: reading diagrams and sample sets from JSON, and writing diagrams back.
+//! File formats: reading diagrams and sample sets from JSON, and writing diagrams back;
+//! reading and writing Medit meshes and solutions ([`medit`]).
 //!
 //! This layer only translates text into the library's types. Every geometric check
 //! (positive definite tensors, a conforming mesh that covers the domain, distinct sites
@@ -40,6 +41,7 @@
 //! ```
 
 mod json;
+pub mod medit;
 
 pub use json::{
     format_input, parse_input, parse_parts, parse_samples, read_input, read_parts, read_samples, write_input, Input,
@@ -82,6 +84,9 @@ pub enum IoError {
     /// The content has the right shape but the library rejected it; the error names the
     /// item (a site, a tensor, a triangle, ...).
     Input(InputError),
+    /// A Medit file is malformed or unsupported; the error names the file, the line or
+    /// byte offset, the keyword, and what was expected.
+    Medit(medit::MeditError),
 }
 
 impl fmt::Display for IoError {
@@ -104,6 +109,7 @@ impl fmt::Display for IoError {
                 Ok(())
             }
             IoError::Input(e) => write!(f, "{e}"),
+            IoError::Medit(e) => write!(f, "{e}"),
         }
     }
 }
@@ -114,6 +120,7 @@ impl std::error::Error for IoError {
             IoError::Read { source, .. } | IoError::Write { source, .. } => Some(source),
             IoError::Json { source, .. } => Some(source),
             IoError::Input(e) => Some(e),
+            IoError::Medit(e) => Some(e),
         }
     }
 }

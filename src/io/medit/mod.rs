@@ -1,0 +1,219 @@
+//! Medit mesh and solution files, ASCII (`.mesh`, `.sol`) and binary (`.meshb`,
+//! `.solb`, the libMeshb layout), in two dimensions: what MMG, refine, Omega_h, tucanos
+//! and BAMG exchange.
+//!
+//! A `.mesh` holds `Dimension 2`, `Vertices` (`x y ref`) and `Triangles` (`i j k ref`,
+//! **1-based** vertex indices); a `.sol` holds one field `SolAtVertices` (read as a
+//! piecewise-linear metric) or `SolAtTriangles` (piecewise-constant), of type 1 (a
+//! size `h`, the tensor `h^-2 I`, see [`size_tensor`]) or type 3 (a symmetric tensor
+//! written **`m11 m12 m22`**, the MMG convention, see [`SolValues::Tensors`]):
+//!
+//! ```text
+//! MeshVersionFormatted 2        MeshVersionFormatted 2
+//! Dimension 2                   Dimension 2
+//! Vertices                      SolAtVertices
+//! 4                             4
+//! 0 0 1                         1 3
+//! 1 0 1                         4 0 1
+//! ...                           ...
+//! Triangles                     End
+//! 2
+//! 1 2 3 0
+//! 1 3 4 0
+//! End
+//! ```
+//!
+//! ASCII files are token streams: numbers may span lines, `#` starts a comment to the end
+//! of the line, keywords are case-insensitive, `End` may be missing, and reals may use a
+//! Fortran `D` exponent. Binary files are recognised by their first four bytes (the code
+//! word 1, in either byte order; see [`BinaryVersion`] for the widths), whatever the file's
+//! extension. Keywords that do not matter here (`Edges`, `Corners`, `Ridges`,
+//! `RequiredVertices`, `Normals`, `Tangents`, ...) are skipped; keywords that would change
+//! the meaning (`Dimension 3`, `Quadrilaterals`, `Tetrahedra`, high-order elements, other
+//! solution locations, several fields) are rejected, and so are keywords whose record
+//! layout is unknown (they could not be skipped safely).
+//!
+//! Every problem is a [`MeditError`] naming the file, the line (ASCII) or byte offset
+//! (binary), the keyword, and what was expected; entities are numbered from 1 as in the
+//! file. No input makes the readers panic, and no count makes them allocate more than the
+//! file's size allows. The writers ([`format_mesh`], [`format_sol`], [`encode_mesh`],
+//! [`encode_sol`], [`write_mesh`], [`write_sol`]) write every number exactly, so files read
+//! back bit-identical.
+//!
+//! ```
+//! use orphanfree::io::medit::{metric_field, parse_mesh, parse_sol};
+//! let mesh = parse_mesh(b"MeshVersionFormatted 2\nDimension 2\n# the unit square\n\
+//!     Vertices 4\n0 0 1\n1 0 1\n1 1 1\n0 1 1\nTriangles 2\n1 2 3 0\n1 3 4 0\nEnd\n")?;
+//! let sol = parse_sol(b"Dimension 2 SolAtTriangles 2 1 3\n4 0 1\n1 0.5 1", &mesh)?;
+//! let field = metric_field(&mesh, &sol)?;
+//! assert!(matches!(field, orphanfree::MetricField::PiecewiseConstant(_)));
+//! # Ok::<(), orphanfree::io::medit::MeditError>(())
+//! ```
+
+mod ascii;
+mod binary;
+mod error;
+mod keywords;
+mod model;
+mod records;
+mod write;
+
+pub use binary::{BinaryVersion, ByteOrder};
+pub use error::{MeditError, MeditProblem, Place};
+pub use keywords::SolLocation;
+pub use model::{size_tensor, MeditMesh, MeditSol, SolValues};
+pub use write::{encode_mesh, encode_sol, format_mesh, format_sol, BinaryLayout};
+
+use super::IoError;
+use crate::{MetricField, PiecewiseConstant, PiecewiseLinear};
+use records::Contents;
+use std::path::Path;
+
+/// Reads the keywords of a file, ASCII or binary by its first bytes.
+fn parse(bytes: &[u8], contents: &mut Contents<'_>) -> Result<(), MeditError> {
+    if binary::byte_order(bytes).is_some() {
+        binary::parse(bytes, contents)
+    } else {
+        ascii::parse(bytes, contents)
+    }
+}
+
+/// Parses a mesh file's bytes (ASCII or binary). `Dimension 2` and `Vertices` are
+/// required; `Triangles` is optional (a file of points, such as sites); solution
+/// keywords are read and ignored. Triangle indices are checked against the vertices, not
+/// the triangles' geometry (see [`MeditMesh::to_mesh`]).
+pub fn parse_mesh(bytes: &[u8]) -> Result<MeditMesh, MeditError> {
+    let mut contents = Contents::new(None);
+    parse(bytes, &mut contents)?;
+    contents.into_mesh()
+}
+
+/// Parses a solution file's bytes (ASCII or binary), which must hold `Dimension 2` and
+/// one `SolAtVertices` or `SolAtTriangles` field whose count matches `mesh`
+/// ([`MeditProblem::CountMismatch`]). Sizes and tensors are validated as they are read
+/// (positive, finite, positive definite decided exactly), naming the entity.
+pub fn parse_sol(bytes: &[u8], mesh: &MeditMesh) -> Result<MeditSol, MeditError> {
+    let mut contents = Contents::new(Some(mesh));
+    parse(bytes, &mut contents)?;
+    contents.into_sol()
+}
+
+fn read(path: &Path) -> Result<Vec<u8>, IoError> {
+    std::fs::read(path).map_err(|source| IoError::Read {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Reads a `.mesh` or `.meshb` with [`parse_mesh`]; errors name the file.
+pub fn read_mesh(path: &Path) -> Result<MeditMesh, IoError> {
+    parse_mesh(&read(path)?).map_err(|e| IoError::Medit(e.in_file(path)))
+}
+
+/// Reads a `.sol` or `.solb` with [`parse_sol`]; errors name the file.
+pub fn read_sol(path: &Path, mesh: &MeditMesh) -> Result<MeditSol, IoError> {
+    parse_sol(&read(path)?, mesh).map_err(|e| IoError::Medit(e.in_file(path)))
+}
+
+/// The metric field of a mesh and a solution: [`MetricField::PiecewiseLinear`] for
+/// `SolAtVertices`, [`MetricField::PiecewiseConstant`] for `SolAtTriangles`, built by the
+/// validating constructors ([`crate::Mesh::new`] checks the triangles exactly). Errors: a
+/// count mismatch ([`MeditProblem::CountMismatch`]), a mesh without triangles
+/// ([`MeditProblem::Missing`]), or a mesh the library rejects ([`MeditProblem::Mesh`],
+/// numbering from 0).
+pub fn metric_field(mesh: &MeditMesh, sol: &MeditSol) -> Result<MetricField, MeditError> {
+    let location = sol.location();
+    let keyword = Some(location.keyword());
+    let expected = match location {
+        SolLocation::Vertices => mesh.vertices().len(),
+        SolLocation::Triangles => mesh.triangles().len(),
+    };
+    if sol.len() != expected {
+        let problem = MeditProblem::CountMismatch {
+            keyword: location.keyword(),
+            found: sol.len() as u64,
+            expected,
+            entities: location.entities(),
+        };
+        return Err(MeditError::new(None, keyword, problem));
+    }
+    if mesh.triangles().is_empty() {
+        return Err(MeditError::new(
+            None,
+            None,
+            MeditProblem::Missing { keyword: "Triangles" },
+        ));
+    }
+    let rejected = |e| MeditError::new(None, None, MeditProblem::Mesh(e));
+    let built = mesh.to_mesh().map_err(rejected)?;
+    let field = match location {
+        SolLocation::Vertices => PiecewiseLinear::new(built, sol.tensors()).map(MetricField::PiecewiseLinear),
+        SolLocation::Triangles => PiecewiseConstant::new(built, sol.tensors()).map(MetricField::PiecewiseConstant),
+    };
+    field.map_err(rejected)
+}
+
+/// Reads a mesh and a solution and builds their metric field ([`metric_field`]); each
+/// error names the file it concerns (the mesh for a rejected mesh, the solution for a
+/// count mismatch). Returns the mesh too, whose vertices or bounding box a caller may use
+/// for sites or the domain.
+pub fn read_metric(mesh_path: &Path, sol_path: &Path) -> Result<(MeditMesh, MetricField), IoError> {
+    let mesh = read_mesh(mesh_path)?;
+    let sol = read_sol(sol_path, &mesh)?;
+    let field = metric_field(&mesh, &sol).map_err(|e| {
+        let path = match e.problem {
+            MeditProblem::CountMismatch { .. } => sol_path,
+            _ => mesh_path,
+        };
+        IoError::Medit(e.in_file(path))
+    })?;
+    Ok((mesh, field))
+}
+
+/// Whether `path` ends in `.meshb` or `.solb` (case-insensitive).
+fn is_binary_name(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("meshb") || e.eq_ignore_ascii_case("solb"))
+}
+
+/// The layout the file writers use: version 2 little-endian, or version 4 when an
+/// integer needs more than 32 bits.
+fn layout_for(result: impl Fn(BinaryLayout) -> Result<Vec<u8>, MeditError>) -> Result<Vec<u8>, MeditError> {
+    result(BinaryLayout::default()).or_else(|_| {
+        result(BinaryLayout {
+            version: BinaryVersion::V4,
+            order: ByteOrder::Little,
+        })
+    })
+}
+
+fn write(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
+    std::fs::write(path, bytes).map_err(|source| IoError::Write {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Writes a mesh: binary ([`encode_mesh`], version 2 little-endian, or 4 when an
+/// integer needs 64 bits) when `path` ends in `.meshb`, ASCII ([`format_mesh`])
+/// otherwise; errors name the file.
+pub fn write_mesh(path: &Path, mesh: &MeditMesh) -> Result<(), IoError> {
+    if is_binary_name(path) {
+        let bytes = layout_for(|layout| encode_mesh(mesh, layout)).map_err(|e| IoError::Medit(e.in_file(path)))?;
+        write(path, &bytes)
+    } else {
+        write(path, format_mesh(mesh).as_bytes())
+    }
+}
+
+/// Writes a solution: binary ([`encode_sol`], as for [`write_mesh`]) when `path` ends in
+/// `.solb`, ASCII ([`format_sol`]) otherwise; errors name the file.
+pub fn write_sol(path: &Path, sol: &MeditSol) -> Result<(), IoError> {
+    if is_binary_name(path) {
+        let bytes = layout_for(|layout| encode_sol(sol, layout)).map_err(|e| IoError::Medit(e.in_file(path)))?;
+        write(path, &bytes)
+    } else {
+        write(path, format_sol(sol).as_bytes())
+    }
+}

@@ -12,6 +12,8 @@ pub(super) struct Ascii<'a> {
     pos: usize,
     /// The line of `pos`, from 1.
     line: usize,
+    /// The line of the last token read (where the file ends, for errors at the end).
+    last_line: usize,
     keyword: Option<&'static str>,
 }
 
@@ -21,6 +23,7 @@ impl<'a> Ascii<'a> {
             bytes,
             pos: 0,
             line: 1,
+            last_line: 1,
             keyword: None,
         };
         s.skip_blanks();
@@ -56,6 +59,9 @@ impl<'a> Ascii<'a> {
             self.pos += 1;
         }
         let token = &self.bytes[start..self.pos];
+        if !token.is_empty() {
+            self.last_line = self.line;
+        }
         self.skip_blanks();
         (!token.is_empty()).then_some(token)
     }
@@ -65,7 +71,10 @@ impl<'a> Ascii<'a> {
         let place = self.place();
         match self.token() {
             Some(token) => Ok((place, shown(token))),
-            None => Err(self.error(place, MeditProblem::Truncated { expected: what() })),
+            None => {
+                let end = Place::Line(self.last_line);
+                Err(self.error(end, MeditProblem::Truncated { expected: what() }))
+            }
         }
     }
 

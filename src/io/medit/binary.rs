@@ -189,15 +189,10 @@ pub(super) fn byte_order(bytes: &[u8]) -> Option<ByteOrder> {
     }
 }
 
-/// Reads the header and every keyword of a binary file into `contents`, up to `End`, a
-/// zero next-keyword position, or the end of the file.
-pub(super) fn parse(bytes: &[u8], contents: &mut Contents<'_>) -> Result<(), MeditError> {
-    let header = |place, problem| Err(MeditError::new(Some(Place::Byte(place)), None, problem));
-    let Some(order) = byte_order(bytes) else {
-        let found = format!("{:02x?}", &bytes[..bytes.len().min(4)]);
-        let expected = "the code word 1 (an int32 in either byte order)".into();
-        return header(0, MeditProblem::Unexpected { expected, found });
-    };
+/// Reads the header and every keyword of a binary file of byte order `order` (told by
+/// [`byte_order`]) into `contents`, up to `End`, a zero next-keyword position, or the end
+/// of the file.
+pub(super) fn parse(bytes: &[u8], order: ByteOrder, contents: &mut Contents<'_>) -> Result<(), MeditError> {
     let mut src = Binary {
         bytes,
         pos: 4,
@@ -208,14 +203,11 @@ pub(super) fn parse(bytes: &[u8], contents: &mut Contents<'_>) -> Result<(), Med
     };
     let v = src.i32(&|| "the version (an int32 from 1 to 4)".into())?;
     let Some(version) = BinaryVersion::from_number(v.into()) else {
-        let expected = "a version from 1 to 4".into();
-        return header(
-            4,
-            MeditProblem::Unexpected {
-                expected,
-                found: v.to_string(),
-            },
-        );
+        let problem = MeditProblem::Unexpected {
+            expected: "a version from 1 to 4".into(),
+            found: v.to_string(),
+        };
+        return Err(MeditError::new(Some(Place::Byte(4)), None, problem));
     };
     src.version = version;
     while src.pos < bytes.len() {
@@ -266,14 +258,17 @@ fn next_position(src: &mut Binary<'_>) -> Result<Option<usize>, MeditError> {
         return Ok(None);
     }
     let (after, len) = (src.pos, src.bytes.len());
-    match usize::try_from(next) {
-        Ok(n) if after <= n && n <= len => Ok(Some(n)),
-        _ => {
-            let problem = MeditProblem::Unexpected {
-                expected: format!("a next-keyword position from {after} to the file size {len}, or 0"),
-                found: next.to_string(),
-            };
-            Err(src.error(place, problem))
-        }
-    }
+    let problem = match usize::try_from(next) {
+        Ok(n) if after <= n && n <= len => return Ok(Some(n)),
+        Ok(n) if n > len => MeditProblem::Truncated {
+            expected: format!(
+                "the rest of the keyword, up to its next-keyword position {n} (the file has {len} bytes)"
+            ),
+        },
+        _ => MeditProblem::Unexpected {
+            expected: format!("a next-keyword position after the position field (at least {after}), or 0"),
+            found: next.to_string(),
+        },
+    };
+    Err(src.error(place, problem))
 }

@@ -71,8 +71,8 @@ use std::path::Path;
 
 /// Reads the keywords of a file, ASCII or binary by its first bytes.
 fn parse(bytes: &[u8], contents: &mut Contents<'_>) -> Result<(), MeditError> {
-    if binary::byte_order(bytes).is_some() {
-        binary::parse(bytes, contents)
+    if let Some(order) = binary::byte_order(bytes) {
+        binary::parse(bytes, order, contents)
     } else {
         ascii::parse(bytes, contents)
     }

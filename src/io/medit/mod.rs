@@ -27,7 +27,7 @@
 //! of the line, keywords are case-insensitive, `End` may be missing, and reals may use a
 //! Fortran `D` exponent. Binary files are recognised by their first four bytes (the code
 //! word 1, in either byte order; see [`BinaryVersion`] for the widths), whatever the file's
-//! extension. Keywords that do not matter here (`Edges`, `Corners`, `Ridges`,
+//! extension; as in libMeshb, a next-keyword position of 0 ends the file. Keywords that do not matter here (`Edges`, `Corners`, `Ridges`,
 //! `RequiredVertices`, `Normals`, `Tangents`, ...) are skipped; keywords that would change
 //! the meaning (`Dimension 3`, `Quadrilaterals`, `Tetrahedra`, high-order elements, other
 //! solution locations, several fields) are rejected, and so are keywords whose record

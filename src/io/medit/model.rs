@@ -246,7 +246,8 @@ pub(super) fn check_size(h: f64, item: impl Fn() -> String) -> Result<(), MeditP
 /// ```
 /// use orphanfree::io::medit::size_tensor;
 /// assert_eq!(size_tensor(0.5).unwrap().entries(), [4.0, 0.0, 4.0]);
-/// assert_eq!(size_tensor(0.1).unwrap().entries()[0], 100.0); // 0.1 is not 1/10, yet 1/0.1^2 rounds to 100
+/// // the f64 0.1 is slightly above 1/10, so its h^-2 is slightly below 100
+/// assert_eq!(size_tensor(0.1).unwrap().entries()[0], 99.99999999999999);
 /// assert!(size_tensor(-1.0).is_none() && size_tensor(1e-200).is_none());
 /// ```
 pub fn size_tensor(h: f64) -> Option<Tensor> {

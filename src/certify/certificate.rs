@@ -453,14 +453,19 @@ impl Run<'_> {
     /// Every site that can be nearest somewhere in `cell`.
     fn root_candidates(&self, cell: &Cell) -> Vec<usize> {
         let (c, h) = cell.centre();
-        // any site bounds the nearest distance; the nearest one bounds it best (a centre
-        // outside the exact point-location range falls back to site 0)
-        let first = if self.diagram.check_point(String::new, c).is_ok() {
-            self.diagram.nearest_unchecked(c)[0]
-        } else {
-            0
-        };
-        let u = self.distance_range(first, c, h, &self.local(cell, c, h)).hi();
+        // any site bounds the nearest distance from above; the sites of the first
+        // nonempty ring of grid cells around the centre bound it well and cheaply
+        let mut near = Vec::new();
+        let mut ring = 0;
+        while near.is_empty() && self.diagram.grid().for_each_in_ring(c, ring, |s| near.push(s)) {
+            ring += 1;
+        }
+        let local = self.local(cell, c, h);
+        let (u, first) = near
+            .iter()
+            .map(|&s| (self.distance_range(s, c, h, &local).hi(), s))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+            .unwrap_or((f64::INFINITY, 0));
         let n = self.diagram.sites().len();
         if self.lambda_lo.is_nan() || self.lambda_lo <= 0.0 || !u.is_finite() {
             return (0..n).collect();
@@ -511,7 +516,7 @@ impl Run<'_> {
             out.deepest = out.deepest.max(cell.depth);
             let (c, h) = cell.centre();
             let local = self.local(&cell, c, h);
-            let (kept, u) = self.cell_candidates(&cands, c, h, &local);
+            let (kept, u) = self.cell_candidates(&cands, &cell, &local);
             let (kept, failing) = self.sift(kept, c, h, &local);
             match self.step(&cell, &kept, failing, &mut explained, &mut out) {
                 Step::Split => {
@@ -527,17 +532,51 @@ impl Run<'_> {
 
     /// The candidates of the box `c ± h` among `cands`, sorted by upper bound, and the
     /// smallest upper bound of `min_s d_s` over the box.
-    fn cell_candidates(&self, cands: &[usize], c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> (Vec<usize>, f64) {
-        let ranges: Vec<Interval> = cands.iter().map(|&s| self.distance_range(s, c, h, local)).collect();
-        let u = ranges.iter().map(|r| r.hi()).fold(f64::INFINITY, f64::min);
-        let mut by_bound: Vec<(f64, usize)> = cands
+    fn cell_candidates(&self, cands: &[usize], cell: &Cell, local: &[LocalMetric]) -> (Vec<usize>, f64) {
+        let (c, h) = cell.centre();
+        // a first upper bound from the candidate nearest the centre (Euclidean; any
+        // candidate gives a valid bound), then a cheap lower bound prunes before the
+        // centred forms are built: d_s >= lambda_lo |p - s|^2 on the whole cell
+        let euclid = |s: usize| {
+            let p = self.site(s);
+            (p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1])
+        };
+        let u0 = cands
             .iter()
-            .zip(&ranges)
+            .copied()
+            .min_by(|&a, &b| euclid(a).total_cmp(&euclid(b)))
+            .map_or(f64::INFINITY, |s| self.distance_range(s, c, h, local).hi());
+        let ranges: Vec<(usize, Interval)> = cands
+            .iter()
+            .filter(|&&s| self.lower_bound(s, cell) <= u0 || u0.is_nan())
+            .map(|&s| (s, self.distance_range(s, c, h, local)))
+            .collect();
+        let u = ranges.iter().map(|(_, r)| r.hi()).fold(u0, f64::min);
+        let mut by_bound: Vec<(f64, usize)> = ranges
+            .iter()
             .filter(|(_, r)| r.lo() <= u)
-            .map(|(&s, r)| (r.hi(), s))
+            .map(|&(s, r)| (r.hi(), s))
             .collect();
         by_bound.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         (by_bound.into_iter().map(|(_, s)| s).collect(), u)
+    }
+
+    /// A rigorous lower bound of `d_s` on the cell: `lambda_lo` times the squared
+    /// Euclidean distance from the site to the box, every step rounded down (0 when no
+    /// positive `lambda_lo` is known).
+    fn lower_bound(&self, s: usize, cell: &Cell) -> f64 {
+        if self.lambda_lo.is_nan() || self.lambda_lo <= 0.0 {
+            return 0.0;
+        }
+        let p = self.site(s);
+        let gap = |k: usize| {
+            let below = Interval::from_f64(cell.lo[k]).sub(&Interval::from_f64(p[k])).lo();
+            let above = Interval::from_f64(p[k]).sub(&Interval::from_f64(cell.hi[k])).lo();
+            below.max(above).max(0.0)
+        };
+        let (gx, gy) = (gap(0), gap(1));
+        let e2 = ((gx * gx).next_down() + (gy * gy).next_down()).next_down();
+        (self.lambda_lo * e2.max(0.0)).next_down().max(0.0)
     }
 
     /// Whether a cell is split or becomes a leaf, recording witnesses, suspects and

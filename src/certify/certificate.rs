@@ -1,4 +1,4 @@
-//! The whole-domain certificate of star-shapedness (DESIGN.md section 5).
+//! The whole-domain certificate of star-shapedness (`docs/certificate.md`).
 //!
 //! # What is proved
 //!

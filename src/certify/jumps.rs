@@ -1,5 +1,5 @@
 //! Du/Wang with a piecewise-constant metric: star-shapedness decided on element
-//! boundaries (DESIGN.md section 5).
+//! boundaries (`docs/certificate.md`, section 7).
 //!
 //! # Why boundaries suffice
 //!

@@ -5,7 +5,7 @@
 //! `Q_T(p)` for every `p` in `C` (the affine extension of `T`'s field). The certificate
 //! evaluates every quantity under each triangle that meets the cell and requires the
 //! conditions under all of them. Inside `T` that is exact, and on an edge the one-sided
-//! derivatives of both sides are covered (DESIGN.md section 5).
+//! derivatives of both sides are covered (`docs/certificate.md`, sections 2 and 4).
 //!
 //! With `f = v - w`, `g_vw(p) = f^T Q(p) (2p - v - w)` (the `p^T Q(p) p` terms cancel)
 //! and

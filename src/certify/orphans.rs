@@ -1,4 +1,4 @@
-//! Proofs of actual orphans from the certificate's cells (DESIGN.md section 5).
+//! Proofs of actual orphans from the certificate's cells (`docs/certificate.md`, section 9).
 //!
 //! `R_v` is contained in the union of the closed leaf cells where `v` is a candidate
 //! (everywhere else some site is proven strictly closer). A path inside `R_v` therefore

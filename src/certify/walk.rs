@@ -1,5 +1,5 @@
 //! The segment walk: for each sample `q` and each nearest site `v` of `q`, decide
-//! exactly whether `[v, q]` lies in the closed region `R_v` (DESIGN.md section 4).
+//! exactly whether `[v, q]` lies in the closed region `R_v`.
 //!
 //! A region that is star-shaped from its site contains every such segment, so a
 //! violation proves the region is not star-shaped; it does not by itself prove an

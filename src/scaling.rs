@@ -23,6 +23,13 @@ use crate::Diagram;
 /// location: `spade::MIN_ALLOWED_VALUE = 2^-142` and `spade::MAX_ALLOWED_VALUE < 2^201`.
 const MESH_EXPONENTS: (i32, i32) = (-142, 200);
 
+/// Inputs whose largest coordinate and tensor entry lie within `2^±64` are not rescaled.
+/// The certificate's polynomials have degree at most 5 in the inputs (coordinates to the
+/// fourth times a tensor entry), so their terms stay within `2^±320` of the inputs'
+/// magnitudes, far inside the range where the filters and enclosures keep full precision
+/// (products lose it below `2^-969`).
+const COMFORTABLE: i32 = 64;
+
 /// `2^k` for any `k` in the exponent range of finite `f64`s, as a product of two powers
 /// (each one normal) so that `x * 2^k` rounds once at most: see [`mul_pow2`].
 fn mul_pow2(x: f64, k: i32) -> f64 {
@@ -145,7 +152,8 @@ impl Scale {
     pub const IDENTITY: Scale = Scale { coords: 0, tensors: 0 };
 
     /// The exact rescaling that brings the largest coordinate and the largest tensor
-    /// entry closest to `[1, 2)` (see the module docs).
+    /// entry closest to `[1, 2)` (see the module docs), or the identity when both are
+    /// already within `2^±COMFORTABLE`.
     pub fn normalizing(diagram: &Diagram) -> Scale {
         let coords = coordinates(diagram);
         let max = coords.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -158,6 +166,11 @@ impl Scale {
         let target = if tmax > 0.0 { -exponent(tmax) } else { 0 };
         let mut b = best_exponent(&entries, target - target % 2, None);
         b -= b % 2;
+        if a.abs() <= COMFORTABLE && b.abs() <= COMFORTABLE {
+            // the result would be the same (exact scaling commutes with rounding in the
+            // normal range), and rebuilding a mesh costs time
+            return Scale::IDENTITY;
+        }
         Scale { coords: a, tensors: b }
     }
 
@@ -309,7 +322,7 @@ mod tests {
 
     #[test]
     fn normalizing_brings_extremes_near_one_and_back_exactly() {
-        for scale in [2f64.powi(-1000), 2f64.powi(-60), 1.0, 2f64.powi(1000)] {
+        for scale in [2f64.powi(-1000), 2f64.powi(-100), 2f64.powi(100), 2f64.powi(1000)] {
             let d = diagram(scale);
             let s = Scale::normalizing(&d);
             let n = s.apply(&d).unwrap();

@@ -310,6 +310,13 @@ pub(crate) struct Leaf {
     pub kept: Vec<usize>,
 }
 
+/// A site that can be nearest in a cell, with `d_s` over the cell as a centred form
+/// when the model has one tensor per site (`None` for piecewise-linear models).
+struct Candidate {
+    site: usize,
+    form: Option<Centered>,
+}
+
 /// What happens to a cell after its candidates are sifted.
 enum Step {
     /// Refine it into quarters.
@@ -373,14 +380,34 @@ impl Run<'_> {
 
     /// Encloses `d_s` over the box `c ± h`.
     fn distance_range(&self, s: usize, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> Interval {
+        self.candidate(s, c, h, local).1
+    }
+
+    /// A candidate of the box `c ± h` with the enclosure of its distance, and (for the
+    /// models with one tensor per site) `d_s` as a centred form, which the pair tests
+    /// reuse.
+    fn candidate(&self, s: usize, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> (Candidate, Interval) {
         let b = offset(c, self.site(s));
         match &self.model {
-            Model::Linear(..) => local
-                .iter()
-                .map(|l| Centered::quadratic(&l.q, &b).range(h))
-                .reduce(|x, y| x.union(&y))
-                .unwrap_or(Interval::ENTIRE),
-            _ => Centered::quadratic(self.model.tensor(s), &b).range(h),
+            Model::Linear(..) => {
+                let range = local
+                    .iter()
+                    .map(|l| Centered::quadratic(&l.q, &b).range(h))
+                    .reduce(|x, y| x.union(&y))
+                    .unwrap_or(Interval::ENTIRE);
+                (Candidate { site: s, form: None }, range)
+            }
+            _ => {
+                let form = Centered::quadratic(self.model.tensor(s), &b);
+                let range = form.range(h);
+                (
+                    Candidate {
+                        site: s,
+                        form: Some(form),
+                    },
+                    range,
+                )
+            }
         }
     }
 
@@ -421,15 +448,19 @@ impl Run<'_> {
     }
 
     /// What the pair `(v, w)` does inside the box `c ± h`.
-    fn pair(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> Pair {
-        if let Model::Linear(_, continuous) = self.model {
-            return self.pair_linear(v, w, c, h, local, continuous);
-        }
-        let (qv, qw) = (self.model.tensor(v), self.model.tensor(w));
+    fn pair(&self, v: &Candidate, w: &Candidate, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> Pair {
+        let (dv, dw) = match (&v.form, &w.form) {
+            (Some(dv), Some(dw)) => (dv, dw),
+            _ => {
+                let Model::Linear(_, continuous) = self.model else {
+                    unreachable!("per-site and shared models keep centred forms: this is a bug in orphanfree")
+                };
+                return self.pair_linear(v.site, w.site, c, h, local, continuous);
+            }
+        };
+        let (v, w) = (v.site, w.site);
         let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
-        let dw = Centered::quadratic(qw, &a);
-        let dv = Centered::quadratic(qv, &b);
-        let g = dw.sub(&dv).range(h);
+        let g = dw.sub(dv).range(h);
         if g.is_positive() {
             return Pair::Dominated(w);
         }
@@ -442,7 +473,7 @@ impl Run<'_> {
             // and likewise for w: the criterion holds identically
             return Pair::Safe;
         }
-        let safe = radial_criterion(&dw.sub(&dv), &a, &b, h);
+        let safe = radial_criterion(&dw.sub(dv), &a, &b, h);
         if safe {
             Pair::Safe
         } else {
@@ -532,7 +563,7 @@ impl Run<'_> {
 
     /// The candidates of the box `c ± h` among `cands`, sorted by upper bound, and the
     /// smallest upper bound of `min_s d_s` over the box.
-    fn cell_candidates(&self, cands: &[usize], cell: &Cell, local: &[LocalMetric]) -> (Vec<usize>, f64) {
+    fn cell_candidates(&self, cands: &[usize], cell: &Cell, local: &[LocalMetric]) -> (Vec<Candidate>, f64) {
         let (c, h) = cell.centre();
         // a first upper bound from the candidate nearest the centre (Euclidean; any
         // candidate gives a valid bound), then a cheap lower bound prunes before the
@@ -546,18 +577,18 @@ impl Run<'_> {
             .copied()
             .min_by(|&a, &b| euclid(a).total_cmp(&euclid(b)))
             .map_or(f64::INFINITY, |s| self.distance_range(s, c, h, local).hi());
-        let ranges: Vec<(usize, Interval)> = cands
+        let ranges: Vec<(Candidate, Interval)> = cands
             .iter()
             .filter(|&&s| self.lower_bound(s, cell) <= u0 || u0.is_nan())
-            .map(|&s| (s, self.distance_range(s, c, h, local)))
+            .map(|&s| self.candidate(s, c, h, local))
             .collect();
         let u = ranges.iter().map(|(_, r)| r.hi()).fold(u0, f64::min);
-        let mut by_bound: Vec<(f64, usize)> = ranges
-            .iter()
+        let mut by_bound: Vec<(f64, Candidate)> = ranges
+            .into_iter()
             .filter(|(_, r)| r.lo() <= u)
-            .map(|&(s, r)| (r.hi(), s))
+            .map(|(s, r)| (r.hi(), s))
             .collect();
-        by_bound.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        by_bound.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.site.cmp(&b.1.site)));
         (by_bound.into_iter().map(|(_, s)| s).collect(), u)
     }
 
@@ -681,7 +712,7 @@ impl Run<'_> {
     /// and returns the first remaining pair that the criterion cannot clear.
     fn sift(
         &self,
-        kept: Vec<usize>,
+        kept: Vec<Candidate>,
         c: [f64; 2],
         h: [f64; 2],
         local: &[LocalMetric],
@@ -698,8 +729,8 @@ impl Run<'_> {
                 if dominated[j] {
                     continue;
                 }
-                match self.pair(kept[i], kept[j], c, h, local) {
-                    Pair::Dominated(s) => dominated[if s == kept[i] { i } else { j }] = true,
+                match self.pair(&kept[i], &kept[j], c, h, local) {
+                    Pair::Dominated(s) => dominated[if s == kept[i].site { i } else { j }] = true,
                     Pair::Safe => {}
                     Pair::Fails => open.push((i, j)),
                 }
@@ -708,12 +739,12 @@ impl Run<'_> {
         let failing = open
             .into_iter()
             .find(|&(i, j)| !dominated[i] && !dominated[j])
-            .map(|(i, j)| (kept[i], kept[j]));
+            .map(|(i, j)| (kept[i].site, kept[j].site));
         let alive = kept
             .into_iter()
             .zip(dominated)
             .filter(|(_, d)| !d)
-            .map(|(s, _)| s)
+            .map(|(s, _)| s.site)
             .collect();
         (alive, failing)
     }

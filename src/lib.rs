@@ -19,4 +19,4 @@ pub use certify::{verify_witness, walk, SegmentVerdict, Violation, WalkReport, W
 pub use diagram::{Diagram, Distance, Domain};
 pub use error::InputError;
 pub use metric::{Mesh, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor};
-pub use samples::jittered_grid;
+pub use samples::{jittered_grid, jittered_grid_for};

@@ -125,13 +125,14 @@ fn run_walk(args: &WalkArgs) -> Result<ExitCode, Failure> {
         Some(path) => read_samples(path).map_err(|e| io_failure(path, e))?,
         None => {
             let n = args.grid.unwrap_or(DEFAULT_GRID) as usize;
-            orphanfree::jittered_grid(diagram.domain(), n, args.seed)
+            orphanfree::jittered_grid_for(diagram.domain(), diagram.metric(), n, args.seed)
         }
     };
     let report = walk_with_progress(&diagram, &samples, !args.json && std::io::stderr().is_terminal()).map_err(
         |e| match &args.samples {
             Some(path) => Failure(format!("{}: {e}", path.display())),
-            None => Failure(e.to_string()),
+            // the grid is valid by construction (`jittered_grid_for`): never the user's input
+            None => panic!("the generated grid was rejected ({e}): this is a bug in orphanfree"),
         },
     )?;
     let written = if args.json {

@@ -15,7 +15,7 @@ use crate::{io_failure, Failure};
 use clap::Args;
 use orphanfree::io::read_input;
 use orphanfree::net::{check_packing, cover_over_points, Packing};
-use orphanfree::{jittered_grid, Diagram, InputError};
+use orphanfree::{jittered_grid_for, Diagram, InputError};
 use serde::Serialize;
 use std::cmp::Ordering;
 use std::path::PathBuf;
@@ -93,10 +93,12 @@ pub fn run(args: &CheckNetArgs) -> Result<ExitCode, Failure> {
     let cover = if bound <= eps {
         Cover::Proven
     } else {
-        let mut points = jittered_grid(diagram.domain(), args.grid as usize, args.seed);
+        // valid query points by construction (with a mesh, tiny coordinates flushed to 0)
+        let mut points = jittered_grid_for(diagram.domain(), diagram.metric(), args.grid as usize, args.seed);
         let (lo, hi) = (diagram.domain().min(), diagram.domain().max());
         points.extend([lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]]);
-        counterexample(&diagram, &points, eps).map_err(named)?
+        counterexample(&diagram, &points, eps)
+            .unwrap_or_else(|e| panic!("the generated probe points were rejected ({e}): this is a bug in orphanfree"))
     };
     let packing = check_packing(&diagram, eps).map_err(named)?;
     let is_net = matches!(cover, Cover::Proven) && packing.holds();

@@ -78,6 +78,16 @@ pub(crate) fn check_mesh_range(item: impl Fn() -> String, p: [f64; 2]) -> Result
     Ok(())
 }
 
+/// `p` with every coordinate of magnitude below [`spade::MIN_ALLOWED_VALUE`] (2^-142)
+/// replaced by 0, for points the crate generates (samples, candidates). For `p` in a
+/// box whose corners pass [`check_mesh_range`], the result is in the same box and passes
+/// it too: a coordinate `x != 0` with `|x| < 2^-142` lies between corners `lo <= x <= hi`
+/// that are each 0 or of magnitude at least 2^-142, so `lo <= 0 <= hi`; and
+/// `|x| <= max(|lo|, |hi|) <= 2^201` already.
+pub(crate) fn flush_to_mesh_range(p: [f64; 2]) -> [f64; 2] {
+    p.map(|x| if x.abs() < spade::MIN_ALLOWED_VALUE { 0.0 } else { x })
+}
+
 fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     let p = |q: [f64; 2]| robust::Coord { x: q[0], y: q[1] };
     robust::orient2d(p(a), p(b), p(c))

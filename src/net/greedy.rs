@@ -10,7 +10,7 @@ use super::NetError;
 use crate::diagram::check_query_point;
 use crate::error::InputError;
 use crate::metric::{check_mesh_range, MetricField};
-use crate::{jittered_grid, Distance, Domain};
+use crate::{jittered_grid_for, Distance, Domain};
 
 /// When the greedy construction stops.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -294,10 +294,15 @@ impl<'a> NetBuilder<'a> {
             Candidates::Auto => (self.auto_count() as f64).sqrt().ceil() as usize,
         };
         let (lo, hi) = (self.domain.min(), self.domain.max());
-        let mut points = jittered_grid(&self.domain, per_axis, self.jitter_seed);
+        // valid by construction: in the domain and, with a mesh, in its exact range (the
+        // domain corners were checked by `check_setting`)
+        let mut points = jittered_grid_for(&self.domain, self.metric, per_axis, self.jitter_seed);
         points.extend([lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]]);
         for (i, &p) in points.iter().enumerate() {
-            self.check_point(|| format!("candidate {i} (jittered grid)"), p)?;
+            assert!(
+                self.check_point(String::new, p).is_ok(),
+                "generated candidate {i} {p:?} is not a valid query point: this is a bug in orphanfree"
+            );
         }
         Ok(points.into_iter().filter(|&p| self.ambiguous(p).is_none()).collect())
     }

@@ -266,11 +266,14 @@ fn write_summary(report: &WalkReport) -> std::io::Result<()> {
             Some(r) => format!(" (exactly {}/{})", r.numer(), r.denom()),
             None => String::new(),
         };
-        let [x, y] = w.point;
+        let [x, y] = w.point.map(cli::number);
         writeln!(
             out,
             "  sample {}: point ({x}, {y}), site {}, competitor {}, t = {}{exact}",
-            v.sample, w.site, w.competitor, w.t
+            v.sample,
+            w.site,
+            w.competitor,
+            cli::number(w.t)
         )?;
     }
     if report.violations.len() > LISTED {

@@ -153,11 +153,13 @@ pub fn write(c: &Certificate, seconds: f64, json: bool) -> std::io::Result<()> {
     };
     writeln!(out, "verdict: {} ({meaning})", c.verdict.as_str())?;
     for w in c.witnesses.iter().take(10) {
-        let [x, y] = w.point;
+        let [x, y] = w.point.map(super::number);
         writeln!(
             out,
             "  witness: site {} sample ({x}, {y}) t = {} competitor {}",
-            w.site, w.t, w.competitor
+            w.site,
+            super::number(w.t),
+            w.competitor
         )?;
     }
     if c.witnesses.len() > 10 {
@@ -172,7 +174,7 @@ pub fn write(c: &Certificate, seconds: f64, json: bool) -> std::io::Result<()> {
         "cells: {} ({:.2} per site, {} leaves, deepest level {} of {})",
         s.cells, s.cells_per_site, s.leaves, s.deepest, s.max_depth
     )?;
-    writeln!(out, "cover radius: eps <= {} (rigorous)", s.eps_upper)?;
+    writeln!(out, "cover radius: eps <= {} (rigorous)", super::bound(s.eps_upper))?;
     writeln!(out, "time: {seconds:.3} s")?;
     out.flush()
 }

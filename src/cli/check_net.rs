@@ -10,7 +10,7 @@
 //! - Packing (every pair has `D(v, w) > eps` or `D(w, v) > eps`): decided exactly
 //!   ([`check_packing`]), with the smallest violating pair.
 
-use super::{certify_quietly, print_json, print_text};
+use super::{bound as bound_text, certify_quietly, number, print_json, print_text};
 use crate::{io_failure, Failure};
 use clap::Args;
 use orphanfree::io::read_input;
@@ -59,7 +59,8 @@ enum Cover {
 #[derive(Serialize)]
 struct CoverJson {
     holds: bool,
-    bound: f64,
+    /// `null` when the certificate's bound overflowed (unbounded).
+    bound: Option<f64>,
     counterexample: Option<[f64; 2]>,
 }
 
@@ -104,9 +105,11 @@ pub fn run(args: &CheckNetArgs) -> Result<ExitCode, Failure> {
     let is_net = matches!(cover, Cover::Proven) && packing.holds();
     if let Cover::Open { samples } = cover {
         eprintln!(
-            "check-net: the cover at eps = {eps} was neither proven nor refuted: the certificate bounds the \
-             cover radius by {bound} > eps, and none of {samples} sampled points is farther than eps from its \
-             nearest site; try a larger --max-depth or --grid"
+            "check-net: the cover at eps = {} was neither proven nor refuted: the certificate bounds the \
+             cover radius by {} > eps, and none of {samples} sampled points is farther than eps from its \
+             nearest site; try a larger --max-depth or --grid",
+            number(eps),
+            bound_text(bound)
         );
     }
     if args.json {
@@ -114,7 +117,7 @@ pub fn run(args: &CheckNetArgs) -> Result<ExitCode, Failure> {
             is_net,
             cover: CoverJson {
                 holds: matches!(cover, Cover::Proven),
-                bound,
+                bound: Some(bound).filter(|b| b.is_finite()),
                 counterexample: match cover {
                     Cover::Refuted { point, .. } => Some(point),
                     _ => None,
@@ -161,17 +164,21 @@ fn counterexample(diagram: &Diagram, points: &[[f64; 2]], eps: f64) -> Result<Co
 }
 
 fn summary(eps: f64, bound: f64, cover: &Cover, packing: Packing, is_net: bool) -> String {
+    let bound = bound_text(bound);
     let mut out = format!(
-        "asymmetric eps-net at eps = {eps}: {}\n",
+        "asymmetric eps-net at eps = {}: {}\n",
+        number(eps),
         if is_net { "yes" } else { "no" }
     );
     out += &match cover {
         Cover::Proven => format!(
             "cover: holds: the certificate bounds max_p min_v D(v, p) by {bound} <= eps over the whole domain\n"
         ),
-        Cover::Refuted { point: [x, y], nearest } => format!(
-            "cover: fails: the point ({x}, {y}) is farther than eps from its nearest site {nearest} \
-             (decided exactly); the certificate's bound is {bound}\n"
+        Cover::Refuted { point, nearest } => format!(
+            "cover: fails: the point ({}, {}) is farther than eps from its nearest site {nearest} \
+             (decided exactly); the certificate's bound is {bound}\n",
+            number(point[0]),
+            number(point[1])
         ),
         Cover::Open { samples } => format!(
             "cover: not decided: the certificate's bound {bound} exceeds eps, and none of {samples} sampled \

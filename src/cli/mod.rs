@@ -26,6 +26,23 @@ pub fn certify_quietly(diagram: &Diagram, max_depth: u32) -> Result<Certificate,
     )
 }
 
+/// A number for text output in shortest round-trip form: Rust's `{:?}`, which switches
+/// to an exponent for very large and very small magnitudes (`1e-170`, not 170 digits),
+/// so the printed value reads back as the same `f64`.
+pub fn number(x: f64) -> String {
+    format!("{x:?}")
+}
+
+/// A rigorous upper bound for text output: [`number`], or `unbounded` with the reason
+/// when the bound overflowed the `f64` range (written `null` in JSON).
+pub fn bound(x: f64) -> String {
+    if x.is_finite() {
+        number(x)
+    } else {
+        "unbounded (the rigorous bound overflows f64: coordinates or tensors too large for a finite bound)".into()
+    }
+}
+
 /// Prints `value` as one line of JSON on stdout (field order is key order).
 pub fn print_json<T: Serialize>(value: &T) -> Result<(), Failure> {
     let text = serde_json::to_string(value).expect("plain structs serialize: this is a bug in orphanfree");

@@ -15,7 +15,7 @@ use crate::{io_failure, Failure};
 use clap::{ArgGroup, Args};
 use orphanfree::certify::{Certificate, Verdict};
 use orphanfree::io::{format_input, read_parts, write_input, InputParts, NetInfo};
-use orphanfree::net::{Candidates, Net, NetBuilder, Packing, StopAt};
+use orphanfree::net::{Candidates, Net, NetBuilder, NetError, Packing, StopAt};
 use orphanfree::Diagram;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -52,14 +52,12 @@ pub struct NetArgs {
     /// Seed of the candidate grid's jitter.
     #[arg(long, value_name = "S", default_value_t = 1)]
     pub seed: u64,
-    /// With --until-certified: give up (exit 1) when no net of at most this many sites
-    /// is certified [default: 1000000].
-    #[arg(
-        long,
-        value_name = "N",
-        conflicts_with_all = ["count", "eps"],
-        value_parser = clap::value_parser!(u64).range(1..=MAX_SITES)
-    )]
+    /// The site limit [default: 1000000]. A --count above it is refused (exit 2); an
+    /// --eps whose net needs more sites, by the estimate metric area / (pi eps^2) or
+    /// when the construction reaches the limit, is refused with the reason (exit 1,
+    /// nothing written); --until-certified gives up (exit 1) when no net of at most
+    /// this many sites is certified. Memory and time grow linearly with it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=MAX_SITES))]
     pub max_count: Option<u64>,
     /// Depth limit of the certificate runs (as `certify --max-depth`).
     #[arg(long, value_name = "D", default_value_t = 10, value_parser = clap::value_parser!(u32).range(0..=30))]
@@ -99,6 +97,16 @@ pub fn run(args: &NetArgs) -> Result<ExitCode, Failure> {
         }
     }
     let max_count = args.max_count.unwrap_or(DEFAULT_MAX_COUNT);
+    if let Some(n) = args.count.filter(|&n| n > max_count) {
+        return Err(Failure(format!(
+            "--count: {n} is more than the site limit --max-count {max_count}{}",
+            if args.max_count.is_none() {
+                " (the default); raise --max-count"
+            } else {
+                ""
+            }
+        )));
+    }
     if args.until_certified && seeds.len() as u64 > max_count {
         return Err(Failure(format!(
             "--max-count: {max_count} is less than the {} sites of {} that seed the net",
@@ -111,9 +119,40 @@ pub fn run(args: &NetArgs) -> Result<ExitCode, Failure> {
         seeds,
         seed: args.seed,
         max_depth: args.max_depth,
+        max_sites: max_count as usize,
     };
-    let (net, certificate) = if args.until_certified {
-        match until_certified(&setting, args.candidates, max_count as usize).map_err(|e| named(&e))? {
+    match build_and_certify(&setting, args) {
+        Ok(Some((net, certificate))) => write_net(&parts, net, &certificate, args),
+        Ok(None) => Ok(ExitCode::from(1)),
+        Err(e) => match e.downcast_ref::<NetError>() {
+            // a limit of the request, not bad input: say why, write nothing
+            Some(limit @ NetError::TooManySites { .. }) => {
+                let larger_eps = if args.eps.is_some() {
+                    ", or ask for a larger --eps"
+                } else {
+                    ""
+                };
+                eprintln!("net: {limit}; nothing written (raise --max-count{larger_eps})");
+                Ok(ExitCode::from(1))
+            }
+            Some(NetError::Unbounded) => {
+                eprintln!("net: {}; nothing written", NetError::Unbounded);
+                Ok(ExitCode::from(1))
+            }
+            _ => Err(named(&*e)),
+        },
+    }
+}
+
+/// The net of the stop rule and its certificate, or `None` when `--until-certified`
+/// gave up (said on stderr).
+fn build_and_certify(
+    setting: &Setting,
+    args: &NetArgs,
+) -> Result<Option<(Net, Certificate)>, Box<dyn std::error::Error>> {
+    let max_count = setting.max_sites;
+    Ok(Some(if args.until_certified {
+        match until_certified(setting, args.candidates, max_count)? {
             Search::Certified(found) => {
                 eprintln!(
                     "net: certified at {} sites ({} candidates) after {}; the smallest certified count this search \
@@ -127,7 +166,7 @@ pub fn run(args: &NetArgs) -> Result<ExitCode, Failure> {
             }
             Search::GaveUp(reason) => {
                 eprintln!("net: {reason}");
-                return Ok(ExitCode::from(1));
+                return Ok(None);
             }
         }
     } else {
@@ -140,10 +179,15 @@ pub fn run(args: &NetArgs) -> Result<ExitCode, Failure> {
             Some(k) => Candidates::Count(k as usize),
             None => Candidates::Auto,
         };
-        let net = setting.build(candidates, stop).map_err(|e| named(&e))?;
-        let certificate = setting.certify(&net).map_err(|e| named(&e))?;
+        let net = setting.build(candidates, stop)?;
+        let certificate = setting.certify(&net)?;
         (net, certificate)
-    };
+    }))
+}
+
+/// Writes OUT.json and says on stderr what it does not prove: exit 0, or 1 when the
+/// sites are not an asymmetric net at `eps`.
+fn write_net(parts: &InputParts, net: Net, certificate: &Certificate, args: &NetArgs) -> Result<ExitCode, Failure> {
     let out = InputParts {
         sites: Some(net.sites.clone()),
         net: Some(NetInfo {
@@ -151,14 +195,27 @@ pub fn run(args: &NetArgs) -> Result<ExitCode, Failure> {
             eps_bound: certificate.stats.eps_upper,
             count: net.count,
         }),
-        ..parts
+        ..parts.clone()
     };
     write_out(&out, args.output.as_deref())?;
+    if !certificate.stats.eps_upper.is_finite() {
+        eprintln!(
+            "net: eps_bound is null: the certificate's whole-domain cover bound overflows f64 (coordinates or \
+             tensors too large for a finite bound)"
+        );
+    }
+    if !net.eps.is_finite() {
+        eprintln!(
+            "net: eps is null: the cover radius over the candidates overflows f64, so the sites are not an \
+             asymmetric eps-net for any finite eps that could be proven"
+        );
+        return Ok(ExitCode::from(1));
+    }
     if let Packing::Violated { i, j } = net.packing {
         eprintln!(
             "net: seeds {i} and {j} are within eps = {} of each other both ways, so the sites are not an \
              asymmetric eps-net (no insertion can fix two seeds)",
-            net.eps
+            super::number(net.eps)
         );
         return Ok(ExitCode::from(1));
     }
@@ -179,6 +236,8 @@ struct Setting<'a> {
     seeds: Vec<[f64; 2]>,
     seed: u64,
     max_depth: u32,
+    /// `--max-count`.
+    max_sites: usize,
 }
 
 impl Setting<'_> {
@@ -188,6 +247,7 @@ impl Setting<'_> {
             .jitter_seed(self.seed)
             .seeds(self.seeds.clone())
             .stop(stop)
+            .max_sites(self.max_sites)
             .build()
     }
 

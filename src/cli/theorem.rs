@@ -8,11 +8,14 @@
 //!
 //! In the JSON output a number that is not finite is written as `null`, deliberately:
 //! `sigma_lower` is `null` when the samples prove sigma infinite (a piecewise-constant
-//! metric that jumps inside the domain) or sigma is undefined (a per-site metric); `sigma_upper` and `product` are `null` when no
-//! finite rigorous bound exists (such a jump, a per-site metric, or an overflowing
-//! bound).
+//! metric that jumps inside the domain) or sigma is undefined (a per-site metric);
+//! `sigma_upper` and `product` are `null` when no finite rigorous bound exists (such a
+//! jump, a per-site metric, or an overflowing bound); `eps` is `null` when the
+//! certificate's cover bound overflows the `f64` range (coordinates or tensors so large
+//! that `D` itself overflows). An unbounded `eps` is a result, not an error: the theorem
+//! does not apply (exit 1) and the text output says why.
 
-use super::{certify_quietly, print_json, print_text};
+use super::{bound, certify_quietly, number, print_json, print_text};
 use crate::{io_failure, Failure};
 use clap::Args;
 use orphanfree::io::read_input;
@@ -39,7 +42,7 @@ pub struct TheoremArgs {
 /// The `--json` output; field order is key order.
 #[derive(Serialize)]
 struct TheoremJson {
-    eps: f64,
+    eps: Option<f64>,
     is_net: bool,
     sigma_lower: Option<f64>,
     sigma_upper: Option<f64>,
@@ -73,7 +76,7 @@ pub fn run(args: &TheoremArgs) -> Result<ExitCode, Failure> {
     let check = TheoremCheck::compute(&diagram, eps).map_err(named)?;
     if args.json {
         print_json(&TheoremJson {
-            eps: check.eps,
+            eps: finite(Some(check.eps)),
             is_net: check.is_net,
             sigma_lower: sigma_lower(&check, diagram.metric()),
             sigma_upper: finite(check.sigma_upper),
@@ -88,18 +91,18 @@ pub fn run(args: &TheoremArgs) -> Result<ExitCode, Failure> {
 }
 
 fn summary(c: &TheoremCheck, metric: &MetricField) -> String {
-    let (number, name) = match c.distance {
+    let (theorem, name) = match c.distance {
         Distance::DuWang => (1, "Du/Wang"),
         Distance::LabelleShewchuk => (2, "Labelle/Shewchuk"),
     };
     let mut out = format!(
-        "Theorem {number} ({name}): the diagram of an asymmetric eps-net is orphan-free (every region \
+        "Theorem {theorem} ({name}): the diagram of an asymmetric eps-net is orphan-free (every region \
          star-shaped) when eps * sigma <= {}\n",
-        c.threshold
+        number(c.threshold)
     );
     out += &format!(
         "eps = {}: the certificate's rigorous bound of the cover radius over the whole domain\n",
-        c.eps
+        bound(c.eps)
     );
     out += &match c.packing {
         Packing::Holds => {
@@ -110,15 +113,20 @@ fn summary(c: &TheoremCheck, metric: &MetricField) -> String {
         }
     };
     out += &match (sigma_lower(c, metric), c.sigma_upper.filter(|s| s.is_finite())) {
-        (Some(lower), Some(upper)) => format!("sigma: >= {lower} (sampled estimate), <= {upper} (rigorous)\n"),
+        (Some(lower), Some(upper)) => format!(
+            "sigma: >= {} (sampled estimate), <= {} (rigorous)\n",
+            number(lower),
+            number(upper)
+        ),
         (Some(lower), None) => format!(
-            "sigma: >= {lower} (sampled estimate); no finite rigorous upper bound: {}\n",
+            "sigma: >= {} (sampled estimate); no finite rigorous upper bound: {}\n",
+            number(lower),
             no_sigma(metric)
         ),
         (None, _) => format!("sigma: {}\n", no_sigma(metric)),
     };
     if let Some(p) = c.product.filter(|p| p.is_finite()) {
-        out += &format!("eps * sigma <= {p} (threshold {})\n", c.threshold);
+        out += &format!("eps * sigma <= {} (threshold {})\n", number(p), number(c.threshold));
     }
     let mut why_not = Vec::new();
     if !c.is_net {
@@ -126,15 +134,23 @@ fn summary(c: &TheoremCheck, metric: &MetricField) -> String {
     }
     match c.product.filter(|p| p.is_finite()) {
         Some(p) if p > c.threshold => why_not.push(format!(
-            "eps * sigma_upper = {p} exceeds the threshold by a factor {:.3}",
+            "eps * sigma_upper = {} exceeds the threshold by a factor {:.3}",
+            number(p),
             p / c.threshold
         )),
         Some(_) => {}
+        None if !c.eps.is_finite() => why_not.push(
+            "the cover bound eps is unbounded (it overflows f64), so no eps-net with a finite eps is known".to_string(),
+        ),
+        None if c.sigma_upper.is_some_and(|s| s.is_finite()) => {
+            why_not.push("eps * sigma_upper overflows f64".to_string())
+        }
         None => why_not.push("sigma has no finite rigorous bound".to_string()),
     }
     let why_not = why_not.join(", and ");
     if c.theorem_applies {
-        out += &format!("applies: yes: by Theorem {number} every region is star-shaped from its site, so no orphans\n");
+        out +=
+            &format!("applies: yes: by Theorem {theorem} every region is star-shaped from its site, so no orphans\n");
     } else {
         out += &format!(
             "applies: no: {why_not}; this proves nothing against the diagram (`orphanfree certify` decides it)\n"

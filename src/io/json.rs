@@ -55,12 +55,18 @@ impl InputParts {
 
 /// The optional `net` object of `INPUT.json`: an epsilon-net description. It is read
 /// and kept as given (not validated yet); the segment walk does not use it.
+///
+/// `eps` and `eps_bound` are upper bounds. A bound that overflows the `f64` range (a
+/// net over coordinates or tensors so large that the distances overflow) has no finite
+/// value: it is `f64::INFINITY` here and `null` in the file, both ways.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NetInfo {
-    /// The net spacing `eps`.
+    /// The net spacing `eps` (`f64::INFINITY` for `null`: unbounded).
+    #[serde(deserialize_with = "bound_or_null")]
     pub eps: f64,
-    /// The `eps_bound` value, as given.
+    /// The `eps_bound` value, as given (`f64::INFINITY` for `null`: unbounded).
+    #[serde(deserialize_with = "bound_or_null")]
     pub eps_bound: f64,
     /// The number of net points.
     pub count: usize,
@@ -217,6 +223,11 @@ fn present<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<Optio
     T::deserialize(d).map(Some)
 }
 
+/// An upper bound: a number, or `null` for an unbounded one (`f64::INFINITY`).
+fn bound_or_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Option::<f64>::deserialize(d).map(|x| x.unwrap_or(f64::INFINITY))
+}
+
 fn net_object<'de, D: Deserializer<'de>>(d: D) -> Result<Option<NetInfo>, D::Error> {
     object(d, r#"a net object {"eps": ..., "eps_bound": ..., "count": ...}"#).map(Some)
 }
@@ -296,8 +307,10 @@ impl MetricSpec {
 /// its triangles counter-clockwise ([`Mesh::triangle`]), and they are written that way
 /// (either orientation is accepted on input, so the metric is the same).
 ///
-/// Errors ([`InputError::NonFinite`]) when a site or a `net` number is NaN or infinite:
-/// JSON has no such numbers. Everything else in the parts is finite by construction.
+/// A `net` bound equal to `f64::INFINITY` (unbounded) is written `null`. Errors
+/// ([`InputError::NonFinite`]) when a site is NaN or infinite, or a `net` number is NaN
+/// or `-inf`: JSON has no such numbers. Everything else in the parts is finite by
+/// construction.
 ///
 /// ```
 /// use orphanfree::io::{format_input, parse_parts, NetInfo};
@@ -319,8 +332,8 @@ pub fn format_input(parts: &InputParts) -> Result<String, InputError> {
         }
     }
     if let Some(net) = &parts.net {
-        check_finite(|| "net.eps".into(), &[net.eps])?;
-        check_finite(|| "net.eps_bound".into(), &[net.eps_bound])?;
+        check_bound(|| "net.eps".into(), net.eps)?;
+        check_bound(|| "net.eps_bound".into(), net.eps_bound)?;
     }
     let distance = match parts.distance {
         Distance::LabelleShewchuk => "ls",
@@ -337,8 +350,8 @@ pub fn format_input(parts: &InputParts) -> Result<String, InputError> {
     if let Some(net) = &parts.net {
         out += &format!(
             ",\n  \"net\": {{\"eps\": {}, \"eps_bound\": {}, \"count\": {}}}",
-            number(net.eps),
-            number(net.eps_bound),
+            bound(net.eps),
+            bound(net.eps_bound),
             net.count
         );
     }
@@ -362,6 +375,24 @@ fn number(x: f64) -> String {
         "non-finite number in the writer: this is a bug in orphanfree"
     );
     serde_json::to_string(&x).expect("a finite f64 serializes: this is a bug in orphanfree")
+}
+
+/// An upper bound: a finite number or `+inf` (written `null`).
+fn check_bound(item: impl FnOnce() -> String, x: f64) -> Result<(), InputError> {
+    if x.is_finite() || x == f64::INFINITY {
+        Ok(())
+    } else {
+        Err(InputError::NonFinite { item: item() })
+    }
+}
+
+/// [`number`], or `null` for `+inf` (an unbounded upper bound).
+fn bound(x: f64) -> String {
+    if x == f64::INFINITY {
+        "null".into()
+    } else {
+        number(x)
+    }
 }
 
 /// `[x, y, ...]` on one line.
@@ -675,9 +706,35 @@ mod tests {
         parts.sites = None;
         parts.net = Some(NetInfo {
             eps: 0.1,
-            eps_bound: f64::INFINITY,
+            eps_bound: f64::NAN,
             count: 1,
         });
         assert!(matches!(format_input(&parts), Err(InputError::NonFinite { item }) if item == "net.eps_bound"));
+        parts.net = Some(NetInfo {
+            eps: f64::NEG_INFINITY,
+            eps_bound: 1.0,
+            count: 1,
+        });
+        assert!(matches!(format_input(&parts), Err(InputError::NonFinite { item }) if item == "net.eps"));
+    }
+
+    /// An overflowing bound is a result: `+inf` is written `null` and read back as `+inf`.
+    #[test]
+    fn unbounded_net_bounds_round_trip_as_null() {
+        let mut parts = parse_parts(
+            r#"{"distance": "dw", "domain": [[-1, 0], [1, 2.5]], "metric": {"type": "uniform", "tensor": [1, 0, 1]}}"#,
+        )
+        .unwrap();
+        parts.net = Some(NetInfo {
+            eps: f64::INFINITY,
+            eps_bound: f64::INFINITY,
+            count: 3,
+        });
+        let text = format_input(&parts).unwrap();
+        assert!(
+            text.contains(r#""net": {"eps": null, "eps_bound": null, "count": 3}"#),
+            "{text}"
+        );
+        assert_eq!(parse_parts(&text).unwrap().net, parts.net);
     }
 }

@@ -18,7 +18,7 @@ use super::grid::{box_around, pruning_radius, CellGrid};
 use super::tensors::SiteTensors;
 use super::{sqrt_down, sqrt_up};
 use crate::arith::Sign;
-use crate::error::{check_finite, InputError};
+use crate::error::InputError;
 use crate::metric::TensorAt;
 use crate::predicates::radius_sign;
 use crate::{Diagram, Distance};
@@ -48,8 +48,10 @@ impl Packing {
 
 /// Decides the asymmetric eps-packing of the diagram's sites exactly.
 ///
-/// A negative `eps` always holds (distances are nonnegative). Errors on a non-finite
-/// `eps`. On a violation, returns the lexicographically smallest violating pair, the
+/// A negative `eps` always holds (distances are nonnegative). `eps = +inf` (an
+/// unbounded radius, such as a cover bound that overflowed) has every pair within it
+/// both ways, so the packing fails for two or more sites. Errors on a NaN `eps`. On a
+/// violation, returns the lexicographically smallest violating pair, the
 /// same pair as [`check_packing_brute`]. Cost: one grid query per site and exact
 /// comparisons with the sites in its box, about O(n) for a well-spread set (a set
 /// with many sites within `eps` of each other costs more, up to O(n^2)).
@@ -66,10 +68,7 @@ impl Packing {
 /// # Ok::<(), orphanfree::InputError>(())
 /// ```
 pub fn check_packing(diagram: &Diagram, eps: f64) -> Result<Packing, InputError> {
-    check_finite(|| "eps".into(), &[eps])?;
-    if eps < 0.0 {
-        return Ok(Packing::Holds);
-    }
+    trivial_packing(diagram.sites().len(), eps)?;
     let tensors = SiteTensors::new(diagram.metric(), diagram.sites())?;
     Ok(packing(
         diagram.distance(),
@@ -81,13 +80,32 @@ pub fn check_packing(diagram: &Diagram, eps: f64) -> Result<Packing, InputError>
     ))
 }
 
+/// The verdict when `eps` decides it alone: negative (nothing is within it) or `+inf`
+/// (everything is); `None` for a finite `eps >= 0`. Errors on NaN.
+fn trivial_packing(sites: usize, eps: f64) -> Result<Option<Packing>, InputError> {
+    if eps.is_nan() {
+        return Err(InputError::NonFinite { item: "eps".into() });
+    }
+    Ok(if eps < 0.0 {
+        Some(Packing::Holds)
+    } else if eps == f64::INFINITY {
+        Some(if sites >= 2 {
+            Packing::Violated { i: 0, j: 1 }
+        } else {
+            Packing::Holds
+        })
+    } else {
+        None
+    })
+}
+
 /// `D(v, p) <= r`, decided exactly; with several tensors (a piecewise-constant Du/Wang
 /// boundary) the distance is the smallest of them.
 fn within(p: [f64; 2], v: [f64; 2], tensors: &[TensorAt], r: f64) -> bool {
     tensors.iter().any(|t| radius_sign(p, v, t, r) != Sign::Positive)
 }
 
-/// The fast packing check over validated sites and their tensors (`eps >= 0`, finite).
+/// The fast packing check over validated sites and their tensors (`eps` not NaN).
 pub(crate) fn packing(
     distance: Distance,
     sites: &[[f64; 2]],
@@ -96,6 +114,9 @@ pub(crate) fn packing(
     max: [f64; 2],
     eps: f64,
 ) -> Packing {
+    if let Some(trivial) = trivial_packing(sites.len(), eps).expect("eps is not NaN: this is a bug in orphanfree") {
+        return trivial;
+    }
     let grid = CellGrid::new(min, max, sites, 2.0);
     let r2 = (eps * eps).next_up();
     let dw_lambda = tensors.lambda_lo.iter().copied().fold(f64::INFINITY, f64::min);
@@ -129,9 +150,8 @@ pub(crate) fn packing(
 /// [`check_packing`] by brute force over all pairs, through
 /// [`Diagram::compare_radius`]: the test oracle. O(n^2) exact comparisons.
 pub fn check_packing_brute(diagram: &Diagram, eps: f64) -> Result<Packing, InputError> {
-    check_finite(|| "eps".into(), &[eps])?;
-    if eps < 0.0 {
-        return Ok(Packing::Holds);
+    if let Some(trivial) = trivial_packing(diagram.sites().len(), eps)? {
+        return Ok(trivial);
     }
     let sites = diagram.sites();
     for i in 0..sites.len() {

@@ -19,7 +19,7 @@
 use super::check::{packing, Packing};
 use super::grid::{box_around, pruning_radius, CellGrid, MaxTree};
 use super::tensors::{approx_entries, quad_f64, refs_at, source, RefLambda, SiteTensors, UNIFORM};
-use super::{sqrt_up, StopAt};
+use super::{sqrt_up, NetError, StopAt};
 use crate::diagram::distance_enclosure;
 use crate::metric::{MetricField, TensorAt};
 use crate::{Distance, Domain};
@@ -240,23 +240,48 @@ impl<'a> Farthest<'a> {
         )
     }
 
+    /// [`Farthest::insert_farthest`], refused once there are `max_sites` sites.
+    fn grow(&mut self, max_sites: usize) -> Result<bool, NetError> {
+        if self.current_max() <= 0.0 {
+            Ok(false)
+        } else if self.sites.len() >= max_sites {
+            Err(NetError::TooManySites {
+                limit: max_sites,
+                estimate: None,
+                radius: Some(self.current_max().sqrt()),
+            })
+        } else {
+            Ok(self.insert_farthest())
+        }
+    }
+
     /// Runs the greedy rule to `stop`, then extends it as needed (see
     /// [`super::NetBuilder::build`]) and returns the rigorous `eps` with the exact
-    /// packing verdict.
-    pub fn run(&mut self, stop: StopAt, seeds: usize) -> (f64, Packing) {
+    /// packing verdict. Never holds more than `max_sites` sites: a rule that needs more
+    /// is refused ([`NetError::TooManySites`]). When the rigorous `eps` overflows
+    /// (`+inf`), no insertion can lower it to a finite value: `StopAt::Eps` is refused
+    /// ([`NetError::Unbounded`]) and a count is returned with the packing decided at
+    /// `+inf` (violated for two or more sites).
+    pub fn run(&mut self, stop: StopAt, seeds: usize, max_sites: usize) -> Result<(f64, Packing), NetError> {
         loop {
-            while !self.reached(stop) && self.insert_farthest() {}
-            while self.in_tie() && self.insert_farthest() {}
+            while !self.reached(stop) && self.grow(max_sites)? {}
+            while self.in_tie() && self.grow(max_sites)? {}
             let eps = self.rigorous_eps();
+            if eps == f64::INFINITY {
+                return match stop {
+                    StopAt::Eps(_) => Err(NetError::Unbounded),
+                    StopAt::Count(_) => Ok((eps, self.packing(eps))),
+                };
+            }
             if let StopAt::Eps(e) = stop {
-                if eps > e && self.insert_farthest() {
+                if eps > e && self.grow(max_sites)? {
                     continue;
                 }
             }
             let verdict = self.packing(eps);
             match verdict {
-                Packing::Violated { j, .. } if j >= seeds && self.insert_farthest() => continue,
-                _ => return (eps, verdict),
+                Packing::Violated { j, .. } if j >= seeds && self.grow(max_sites)? => continue,
+                _ => return Ok((eps, verdict)),
             }
         }
     }

@@ -9,7 +9,7 @@ use super::tensors::{approx_entries, refs_at, source};
 use super::NetError;
 use crate::diagram::check_query_point;
 use crate::error::InputError;
-use crate::metric::{check_mesh_range, MetricField};
+use crate::metric::{check_mesh_range, flush_to_mesh_range, MetricField};
 use crate::{jittered_grid_for, Distance, Domain};
 
 /// When the greedy construction stops.
@@ -29,7 +29,9 @@ pub enum Candidates {
     /// A jittered grid sized from the stop rule: about 10 candidates per expected site
     /// (`10 n` for `StopAt::Count(n)`; for `StopAt::Eps(e)`, 10 times an estimate of
     /// the number of sites, `0.8 A / e^2` with `A` the sampled metric area
-    /// `integral sqrt(det Q)`), between 1024 and 2^22, plus the domain corners.
+    /// `integral sqrt(det Q)`), between 1024 and 2^22, plus the domain corners. An
+    /// `e` so small that the estimate exceeds 2^22 / 10 sites gets fewer than 10
+    /// candidates per site; [`NetBuilder::max_sites`] refuses such requests up front.
     Auto,
     /// A jittered `k x k` grid plus the domain corners.
     PerAxis(usize),
@@ -111,6 +113,7 @@ pub struct NetBuilder<'a> {
     jitter_seed: u64,
     seeds: Vec<[f64; 2]>,
     stop: StopAt,
+    max_sites: usize,
 }
 
 /// A greedy net: the sites in insertion order (seeds first), with the rigorous cover
@@ -136,7 +139,7 @@ pub struct Net {
 
 impl<'a> NetBuilder<'a> {
     /// A builder with the defaults: [`Candidates::Auto`], jitter seed 1, no seeds,
-    /// `StopAt::Count(100)`.
+    /// `StopAt::Count(100)`, no site limit (the candidate set bounds the net).
     pub fn new(distance: Distance, domain: Domain, metric: &'a MetricField) -> Self {
         NetBuilder {
             distance,
@@ -146,7 +149,36 @@ impl<'a> NetBuilder<'a> {
             jitter_seed: 1,
             seeds: Vec::new(),
             stop: StopAt::Count(100),
+            max_sites: usize::MAX,
         }
+    }
+
+    /// Refuses ([`NetError::TooManySites`]) a net of more than `n` sites, seeds
+    /// included, so that time and memory stay bounded by the request:
+    ///
+    /// - up front, `StopAt::Count(m)` with `m > n`, more than `n` seeds, and
+    ///   `StopAt::Eps(e)` when a net at radius `e` needs more than `n` sites by the
+    ///   estimate `A / (pi e^2)`, with `A` the sampled metric area
+    ///   `integral sqrt(det Q)` over the domain (the area of a metric ball of radius `e`
+    ///   is `pi e^2` in metric units, so a cover needs about this many balls; an
+    ///   estimate, exact for a uniform metric up to the packing of the balls);
+    /// - during the construction, when the stop rule (or the extension past ties and
+    ///   packing failures) would insert site `n + 1`.
+    ///
+    /// ```
+    /// use orphanfree::net::{NetBuilder, NetError, StopAt};
+    /// use orphanfree::{Distance, Domain, MetricField, Tensor};
+    /// let metric = MetricField::Uniform(Tensor::identity());
+    /// let b = NetBuilder::new(Distance::DuWang, Domain::unit(), &metric).max_sites(1000);
+    /// // eps = 1e-300 would need about 3e599 sites: refused before any work
+    /// let refused = b.clone().stop(StopAt::Eps(1e-300)).build();
+    /// assert!(matches!(refused, Err(NetError::TooManySites { limit: 1000, estimate: Some(n), .. }) if n > 1e599));
+    /// assert!(b.stop(StopAt::Eps(0.1)).build()?.count <= 1000);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn max_sites(mut self, n: usize) -> Self {
+        self.max_sites = n;
+        self
     }
 
     /// Sets the candidate points.
@@ -185,6 +217,7 @@ impl<'a> NetBuilder<'a> {
     pub fn build(&self) -> Result<Net, NetError> {
         self.check_setting()?;
         self.check_seeds()?;
+        self.check_size()?;
         let candidates = self.candidate_points()?;
         if candidates.is_empty() {
             return Err(NetError::NoCandidates);
@@ -196,7 +229,7 @@ impl<'a> NetBuilder<'a> {
         for &s in &self.seeds {
             engine.insert(s, f64::INFINITY);
         }
-        let (eps, packing) = engine.run(self.stop, self.seeds.len());
+        let (eps, packing) = engine.run(self.stop, self.seeds.len(), self.max_sites)?;
         let count = engine.sites.len();
         Ok(Net {
             sites: std::mem::take(&mut engine.sites),
@@ -238,6 +271,31 @@ impl<'a> NetBuilder<'a> {
             }
         }
         Ok(())
+    }
+
+    /// The up-front refusals of [`NetBuilder::max_sites`].
+    fn check_size(&self) -> Result<(), NetError> {
+        let too_many = |estimate| NetError::TooManySites {
+            limit: self.max_sites,
+            estimate,
+            radius: None,
+        };
+        if self.seeds.len() > self.max_sites {
+            return Err(too_many(None));
+        }
+        match self.stop {
+            StopAt::Count(n) if n > self.max_sites => Err(too_many(None)),
+            StopAt::Eps(e) => {
+                let needed = metric_balls(&self.domain, self.metric, e) / std::f64::consts::PI;
+                // `!(needed <= limit)`: a NaN estimate (an overflowing metric) is refused too
+                if self.max_sites < usize::MAX && !(needed <= self.max_sites as f64) {
+                    Err(too_many(Some(needed)))
+                } else {
+                    Ok(())
+                }
+            }
+            StopAt::Count(_) => Ok(()),
+        }
     }
 
     fn check_point(&self, item: impl Fn() -> String, p: [f64; 2]) -> Result<(), InputError> {
@@ -310,7 +368,7 @@ impl<'a> NetBuilder<'a> {
     fn auto_count(&self) -> usize {
         let sites = match self.stop {
             StopAt::Count(n) => n as f64,
-            StopAt::Eps(e) => 0.8 * metric_area(&self.domain, self.metric) / (e * e),
+            StopAt::Eps(e) => 0.8 * metric_balls(&self.domain, self.metric, e),
         };
         let n = 10.0 * sites;
         if n.is_nan() {
@@ -337,24 +395,31 @@ fn nearest_to_centre(domain: &Domain, candidates: &[[f64; 2]]) -> [f64; 2] {
         .expect("candidates are not empty: this is a bug in orphanfree")
 }
 
-/// An estimate of the metric area `integral sqrt(det Q)` over the domain (16 x 16
-/// midpoint rule in plain `f64`; it only sizes the automatic candidate set).
-fn metric_area(domain: &Domain, metric: &MetricField) -> f64 {
+/// An estimate of `A / e^2`, with `A` the metric area `integral sqrt(det Q)` over the
+/// domain (16 x 16 midpoint rule in plain `f64`; it only sizes the automatic candidate
+/// set and the up-front refusal). Computed without overflow where the quotient is
+/// finite: the half-widths `hi/2 - lo/2` and `sqrt(det Q) = sqrt(a) sqrt(c - (b /
+/// sqrt(a))^2)` stay in range for every valid input. `+inf` for `e = 0`.
+fn metric_balls(domain: &Domain, metric: &MetricField, e: f64) -> f64 {
     let (lo, hi) = (domain.min(), domain.max());
-    let (w, h) = (hi[0] - lo[0], hi[1] - lo[1]);
+    let half = [hi[0] / 2.0 - lo[0] / 2.0, hi[1] / 2.0 - lo[1] / 2.0];
     let k = 16;
-    let mut sum = 0.0;
+    let mut mean = 0.0;
     for j in 0..k {
         for i in 0..k {
-            let p = [
-                lo[0] + w * (i as f64 + 0.5) / k as f64,
-                lo[1] + h * (j as f64 + 0.5) / k as f64,
-            ];
+            // a convex combination of the corners: no overflow even when the width would
+            let at = |axis: usize, step: usize| {
+                let f = (step as f64 + 0.5) / k as f64;
+                (lo[axis] * (1.0 - f) + hi[axis] * f).clamp(lo[axis], hi[axis])
+            };
+            let p = flush_to_mesh_range([at(0, i), at(1, j)]);
             if let Some(&r) = refs_at(metric, p).first() {
                 let [a, b, c] = approx_entries(&source(metric, r, p));
-                sum += (a * c - b * b).max(0.0).sqrt();
+                let root_a = a.sqrt();
+                let det_root = root_a * (c - (b / root_a).powi(2)).max(0.0).sqrt();
+                mean += det_root / (k * k) as f64;
             }
         }
     }
-    sum * w * h / (k * k) as f64
+    mean * (half[0] / e) * (half[1] / e) * 4.0
 }

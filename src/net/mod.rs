@@ -62,6 +62,23 @@ pub enum NetError {
         /// What is wrong with it.
         reason: String,
     },
+    /// The stop rule needs more sites than [`NetBuilder::max_sites`] allows: refused up
+    /// front when the estimate for `StopAt::Eps` or the count exceeds the limit, or when
+    /// the construction reaches the limit first. A resource limit, not bad input.
+    TooManySites {
+        /// The limit.
+        limit: usize,
+        /// For an up-front refusal of `StopAt::Eps`: the estimated number of sites a
+        /// net at that radius needs over the domain (see [`NetBuilder::max_sites`]).
+        estimate: Option<f64>,
+        /// When the limit was reached: the approximate cover radius over the
+        /// candidates at that point.
+        radius: Option<f64>,
+    },
+    /// `StopAt::Eps` cannot be met: the cover radius over the candidates overflows the
+    /// `f64` range (coordinates or tensors so large that `D` overflows), so no finite
+    /// radius is reachable. A property of the input's scale, not a malformed input.
+    Unbounded,
 }
 
 impl fmt::Display for NetError {
@@ -75,6 +92,37 @@ impl fmt::Display for NetError {
             ),
             NetError::NoCandidates => write!(f, "candidates: no usable candidate points"),
             NetError::BadStop { reason } => write!(f, "stop rule: {reason}"),
+            NetError::TooManySites {
+                limit,
+                estimate,
+                radius,
+            } => {
+                write!(f, "the net needs more than {limit} sites (the site limit)")?;
+                if let Some(n) = estimate {
+                    let about = if n.is_finite() {
+                        format!("about {n:.3e}")
+                    } else {
+                        "more than 1.8e308".into()
+                    };
+                    write!(
+                        f,
+                        ": a net at that eps needs {about} sites over the domain (estimated as the metric \
+                         area over pi eps^2)"
+                    )?;
+                }
+                if let Some(r) = radius {
+                    write!(
+                        f,
+                        ": with {limit} sites the cover radius over the candidates is still about {r:?}"
+                    )?;
+                }
+                Ok(())
+            }
+            NetError::Unbounded => write!(
+                f,
+                "the cover radius over the candidates overflows f64 (the distances exceed 1.8e308), so no finite \
+                 eps can be reached; rescale the coordinates or the tensors"
+            ),
         }
     }
 }

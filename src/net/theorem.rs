@@ -7,7 +7,7 @@
 use super::check::{check_packing, Packing};
 use super::sigma::{sigma_lower, sigma_upper, SigmaSamples};
 use crate::arith::{round_up, Exact, Scalar};
-use crate::error::{check_finite, InputError};
+use crate::error::InputError;
 use crate::{Diagram, Distance};
 use rug::Rational;
 use std::sync::OnceLock;
@@ -136,7 +136,8 @@ pub fn threshold(distance: Distance) -> f64 {
 pub struct TheoremCheck {
     /// The distance kind (which theorem).
     pub distance: Distance,
-    /// The `eps` the caller vouches for as a whole-domain cover bound.
+    /// The `eps` the caller vouches for as a whole-domain cover bound (`+inf` when
+    /// that bound overflowed).
     pub eps: f64,
     /// The packing half of the net property at `eps`, decided exactly (the cover half
     /// is the caller's claim about `eps`).
@@ -158,8 +159,11 @@ pub struct TheoremCheck {
 
 impl TheoremCheck {
     /// Checks the theorem for `diagram`, given `eps` (a rigorous upper bound of the
-    /// whole-domain cover radius, supplied by the caller) and bounds on sigma. Errors
-    /// on a non-finite `eps`. Cost: one exact packing check.
+    /// whole-domain cover radius, supplied by the caller) and bounds on sigma. An
+    /// infinite `eps` (a cover bound that overflowed: no finite bound) is a result, not
+    /// an error: the theorem does not apply, `product` is infinite when sigma has a
+    /// bound, and the packing is decided at `+inf` ([`check_packing`]). Errors on a NaN
+    /// `eps`. Cost: one exact packing check.
     ///
     /// ```
     /// use orphanfree::net::{Candidates, NetBuilder, StopAt, TheoremCheck};
@@ -174,11 +178,13 @@ impl TheoremCheck {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn new(diagram: &Diagram, eps: f64, sigma_lower: f64, sigma_upper: Option<f64>) -> Result<Self, InputError> {
-        check_finite(|| "eps".into(), &[eps])?;
+        if eps.is_nan() {
+            return Err(InputError::NonFinite { item: "eps".into() });
+        }
         let packing = check_packing(diagram, eps)?;
         let threshold = threshold(diagram.distance());
         let exact_product = sigma_upper
-            .filter(|s| s.is_finite())
+            .filter(|s| s.is_finite() && eps.is_finite())
             .map(|s| Rational::from(&Exact::from_f64(eps).0 * &Exact::from_f64(s).0));
         let product = match (&exact_product, sigma_upper) {
             (Some(p), _) => Some(round_up(p)),

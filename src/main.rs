@@ -8,7 +8,7 @@
 mod cli;
 
 use clap::{Args, Parser, Subcommand};
-use orphanfree::io::{read_input, read_samples, IoError};
+use orphanfree::io::{IoError, Reader, MAX_INPUT_BYTES};
 use orphanfree::{Diagram, InputError, WalkReport};
 use serde::Serialize;
 use std::io::{IsTerminal, Write};
@@ -21,6 +21,11 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Read at most this many bytes from each input file (a larger file is refused,
+    /// exit 2); reading also stops at the first byte that cannot begin or be part of a
+    /// JSON object.
+    #[arg(long, global = true, value_name = "BYTES", default_value_t = MAX_INPUT_BYTES)]
+    max_input_bytes: u64,
 }
 
 #[derive(Subcommand)]
@@ -102,12 +107,13 @@ struct Failure(String);
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let reader = Reader::new().max_bytes(cli.max_input_bytes);
     let outcome = match &cli.command {
-        Command::Walk(args) => run_walk(args),
-        Command::Certify(args) => run_certify(args),
-        Command::Net(args) => cli::net::run(args),
-        Command::CheckNet(args) => cli::check_net::run(args),
-        Command::Theorem(args) => cli::theorem::run(args),
+        Command::Walk(args) => run_walk(args, &reader),
+        Command::Certify(args) => run_certify(args, &reader),
+        Command::Net(args) => cli::net::run(args, &reader),
+        Command::CheckNet(args) => cli::check_net::run(args, &reader),
+        Command::Theorem(args) => cli::theorem::run(args, &reader),
     };
     match outcome {
         Ok(code) => code,
@@ -119,10 +125,13 @@ fn main() -> ExitCode {
     }
 }
 
-fn run_walk(args: &WalkArgs) -> Result<ExitCode, Failure> {
-    let diagram = read_input(&args.input).map_err(|e| io_failure(&args.input, e))?.diagram;
+fn run_walk(args: &WalkArgs, reader: &Reader) -> Result<ExitCode, Failure> {
+    let diagram = reader
+        .input(&args.input)
+        .map_err(|e| io_failure(&args.input, e))?
+        .diagram;
     let samples = match &args.samples {
-        Some(path) => read_samples(path).map_err(|e| io_failure(path, e))?,
+        Some(path) => reader.samples(path).map_err(|e| io_failure(path, e))?,
         None => {
             let n = args.grid.unwrap_or(DEFAULT_GRID) as usize;
             orphanfree::jittered_grid_for(diagram.domain(), diagram.metric(), n, args.seed)
@@ -149,8 +158,11 @@ fn run_walk(args: &WalkArgs) -> Result<ExitCode, Failure> {
     Ok(ExitCode::from(if report.no_violation() { 0 } else { 1 }))
 }
 
-fn run_certify(args: &cli::certify::CertifyArgs) -> Result<ExitCode, Failure> {
-    let diagram = read_input(&args.input).map_err(|e| io_failure(&args.input, e))?.diagram;
+fn run_certify(args: &cli::certify::CertifyArgs, reader: &Reader) -> Result<ExitCode, Failure> {
+    let diagram = reader
+        .input(&args.input)
+        .map_err(|e| io_failure(&args.input, e))?
+        .diagram;
     let (certificate, seconds) =
         cli::certify::run(&diagram, args).map_err(|e| Failure(format!("{}: {e}", args.input.display())))?;
     match cli::certify::write(&certificate, seconds, args.json) {

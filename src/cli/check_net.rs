@@ -13,7 +13,7 @@
 use super::{bound as bound_text, certify_quietly, number, print_json, print_text};
 use crate::{io_failure, Failure};
 use clap::Args;
-use orphanfree::io::read_input;
+use orphanfree::io::Reader;
 use orphanfree::net::{check_packing, cover_over_points, Packing};
 use orphanfree::{jittered_grid_for, Diagram, InputError};
 use serde::Serialize;
@@ -80,8 +80,11 @@ struct CheckNetJson {
 
 /// Runs `check-net`: exit 0 for an asymmetric eps-net, 1 if not (or if the cover was
 /// neither proven nor refuted), 2 for bad input.
-pub fn run(args: &CheckNetArgs) -> Result<ExitCode, Failure> {
-    let diagram = read_input(&args.input).map_err(|e| io_failure(&args.input, e))?.diagram;
+pub fn run(args: &CheckNetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
+    let diagram = reader
+        .input(&args.input)
+        .map_err(|e| io_failure(&args.input, e))?
+        .diagram;
     let eps = args.eps;
     if !(eps.is_finite() && eps >= 0.0) {
         return Err(Failure(format!("--eps: {eps} is not a finite radius >= 0")));

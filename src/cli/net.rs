@@ -14,7 +14,7 @@ use super::{certify_quietly, print_text, Progress};
 use crate::{io_failure, Failure};
 use clap::{ArgGroup, Args};
 use orphanfree::certify::{Certificate, Verdict};
-use orphanfree::io::{format_input, read_parts, write_input, InputParts, NetInfo};
+use orphanfree::io::{format_input, write_input, InputParts, NetInfo, Reader};
 use orphanfree::net::{Candidates, Net, NetBuilder, NetError, Packing, StopAt};
 use orphanfree::Diagram;
 use std::collections::HashMap;
@@ -83,8 +83,8 @@ const PER_SITE: usize = 10;
 /// Runs `net`: exit 0 with the result written, 1 when `--until-certified` found no
 /// certified net (nothing written) or two seeds violate the packing (written anyway),
 /// 2 for bad input.
-pub fn run(args: &NetArgs) -> Result<ExitCode, Failure> {
-    let parts = read_parts(&args.input).map_err(|e| io_failure(&args.input, e))?;
+pub fn run(args: &NetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
+    let parts = reader.parts(&args.input).map_err(|e| io_failure(&args.input, e))?;
     let named = |e: &dyn std::fmt::Display| Failure(format!("{}: {e}", args.input.display()));
     let seeds = parts.sites.clone().unwrap_or_default();
     if !seeds.is_empty() {

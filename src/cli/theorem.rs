@@ -18,7 +18,7 @@
 use super::{bound, certify_quietly, number, print_json, print_text};
 use crate::{io_failure, Failure};
 use clap::Args;
-use orphanfree::io::read_input;
+use orphanfree::io::Reader;
 use orphanfree::net::{Packing, TheoremCheck};
 use orphanfree::{Distance, InputError, MetricField};
 use serde::Serialize;
@@ -66,8 +66,11 @@ fn sigma_lower(check: &TheoremCheck, metric: &MetricField) -> Option<f64> {
 }
 
 /// Runs `theorem`: exit 0 when the theorem applies, 1 when not, 2 for bad input.
-pub fn run(args: &TheoremArgs) -> Result<ExitCode, Failure> {
-    let diagram = read_input(&args.input).map_err(|e| io_failure(&args.input, e))?.diagram;
+pub fn run(args: &TheoremArgs, reader: &Reader) -> Result<ExitCode, Failure> {
+    let diagram = reader
+        .input(&args.input)
+        .map_err(|e| io_failure(&args.input, e))?
+        .diagram;
     let named = |e: InputError| Failure(format!("{}: {e}", args.input.display()));
     let eps = certify_quietly(&diagram, args.max_depth)
         .map_err(named)?

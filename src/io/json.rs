@@ -2,7 +2,7 @@
 //! their conversion into library values through the validating constructors; and the
 //! `INPUT.json` writer.
 
-use super::IoError;
+use super::{IoError, Reader};
 use crate::error::check_finite;
 use crate::{Diagram, Distance, Domain, InputError, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor};
 use serde::de::{value::MapAccessDeserializer, MapAccess, Visitor};
@@ -130,9 +130,10 @@ pub fn parse_input(text: &str) -> Result<Input, IoError> {
     parse_parts(text)?.into_input().map_err(IoError::Input)
 }
 
-/// Reads a file with [`parse_input`]; errors name the file.
+/// Reads a file with [`parse_input`]; errors name the file. At most
+/// [`super::MAX_INPUT_BYTES`] are read ([`super::Reader`] sets another limit).
 pub fn read_input(path: &Path) -> Result<Input, IoError> {
-    read_parts(path)?.into_input().map_err(IoError::Input)
+    Reader::new().input(path)
 }
 
 /// Parses the text of an `INPUT.json` into its validated parts without building a
@@ -151,9 +152,10 @@ pub fn parse_parts(text: &str) -> Result<InputParts, IoError> {
     parse_parts_from(text, None)
 }
 
-/// Reads a file with [`parse_parts`]; errors name the file.
+/// Reads a file with [`parse_parts`]; errors name the file. At most
+/// [`super::MAX_INPUT_BYTES`] are read ([`super::Reader`] sets another limit).
 pub fn read_parts(path: &Path) -> Result<InputParts, IoError> {
-    parse_parts_from(&read(path)?, Some(path))
+    Reader::new().parts(path)
 }
 
 /// Parses the text of a `SAMPLES.json` (`{"samples": [[x, y], ...]}`). Whether the
@@ -163,24 +165,18 @@ pub fn parse_samples(text: &str) -> Result<Vec<[f64; 2]>, IoError> {
     parse_samples_from(text, None)
 }
 
-/// Reads a file with [`parse_samples`]; errors name the file.
+/// Reads a file with [`parse_samples`]; errors name the file. At most
+/// [`super::MAX_INPUT_BYTES`] are read ([`super::Reader`] sets another limit).
 pub fn read_samples(path: &Path) -> Result<Vec<[f64; 2]>, IoError> {
-    parse_samples_from(&read(path)?, Some(path))
+    Reader::new().samples(path)
 }
 
-fn read(path: &Path) -> Result<String, IoError> {
-    std::fs::read_to_string(path).map_err(|source| IoError::Read {
-        path: path.to_path_buf(),
-        source,
-    })
-}
-
-fn parse_parts_from(text: &str, path: Option<&Path>) -> Result<InputParts, IoError> {
+pub(super) fn parse_parts_from(text: &str, path: Option<&Path>) -> Result<InputParts, IoError> {
     let file: InputFile = from_json(text, path, r#"an input object {"distance": ..., "domain": ..., ...}"#)?;
     file.into_parts().map_err(IoError::Input)
 }
 
-fn parse_samples_from(text: &str, path: Option<&Path>) -> Result<Vec<[f64; 2]>, IoError> {
+pub(super) fn parse_samples_from(text: &str, path: Option<&Path>) -> Result<Vec<[f64; 2]>, IoError> {
     let file: SamplesFile = from_json(text, path, r#"a samples object {"samples": [[x, y], ...]}"#)?;
     Ok(file.samples)
 }

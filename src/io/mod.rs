@@ -40,11 +40,13 @@
 //! ```
 
 mod json;
+mod read;
 
 pub use json::{
     format_input, parse_input, parse_parts, parse_samples, read_input, read_parts, read_samples, write_input, Input,
     InputParts, NetInfo,
 };
+pub use read::{Reader, MAX_INPUT_BYTES};
 
 use crate::InputError;
 use std::fmt;
@@ -79,6 +81,28 @@ pub enum IoError {
         /// Advice added to serde_json's message, when the mistake is recognised.
         hint: Option<&'static str>,
     },
+    /// The file is larger than the reader's limit ([`Reader::max_bytes`]); nothing was
+    /// parsed.
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// The limit in bytes.
+        limit: u64,
+    },
+    /// Reading stopped at a byte that cannot be part of the expected JSON object (see
+    /// [`Reader`]), before the rest of the file was read.
+    NotJson {
+        /// The file.
+        path: PathBuf,
+        /// The byte's line, from 1.
+        line: usize,
+        /// The byte's column in bytes, from 1.
+        column: usize,
+        /// The byte.
+        byte: u8,
+        /// What is wrong with it.
+        reason: &'static str,
+    },
     /// The content has the right shape but the library rejected it; the error names the
     /// item (a site, a tensor, a triangle, ...).
     Input(InputError),
@@ -103,6 +127,22 @@ impl fmt::Display for IoError {
                 }
                 Ok(())
             }
+            IoError::TooLarge { path, limit } => write!(
+                f,
+                "{}: larger than the input limit of {limit} bytes; nothing was parsed (raise --max-input-bytes)",
+                path.display()
+            ),
+            IoError::NotJson {
+                path,
+                line,
+                column,
+                byte,
+                reason,
+            } => write!(
+                f,
+                "{}: invalid JSON at line {line} column {column} (byte {byte:#04x}): {reason}",
+                path.display()
+            ),
             IoError::Input(e) => write!(f, "{e}"),
         }
     }
@@ -114,6 +154,7 @@ impl std::error::Error for IoError {
             IoError::Read { source, .. } | IoError::Write { source, .. } => Some(source),
             IoError::Json { source, .. } => Some(source),
             IoError::Input(e) => Some(e),
+            IoError::TooLarge { .. } | IoError::NotJson { .. } => None,
         }
     }
 }

@@ -489,7 +489,8 @@ fn usage_errors_exit_two_and_help_exits_zero() {
     for args in [
         vec!["net", uniform],
         vec!["net", uniform, "--count", "3", "--eps", "0.1"],
-        vec!["net", uniform, "--count", "3", "--max-count", "9"],
+        // --max-count is the site limit of every stop rule: a count above it is refused
+        vec!["net", uniform, "--count", "10", "--max-count", "9"],
         vec!["net", uniform, "--count", "0"],
         vec!["check-net", uniform],
         vec!["theorem"],

@@ -50,3 +50,73 @@ pub fn temp_file(name: &str, text: &str) -> PathBuf {
     std::fs::write(&path, text).unwrap();
     path
 }
+
+/// What a run under [`run_bounded`] produced, and what it cost.
+pub struct Bounded {
+    pub code: i32,
+    pub stdout: String,
+    pub stderr: String,
+    /// The largest resident set seen while polling, in KiB (Linux; 0 elsewhere).
+    pub peak_kib: u64,
+    pub seconds: f64,
+}
+
+/// The resident set size of a running process in KiB, from `/proc` (Linux only).
+fn rss_kib(pid: u32) -> Option<u64> {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
+}
+
+/// Runs the binary like [`run`], polling its memory every few milliseconds; kills it
+/// and panics (naming `args`) when it holds more than `max_mib` MiB or runs longer
+/// than `max_seconds`. So a test of a resource bound fails instead of exhausting the
+/// machine.
+pub fn run_bounded(args: &[&str], max_mib: u64, max_seconds: f64) -> Bounded {
+    use std::io::Read;
+    use std::process::Stdio;
+    let start = std::time::Instant::now();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_orphanfree"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    let drain = |mut pipe: Box<dyn Read + Send>| {
+        std::thread::spawn(move || {
+            let mut bytes = Vec::new();
+            pipe.read_to_end(&mut bytes).expect("the pipe reads");
+            String::from_utf8(bytes).expect("utf-8 output")
+        })
+    };
+    let stdout = drain(Box::new(child.stdout.take().expect("piped stdout")));
+    let stderr = drain(Box::new(child.stderr.take().expect("piped stderr")));
+    let mut peak_kib = 0;
+    let status = loop {
+        if let Some(status) = child.try_wait().expect("the child can be waited for") {
+            break status;
+        }
+        peak_kib = peak_kib.max(rss_kib(child.id()).unwrap_or(0));
+        let seconds = start.elapsed().as_secs_f64();
+        if peak_kib > max_mib * 1024 || seconds > max_seconds {
+            child.kill().expect("the child can be killed");
+            let _ = child.wait();
+            panic!(
+                "{args:?}: over its bound ({} MiB after {seconds:.1} s; bound {max_mib} MiB, {max_seconds} s)",
+                peak_kib / 1024
+            );
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    };
+    Bounded {
+        code: status
+            .code()
+            .unwrap_or_else(|| panic!("{args:?}: killed by a signal ({status})")),
+        stdout: stdout.join().expect("stdout thread"),
+        stderr: stderr.join().expect("stderr thread"),
+        peak_kib,
+        seconds: start.elapsed().as_secs_f64(),
+    }
+}

@@ -118,7 +118,7 @@ fn diagram(kind: Kind, scale: f64, tensor_scale: f64, stretch: f64) -> String {
 /// Runs every subcommand on `json`; each must end with a verdict within the bounds.
 /// `eps` is the radius given to `check-net` (any value gives a verdict; one near the
 /// diagram's scale exercises both the cover and the packing).
-fn every_command_answers(name: &str, json: &str, eps: f64, per_site: bool) -> Vec<(String, u64, f64)> {
+fn every_command_answers(name: &str, json: &str, eps: f64, per_site: bool) {
     let path: PathBuf = temp_file(&format!("{name}.json"), json);
     let input = path.to_str().expect("a UTF-8 path");
     let eps = n(eps);
@@ -151,9 +151,14 @@ fn every_command_answers(name: &str, json: &str, eps: f64, per_site: bool) -> Ve
             "4",
         ]);
     }
-    let mut costs = Vec::new();
+    answers(name, &commands, MAX_MIB, MAX_SECONDS);
+}
+
+/// Each command ends with a verdict within `max_mib` and `max_seconds`; the cost of
+/// each is printed (`--nocapture` shows it).
+fn answers(name: &str, commands: &[Vec<&str>], max_mib: u64, max_seconds: f64) {
     for args in commands {
-        let r = run_bounded(&args, MAX_MIB, MAX_SECONDS);
+        let r = run_bounded(args, max_mib, max_seconds);
         assert!(
             [0, 1, 3].contains(&r.code),
             "{name}: {args:?} exited {} (stderr: {})",
@@ -167,9 +172,14 @@ fn every_command_answers(name: &str, json: &str, eps: f64, per_site: bool) -> Ve
                 .unwrap_or_else(|e| panic!("{name}: {args:?}: stdout is not JSON ({e}): {}", r.stdout));
             assert!(v.is_object(), "{name}: {args:?}");
         }
-        costs.push((args[0].to_string(), r.peak_kib, r.seconds));
+        eprintln!(
+            "{name}: {} exit {}: {} MiB, {:.2} s",
+            args[0],
+            r.code,
+            r.peak_kib / 1024,
+            r.seconds
+        );
     }
-    costs
 }
 
 /// One row: `kind` at `scale` (coordinates) with plain tensors.
@@ -179,9 +189,11 @@ fn scaled(kind: Kind, scale: f64) {
     every_command_answers(&name, &diagram(kind, scale, 1.0, 1.0), 0.5 * scale, per_site);
 }
 
-/// `2^k`, exactly.
+/// `2^k`, exactly, also below 2^-1022 (`powi` would form `1 / 2^1065 = 0`): halving
+/// or doubling is exact down to 2^-1074.
 fn pow2(k: i32) -> f64 {
-    2f64.powi(k)
+    let step = if k < 0 { 0.5 } else { 2.0 };
+    (0..k.unsigned_abs()).fold(1.0, |x, _| x * step)
 }
 
 macro_rules! rows {
@@ -217,7 +229,7 @@ rows! {
 fn subnormal_coordinates() {
     for kind in [Kind::LsPerSite, Kind::DwUniform] {
         let s = pow2(-1065);
-        assert!(s < f64::MIN_POSITIVE);
+        assert!(0.0 < s && s < f64::MIN_POSITIVE);
         let per_site = matches!(kind, Kind::LsPerSite);
         every_command_answers(&format!("subnormal_{kind:?}"), &diagram(kind, s, 1.0, 1.0), s, per_site);
     }
@@ -274,5 +286,55 @@ fn anisotropy_1e12() {
             1e5,
             per_site,
         );
+    }
+}
+
+/// The same table with every command at its defaults (a 64 x 64 walk grid, certificate
+/// depth 10 with its default cell budget, nets of 100 sites from automatic candidates):
+/// slower, so ignored by `cargo test`; run it with `cargo test --release --test extremes
+/// -- --ignored`.
+#[test]
+#[ignore]
+fn every_command_at_its_defaults_answers_on_the_whole_table() {
+    let mut rows: Vec<(String, String, f64, bool)> = Vec::new();
+    for (kind, range) in [
+        (Kind::LsPerSite, &[-1000, -142, 0, 201, 1000, -1065][..]),
+        (Kind::DwUniform, &[-1000, -142, 0, 201, 1000, -1065][..]),
+        (Kind::DwLinear, &[-141, 0, 199][..]),
+        (Kind::DwConstant, &[-141, 0, 199][..]),
+    ] {
+        for &k in range {
+            let s = pow2(k);
+            let per_site = matches!(kind, Kind::LsPerSite);
+            rows.push((
+                format!("defaults_{kind:?}_2^{k}"),
+                diagram(kind, s, 1.0, 1.0),
+                0.5 * s,
+                per_site,
+            ));
+        }
+    }
+    for (t, stretch) in [(1e200f64, 1.0f64), (1e-200, 1.0), (1.0, 1e12)] {
+        for kind in [Kind::LsPerSite, Kind::DwUniform, Kind::DwLinear] {
+            let per_site = matches!(kind, Kind::LsPerSite);
+            let eps = 0.5 * (t * stretch).sqrt();
+            let name = format!("defaults_{kind:?}_t{t:e}_a{stretch:e}");
+            rows.push((name, diagram(kind, 1.0, t, stretch), eps, per_site));
+        }
+    }
+    for (name, json, eps, per_site) in rows {
+        let path: PathBuf = temp_file(&format!("{name}.json"), &json);
+        let input = path.to_str().expect("a UTF-8 path");
+        let eps = n(eps);
+        let mut commands = vec![
+            vec!["walk", input, "--json"],
+            vec!["certify", input, "--json"],
+            vec!["check-net", input, "--eps", &eps, "--json"],
+            vec!["theorem", input, "--json"],
+        ];
+        if !per_site {
+            commands.push(vec!["net", input, "--count", "100"]);
+        }
+        answers(&name, &commands, 1024, 600.0);
     }
 }

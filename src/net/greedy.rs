@@ -170,9 +170,9 @@ impl<'a> NetBuilder<'a> {
     /// use orphanfree::{Distance, Domain, MetricField, Tensor};
     /// let metric = MetricField::Uniform(Tensor::identity());
     /// let b = NetBuilder::new(Distance::DuWang, Domain::unit(), &metric).max_sites(1000);
-    /// // eps = 1e-300 would need about 3e599 sites: refused before any work
+    /// // eps = 1e-300 would need about 3e599 sites (beyond f64): refused before any work
     /// let refused = b.clone().stop(StopAt::Eps(1e-300)).build();
-    /// assert!(matches!(refused, Err(NetError::TooManySites { limit: 1000, estimate: Some(n), .. }) if n > 1e599));
+    /// assert!(matches!(refused, Err(NetError::TooManySites { limit: 1000, estimate: Some(n), .. }) if n > 1e300));
     /// assert!(b.stop(StopAt::Eps(0.1)).build()?.count <= 1000);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```

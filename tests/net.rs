@@ -377,7 +377,7 @@ fn thresholds_match_the_paper_and_the_design_notes() {
     // the paper's digits (Theorems 1 and 2) are safe, and just below the roots
     assert!((0.09868..0.09869).contains(&dw), "{dw}");
     assert!((0.0584..0.0585).contains(&ls), "{ls}");
-    // DESIGN.md section 7: 0.0986841... and 0.0584566...
+    // the roots of the proofs' bounds: 0.0986841... and 0.0584566...
     assert_eq!(format!("{dw:.7}"), "0.0986841");
     assert_eq!(format!("{ls:.7}"), "0.0584566");
     // the DW margin in f64 changes sign at the threshold (exactly checked in the unit tests)

@@ -121,8 +121,8 @@ pub fn sigma_upper(metric: &MetricField) -> Option<f64> {
 /// is `X = integral_0^inf e^{-t S_A} (A - B) e^{-t S_B} dt`, and
 /// `||e^{-t S_A}|| = e^{-t alpha}` with `alpha = sqrt(lambda_min(A))`, so
 /// `||S_A - S_B|| <= ||A - B|| / (sqrt(lambda_min(A)) + sqrt(lambda_min(B)))`.
-/// (This is the derivative bound `||M'|| <= ||Q'|| / (2 sqrt(lambda_min))` of
-/// DESIGN.md section 7 in integrated form; no differentiability is needed.)
+/// (This is the derivative bound `||M'|| <= ||Q'|| / (2 sqrt(lambda_min))`, from
+/// `M M' + M' M = Q'`, in integrated form; no differentiability is needed.)
 ///
 /// *Step 3 (along a segment).* The domain is convex and inside the mesh, so `[a, b]`
 /// splits at finitely many points `a = p_0, ..., p_m = b` into pieces each inside one

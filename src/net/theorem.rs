@@ -83,8 +83,7 @@ pub fn ls_threshold() -> f64 {
 /// The threshold of the theorem for a distance kind.
 ///
 /// With `x = eps * sigma`, each proof ends with `beta - alpha > 0` for a lower bound of
-/// `beta` and an upper bound of `alpha` (DESIGN.md section 7, which corrects two slips
-/// of the printed paper):
+/// `beta` and an upper bound of `alpha` (two slips of the printed paper corrected):
 ///
 /// - Du/Wang (Lemmas 4 and 5): `f_DW(x) = 1 / (2 (1 + x)^2) - (2 x^2 + 4 x)`. The printed
 ///   proof omits the parentheses around `2 x^2 + 4 x`; as printed the expression has no

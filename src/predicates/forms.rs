@@ -1,6 +1,6 @@
 //! The polynomials, each written once over [`Scalar`].
 //!
-//! Notation (DESIGN.md section 2): `g_vw(p) = d_w(p) - d_v(p)`, nonnegative where `v`
+//! Notation: `g_vw(p) = d_w(p) - d_v(p)`, nonnegative where `v`
 //! is at least as close as `w`. Along the segment `p(t) = v + t e`, `e = q - v`, with
 //! `f = v - w`, every `g_vw` is a quadratic `h(t) = a t^2 + b t + c` (on each mesh
 //! element for Du/Wang). Denominators (barycentric `2 area`, crossing parameters) are

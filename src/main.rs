@@ -51,8 +51,10 @@ enum Command {
     /// `certify` proves it orphan-free, then bisects to the smallest certified count of
     /// that greedy sequence (certification is not monotone in the count, so this is not
     /// a proven minimum) and reports the count and the number of certify runs on stderr.
-    /// Exit 0 written, 1 no certified net within --max-count (nothing written) or two
-    /// seeds violating the packing, 2 bad input.
+    /// Exit 0 written; 1 when no certified net was found within --max-count or the stop
+    /// rule needs more sites than --max-count (nothing written), or when two seeds
+    /// violate the packing or the cover bound overflows f64 (written, with the reason on
+    /// stderr); 2 bad input.
     Net(cli::net::NetArgs),
     /// Decide whether the sites are an asymmetric eps-net for a given eps.
     ///

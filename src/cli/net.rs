@@ -80,9 +80,10 @@ const CANDIDATE_LEVELS: [usize; 3] = [1 << 16, 1 << 19, 1 << 22];
 /// Candidates per site that `--until-certified` keeps when it may choose.
 const PER_SITE: usize = 10;
 
-/// Runs `net`: exit 0 with the result written, 1 when `--until-certified` found no
-/// certified net (nothing written) or two seeds violate the packing (written anyway),
-/// 2 for bad input.
+/// Runs `net`: exit 0 with the result written; 1 when `--until-certified` found no
+/// certified net or the stop rule needs more than `--max-count` sites (nothing
+/// written), or two seeds violate the packing or `eps` overflows (written anyway); 2
+/// for bad input.
 pub fn run(args: &NetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
     let parts = reader.parts(&args.input).map_err(|e| io_failure(&args.input, e))?;
     let named = |e: &dyn std::fmt::Display| Failure(format!("{}: {e}", args.input.display()));

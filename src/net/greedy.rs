@@ -287,8 +287,8 @@ impl<'a> NetBuilder<'a> {
             StopAt::Count(n) if n > self.max_sites => Err(too_many(None)),
             StopAt::Eps(e) => {
                 let needed = metric_balls(&self.domain, self.metric, e) / std::f64::consts::PI;
-                // `!(needed <= limit)`: a NaN estimate (an overflowing metric) is refused too
-                if self.max_sites < usize::MAX && !(needed <= self.max_sites as f64) {
+                // a NaN estimate (0 times an infinite quotient) is refused too
+                if self.max_sites < usize::MAX && (needed.is_nan() || needed > self.max_sites as f64) {
                     Err(too_many(Some(needed)))
                 } else {
                     Ok(())

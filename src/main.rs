@@ -8,7 +8,7 @@
 mod cli;
 
 use clap::{Args, Parser, Subcommand};
-use orphanfree::io::{read_input, read_samples, IoError};
+use orphanfree::io::{IoError, Reader, MAX_INPUT_BYTES};
 use orphanfree::{Diagram, InputError, WalkReport};
 use serde::Serialize;
 use std::io::{IsTerminal, Write};
@@ -21,6 +21,11 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Read at most this many bytes from each input file (a larger file is refused,
+    /// exit 2); reading also stops at the first byte that cannot begin or be part of a
+    /// JSON object.
+    #[arg(long, global = true, value_name = "BYTES", default_value_t = MAX_INPUT_BYTES)]
+    max_input_bytes: u64,
 }
 
 #[derive(Subcommand)]
@@ -46,8 +51,10 @@ enum Command {
     /// `certify` proves it orphan-free, then bisects to the smallest certified count of
     /// that greedy sequence (certification is not monotone in the count, so this is not
     /// a proven minimum) and reports the count and the number of certify runs on stderr.
-    /// Exit 0 written, 1 no certified net within --max-count (nothing written) or two
-    /// seeds violating the packing, 2 bad input.
+    /// Exit 0 written; 1 when no certified net was found within --max-count or the stop
+    /// rule needs more sites than --max-count (nothing written), or when two seeds
+    /// violate the packing or the cover bound overflows f64 (written, with the reason on
+    /// stderr); 2 bad input.
     Net(cli::net::NetArgs),
     /// Decide whether the sites are an asymmetric eps-net for a given eps.
     ///
@@ -102,12 +109,13 @@ struct Failure(String);
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let reader = Reader::new().max_bytes(cli.max_input_bytes);
     let outcome = match &cli.command {
-        Command::Walk(args) => run_walk(args),
-        Command::Certify(args) => run_certify(args),
-        Command::Net(args) => cli::net::run(args),
-        Command::CheckNet(args) => cli::check_net::run(args),
-        Command::Theorem(args) => cli::theorem::run(args),
+        Command::Walk(args) => run_walk(args, &reader),
+        Command::Certify(args) => run_certify(args, &reader),
+        Command::Net(args) => cli::net::run(args, &reader),
+        Command::CheckNet(args) => cli::check_net::run(args, &reader),
+        Command::Theorem(args) => cli::theorem::run(args, &reader),
     };
     match outcome {
         Ok(code) => code,
@@ -119,19 +127,23 @@ fn main() -> ExitCode {
     }
 }
 
-fn run_walk(args: &WalkArgs) -> Result<ExitCode, Failure> {
-    let diagram = read_input(&args.input).map_err(|e| io_failure(&args.input, e))?.diagram;
+fn run_walk(args: &WalkArgs, reader: &Reader) -> Result<ExitCode, Failure> {
+    let diagram = reader
+        .input(&args.input)
+        .map_err(|e| io_failure(&args.input, e))?
+        .diagram;
     let samples = match &args.samples {
-        Some(path) => read_samples(path).map_err(|e| io_failure(path, e))?,
+        Some(path) => reader.samples(path).map_err(|e| io_failure(path, e))?,
         None => {
             let n = args.grid.unwrap_or(DEFAULT_GRID) as usize;
-            orphanfree::jittered_grid(diagram.domain(), n, args.seed)
+            orphanfree::jittered_grid_for(diagram.domain(), diagram.metric(), n, args.seed)
         }
     };
     let report = walk_with_progress(&diagram, &samples, !args.json && std::io::stderr().is_terminal()).map_err(
         |e| match &args.samples {
             Some(path) => Failure(format!("{}: {e}", path.display())),
-            None => Failure(e.to_string()),
+            // the grid is valid by construction (`jittered_grid_for`): never the user's input
+            None => panic!("the generated grid was rejected ({e}): this is a bug in orphanfree"),
         },
     )?;
     let written = if args.json {
@@ -148,8 +160,11 @@ fn run_walk(args: &WalkArgs) -> Result<ExitCode, Failure> {
     Ok(ExitCode::from(if report.no_violation() { 0 } else { 1 }))
 }
 
-fn run_certify(args: &cli::certify::CertifyArgs) -> Result<ExitCode, Failure> {
-    let diagram = read_input(&args.input).map_err(|e| io_failure(&args.input, e))?.diagram;
+fn run_certify(args: &cli::certify::CertifyArgs, reader: &Reader) -> Result<ExitCode, Failure> {
+    let diagram = reader
+        .input(&args.input)
+        .map_err(|e| io_failure(&args.input, e))?
+        .diagram;
     let (certificate, seconds) =
         cli::certify::run(&diagram, args).map_err(|e| Failure(format!("{}: {e}", args.input.display())))?;
     match cli::certify::write(&certificate, seconds, args.json) {
@@ -265,11 +280,14 @@ fn write_summary(report: &WalkReport) -> std::io::Result<()> {
             Some(r) => format!(" (exactly {}/{})", r.numer(), r.denom()),
             None => String::new(),
         };
-        let [x, y] = w.point;
+        let [x, y] = w.point.map(cli::number);
         writeln!(
             out,
             "  sample {}: point ({x}, {y}), site {}, competitor {}, t = {}{exact}",
-            v.sample, w.site, w.competitor, w.t
+            v.sample,
+            w.site,
+            w.competitor,
+            cli::number(w.t)
         )?;
     }
     if report.violations.len() > LISTED {

@@ -10,12 +10,12 @@
 //! - Packing (every pair has `D(v, w) > eps` or `D(w, v) > eps`): decided exactly
 //!   ([`check_packing`]), with the smallest violating pair.
 
-use super::{certify_quietly, print_json, print_text};
+use super::{bound as bound_text, certify_quietly, number, print_json, print_text};
 use crate::{io_failure, Failure};
 use clap::Args;
-use orphanfree::io::read_input;
+use orphanfree::io::Reader;
 use orphanfree::net::{check_packing, cover_over_points, Packing};
-use orphanfree::{jittered_grid, Diagram, InputError};
+use orphanfree::{jittered_grid_for, Diagram, InputError};
 use serde::Serialize;
 use std::cmp::Ordering;
 use std::path::PathBuf;
@@ -59,7 +59,8 @@ enum Cover {
 #[derive(Serialize)]
 struct CoverJson {
     holds: bool,
-    bound: f64,
+    /// `null` when the certificate's bound overflowed (unbounded).
+    bound: Option<f64>,
     counterexample: Option<[f64; 2]>,
 }
 
@@ -79,8 +80,11 @@ struct CheckNetJson {
 
 /// Runs `check-net`: exit 0 for an asymmetric eps-net, 1 if not (or if the cover was
 /// neither proven nor refuted), 2 for bad input.
-pub fn run(args: &CheckNetArgs) -> Result<ExitCode, Failure> {
-    let diagram = read_input(&args.input).map_err(|e| io_failure(&args.input, e))?.diagram;
+pub fn run(args: &CheckNetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
+    let diagram = reader
+        .input(&args.input)
+        .map_err(|e| io_failure(&args.input, e))?
+        .diagram;
     let eps = args.eps;
     if !(eps.is_finite() && eps >= 0.0) {
         return Err(Failure(format!("--eps: {eps} is not a finite radius >= 0")));
@@ -93,18 +97,22 @@ pub fn run(args: &CheckNetArgs) -> Result<ExitCode, Failure> {
     let cover = if bound <= eps {
         Cover::Proven
     } else {
-        let mut points = jittered_grid(diagram.domain(), args.grid as usize, args.seed);
+        // valid query points by construction (with a mesh, tiny coordinates flushed to 0)
+        let mut points = jittered_grid_for(diagram.domain(), diagram.metric(), args.grid as usize, args.seed);
         let (lo, hi) = (diagram.domain().min(), diagram.domain().max());
         points.extend([lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]]);
-        counterexample(&diagram, &points, eps).map_err(named)?
+        counterexample(&diagram, &points, eps)
+            .unwrap_or_else(|e| panic!("the generated probe points were rejected ({e}): this is a bug in orphanfree"))
     };
     let packing = check_packing(&diagram, eps).map_err(named)?;
     let is_net = matches!(cover, Cover::Proven) && packing.holds();
     if let Cover::Open { samples } = cover {
         eprintln!(
-            "check-net: the cover at eps = {eps} was neither proven nor refuted: the certificate bounds the \
-             cover radius by {bound} > eps, and none of {samples} sampled points is farther than eps from its \
-             nearest site; try a larger --max-depth or --grid"
+            "check-net: the cover at eps = {} was neither proven nor refuted: the certificate bounds the \
+             cover radius by {} > eps, and none of {samples} sampled points is farther than eps from its \
+             nearest site; try a larger --max-depth or --grid",
+            number(eps),
+            bound_text(bound)
         );
     }
     if args.json {
@@ -112,7 +120,7 @@ pub fn run(args: &CheckNetArgs) -> Result<ExitCode, Failure> {
             is_net,
             cover: CoverJson {
                 holds: matches!(cover, Cover::Proven),
-                bound,
+                bound: Some(bound).filter(|b| b.is_finite()),
                 counterexample: match cover {
                     Cover::Refuted { point, .. } => Some(point),
                     _ => None,
@@ -159,17 +167,21 @@ fn counterexample(diagram: &Diagram, points: &[[f64; 2]], eps: f64) -> Result<Co
 }
 
 fn summary(eps: f64, bound: f64, cover: &Cover, packing: Packing, is_net: bool) -> String {
+    let bound = bound_text(bound);
     let mut out = format!(
-        "asymmetric eps-net at eps = {eps}: {}\n",
+        "asymmetric eps-net at eps = {}: {}\n",
+        number(eps),
         if is_net { "yes" } else { "no" }
     );
     out += &match cover {
         Cover::Proven => format!(
             "cover: holds: the certificate bounds max_p min_v D(v, p) by {bound} <= eps over the whole domain\n"
         ),
-        Cover::Refuted { point: [x, y], nearest } => format!(
-            "cover: fails: the point ({x}, {y}) is farther than eps from its nearest site {nearest} \
-             (decided exactly); the certificate's bound is {bound}\n"
+        Cover::Refuted { point, nearest } => format!(
+            "cover: fails: the point ({}, {}) is farther than eps from its nearest site {nearest} \
+             (decided exactly); the certificate's bound is {bound}\n",
+            number(point[0]),
+            number(point[1])
         ),
         Cover::Open { samples } => format!(
             "cover: not decided: the certificate's bound {bound} exceeds eps, and none of {samples} sampled \

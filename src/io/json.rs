@@ -2,7 +2,7 @@
 //! their conversion into library values through the validating constructors; and the
 //! `INPUT.json` writer.
 
-use super::IoError;
+use super::{IoError, Reader};
 use crate::error::check_finite;
 use crate::{Diagram, Distance, Domain, InputError, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor};
 use serde::de::{value::MapAccessDeserializer, MapAccess, Visitor};
@@ -55,12 +55,18 @@ impl InputParts {
 
 /// The optional `net` object of `INPUT.json`: an epsilon-net description. It is read
 /// and kept as given (not validated yet); the segment walk does not use it.
+///
+/// `eps` and `eps_bound` are upper bounds. A bound that overflows the `f64` range (a
+/// net over coordinates or tensors so large that the distances overflow) has no finite
+/// value: it is `f64::INFINITY` here and `null` in the file, both ways.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NetInfo {
-    /// The net spacing `eps`.
+    /// The net spacing `eps` (`f64::INFINITY` for `null`: unbounded).
+    #[serde(deserialize_with = "bound_or_null")]
     pub eps: f64,
-    /// The `eps_bound` value, as given.
+    /// The `eps_bound` value, as given (`f64::INFINITY` for `null`: unbounded).
+    #[serde(deserialize_with = "bound_or_null")]
     pub eps_bound: f64,
     /// The number of net points.
     pub count: usize,
@@ -124,9 +130,10 @@ pub fn parse_input(text: &str) -> Result<Input, IoError> {
     parse_parts(text)?.into_input().map_err(IoError::Input)
 }
 
-/// Reads a file with [`parse_input`]; errors name the file.
+/// Reads a file with [`parse_input`]; errors name the file. At most
+/// [`super::MAX_INPUT_BYTES`] are read ([`super::Reader`] sets another limit).
 pub fn read_input(path: &Path) -> Result<Input, IoError> {
-    read_parts(path)?.into_input().map_err(IoError::Input)
+    Reader::new().input(path)
 }
 
 /// Parses the text of an `INPUT.json` into its validated parts without building a
@@ -145,9 +152,10 @@ pub fn parse_parts(text: &str) -> Result<InputParts, IoError> {
     parse_parts_from(text, None)
 }
 
-/// Reads a file with [`parse_parts`]; errors name the file.
+/// Reads a file with [`parse_parts`]; errors name the file. At most
+/// [`super::MAX_INPUT_BYTES`] are read ([`super::Reader`] sets another limit).
 pub fn read_parts(path: &Path) -> Result<InputParts, IoError> {
-    parse_parts_from(&read(path)?, Some(path))
+    Reader::new().parts(path)
 }
 
 /// Parses the text of a `SAMPLES.json` (`{"samples": [[x, y], ...]}`). Whether the
@@ -157,24 +165,18 @@ pub fn parse_samples(text: &str) -> Result<Vec<[f64; 2]>, IoError> {
     parse_samples_from(text, None)
 }
 
-/// Reads a file with [`parse_samples`]; errors name the file.
+/// Reads a file with [`parse_samples`]; errors name the file. At most
+/// [`super::MAX_INPUT_BYTES`] are read ([`super::Reader`] sets another limit).
 pub fn read_samples(path: &Path) -> Result<Vec<[f64; 2]>, IoError> {
-    parse_samples_from(&read(path)?, Some(path))
+    Reader::new().samples(path)
 }
 
-fn read(path: &Path) -> Result<String, IoError> {
-    std::fs::read_to_string(path).map_err(|source| IoError::Read {
-        path: path.to_path_buf(),
-        source,
-    })
-}
-
-fn parse_parts_from(text: &str, path: Option<&Path>) -> Result<InputParts, IoError> {
+pub(super) fn parse_parts_from(text: &str, path: Option<&Path>) -> Result<InputParts, IoError> {
     let file: InputFile = from_json(text, path, r#"an input object {"distance": ..., "domain": ..., ...}"#)?;
     file.into_parts().map_err(IoError::Input)
 }
 
-fn parse_samples_from(text: &str, path: Option<&Path>) -> Result<Vec<[f64; 2]>, IoError> {
+pub(super) fn parse_samples_from(text: &str, path: Option<&Path>) -> Result<Vec<[f64; 2]>, IoError> {
     let file: SamplesFile = from_json(text, path, r#"a samples object {"samples": [[x, y], ...]}"#)?;
     Ok(file.samples)
 }
@@ -215,6 +217,11 @@ fn metric_object<'de, D: Deserializer<'de>>(d: D) -> Result<MetricSpec, D::Error
 /// A present value (`null` is not one); absence is the field's `default`.
 fn present<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<Option<T>, D::Error> {
     T::deserialize(d).map(Some)
+}
+
+/// An upper bound: a number, or `null` for an unbounded one (`f64::INFINITY`).
+fn bound_or_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Option::<f64>::deserialize(d).map(|x| x.unwrap_or(f64::INFINITY))
 }
 
 fn net_object<'de, D: Deserializer<'de>>(d: D) -> Result<Option<NetInfo>, D::Error> {
@@ -296,8 +303,10 @@ impl MetricSpec {
 /// its triangles counter-clockwise ([`Mesh::triangle`]), and they are written that way
 /// (either orientation is accepted on input, so the metric is the same).
 ///
-/// Errors ([`InputError::NonFinite`]) when a site or a `net` number is NaN or infinite:
-/// JSON has no such numbers. Everything else in the parts is finite by construction.
+/// A `net` bound equal to `f64::INFINITY` (unbounded) is written `null`. Errors
+/// ([`InputError::NonFinite`]) when a site is NaN or infinite, or a `net` number is NaN
+/// or `-inf`: JSON has no such numbers. Everything else in the parts is finite by
+/// construction.
 ///
 /// ```
 /// use orphanfree::io::{format_input, parse_parts, NetInfo};
@@ -319,8 +328,8 @@ pub fn format_input(parts: &InputParts) -> Result<String, InputError> {
         }
     }
     if let Some(net) = &parts.net {
-        check_finite(|| "net.eps".into(), &[net.eps])?;
-        check_finite(|| "net.eps_bound".into(), &[net.eps_bound])?;
+        check_bound(|| "net.eps".into(), net.eps)?;
+        check_bound(|| "net.eps_bound".into(), net.eps_bound)?;
     }
     let distance = match parts.distance {
         Distance::LabelleShewchuk => "ls",
@@ -337,8 +346,8 @@ pub fn format_input(parts: &InputParts) -> Result<String, InputError> {
     if let Some(net) = &parts.net {
         out += &format!(
             ",\n  \"net\": {{\"eps\": {}, \"eps_bound\": {}, \"count\": {}}}",
-            number(net.eps),
-            number(net.eps_bound),
+            bound(net.eps),
+            bound(net.eps_bound),
             net.count
         );
     }
@@ -362,6 +371,24 @@ fn number(x: f64) -> String {
         "non-finite number in the writer: this is a bug in orphanfree"
     );
     serde_json::to_string(&x).expect("a finite f64 serializes: this is a bug in orphanfree")
+}
+
+/// An upper bound: a finite number or `+inf` (written `null`).
+fn check_bound(item: impl FnOnce() -> String, x: f64) -> Result<(), InputError> {
+    if x.is_finite() || x == f64::INFINITY {
+        Ok(())
+    } else {
+        Err(InputError::NonFinite { item: item() })
+    }
+}
+
+/// [`number`], or `null` for `+inf` (an unbounded upper bound).
+fn bound(x: f64) -> String {
+    if x == f64::INFINITY {
+        "null".into()
+    } else {
+        number(x)
+    }
 }
 
 /// `[x, y, ...]` on one line.
@@ -675,9 +702,35 @@ mod tests {
         parts.sites = None;
         parts.net = Some(NetInfo {
             eps: 0.1,
-            eps_bound: f64::INFINITY,
+            eps_bound: f64::NAN,
             count: 1,
         });
         assert!(matches!(format_input(&parts), Err(InputError::NonFinite { item }) if item == "net.eps_bound"));
+        parts.net = Some(NetInfo {
+            eps: f64::NEG_INFINITY,
+            eps_bound: 1.0,
+            count: 1,
+        });
+        assert!(matches!(format_input(&parts), Err(InputError::NonFinite { item }) if item == "net.eps"));
+    }
+
+    /// An overflowing bound is a result: `+inf` is written `null` and read back as `+inf`.
+    #[test]
+    fn unbounded_net_bounds_round_trip_as_null() {
+        let mut parts = parse_parts(
+            r#"{"distance": "dw", "domain": [[-1, 0], [1, 2.5]], "metric": {"type": "uniform", "tensor": [1, 0, 1]}}"#,
+        )
+        .unwrap();
+        parts.net = Some(NetInfo {
+            eps: f64::INFINITY,
+            eps_bound: f64::INFINITY,
+            count: 3,
+        });
+        let text = format_input(&parts).unwrap();
+        assert!(
+            text.contains(r#""net": {"eps": null, "eps_bound": null, "count": 3}"#),
+            "{text}"
+        );
+        assert_eq!(parse_parts(&text).unwrap().net, parts.net);
     }
 }

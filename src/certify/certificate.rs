@@ -390,11 +390,14 @@ impl Run<'_> {
         let b = offset(c, self.site(s));
         match &self.model {
             Model::Linear(..) => {
-                let range = local
+                // every point of the cell lies in a triangle meeting it, whose tensor
+                // enclosure covers the metric there: the union of those encloses the
+                // metric on the whole cell, and one centred form uses it
+                let q = local
                     .iter()
-                    .map(|l| Centered::quadratic(&l.q, &b).range(h))
-                    .reduce(|x, y| x.union(&y))
-                    .unwrap_or(Interval::ENTIRE);
+                    .map(|l| l.q)
+                    .reduce(|x, y| [0, 1, 2].map(|k| x[k].union(&y[k])));
+                let range = q.map_or(Interval::ENTIRE, |q| Centered::quadratic(&q, &b).range(h));
                 (Candidate { site: s, form: None }, range)
             }
             _ => {

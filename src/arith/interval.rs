@@ -139,21 +139,72 @@ fn hull(c: [f64; 4]) -> Interval {
     Interval::new(outward_down(lo), outward_up(hi))
 }
 
+/// Whether all four values are finite (`x - x` is 0 for finite `x` and NaN otherwise).
+/// With finite operands `+`, `-` and `*` never give NaN, so the fast paths below need no
+/// NaN checks; an overflowed end is `±inf` and the outward step maps a lower `+inf` to
+/// `f64::MAX` (and an upper `-inf` to `-f64::MAX`), as [`Interval::new`] would.
+#[inline(always)]
+fn all_finite(a: f64, b: f64, c: f64, d: f64) -> bool {
+    (a - a) + (b - b) + (c - c) + (d - d) == 0.0
+}
+
+/// The smaller of two non-NaN values (a plain compare, cheaper than `f64::min`).
+#[inline(always)]
+fn min2(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The larger of two non-NaN values.
+#[inline(always)]
+fn max2(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
 impl Scalar for Interval {
     fn from_f64(x: f64) -> Self {
         Interval::new(x, x)
     }
 
+    #[inline]
     fn add(&self, rhs: &Self) -> Self {
+        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+            return Interval {
+                lo: (self.lo + rhs.lo).next_down(),
+                hi: (self.hi + rhs.hi).next_up(),
+            };
+        }
         Interval::new(outward_down(self.lo + rhs.lo), outward_up(self.hi + rhs.hi))
     }
 
+    #[inline]
     fn sub(&self, rhs: &Self) -> Self {
+        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+            return Interval {
+                lo: (self.lo - rhs.hi).next_down(),
+                hi: (self.hi - rhs.lo).next_up(),
+            };
+        }
         Interval::new(outward_down(self.lo - rhs.hi), outward_up(self.hi - rhs.lo))
     }
 
+    #[inline]
     fn mul(&self, rhs: &Self) -> Self {
-        hull([self.lo * rhs.lo, self.lo * rhs.hi, self.hi * rhs.lo, self.hi * rhs.hi])
+        let c = [self.lo * rhs.lo, self.lo * rhs.hi, self.hi * rhs.lo, self.hi * rhs.hi];
+        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+            return Interval {
+                lo: min2(min2(c[0], c[1]), min2(c[2], c[3])).next_down(),
+                hi: max2(max2(c[0], c[1]), max2(c[2], c[3])).next_up(),
+            };
+        }
+        hull(c)
     }
 
     fn neg(&self) -> Self {

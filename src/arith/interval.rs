@@ -139,13 +139,13 @@ fn hull(c: [f64; 4]) -> Interval {
     Interval::new(outward_down(lo), outward_up(hi))
 }
 
-/// Whether all four values are finite (`x - x` is 0 for finite `x` and NaN otherwise).
+/// Whether all four values are finite.
 /// With finite operands `+`, `-` and `*` never give NaN, so the fast paths below need no
 /// NaN checks; an overflowed end is `±inf` and the outward step maps a lower `+inf` to
 /// `f64::MAX` (and an upper `-inf` to `-f64::MAX`), as [`Interval::new`] would.
 #[inline(always)]
 fn all_finite(a: f64, b: f64, c: f64, d: f64) -> bool {
-    (a - a) + (b - b) + (c - c) + (d - d) == 0.0
+    a.is_finite() && b.is_finite() && c.is_finite() && d.is_finite()
 }
 
 /// The smaller of two non-NaN values (a plain compare, cheaper than `f64::min`).

@@ -42,6 +42,15 @@ impl StageCounts {
         self.static_filter + self.filter + self.exact
     }
 
+    /// The sum of two counts (of different threads, say).
+    pub fn plus(&self, other: &StageCounts) -> StageCounts {
+        StageCounts {
+            static_filter: self.static_filter + other.static_filter,
+            filter: self.filter + other.filter,
+            exact: self.exact + other.exact,
+        }
+    }
+
     /// The counts accumulated since `earlier` (a previous reading on the same thread).
     pub fn since(&self, earlier: &StageCounts) -> StageCounts {
         StageCounts {
@@ -79,6 +88,22 @@ pub fn with_exact_only<R>(f: impl FnOnce() -> R) -> R {
     }
     let _restore = Restore(EXACT_ONLY.with(|e| e.replace(true)));
     f()
+}
+
+/// Whether the filter is switched off on this thread (inside [`with_exact_only`]).
+pub fn is_exact_only() -> bool {
+    EXACT_ONLY.with(|e| e.get())
+}
+
+/// Runs `f` with the filter switched off if `exact_only` is set, and as usual otherwise:
+/// the worker threads of a parallel computation use it to inherit the caller's
+/// [`is_exact_only`] setting.
+pub fn with_exact_only_if<R>(exact_only: bool, f: impl FnOnce() -> R) -> R {
+    if exact_only {
+        with_exact_only(f)
+    } else {
+        f()
+    }
 }
 
 /// The exact sign of a polynomial, with the stage that decided it.

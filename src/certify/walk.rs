@@ -6,7 +6,7 @@
 //! orphan. No violation on a set of samples proves nothing about other points.
 
 use super::witness::Witness;
-use crate::arith::{stage_counts, Sign, StageCounts};
+use crate::arith::{is_exact_only, stage_counts, with_exact_only_if, Interval, Scalar, Sign, StageCounts};
 use crate::diagram::{Diagram, Distance};
 use crate::error::InputError;
 use crate::metric::MetricField;
@@ -15,6 +15,7 @@ use crate::predicates::{
     ls_quadratic_approx, ls_segment, ls_sign_at, ls_vertex_exact, param_approx, param_exact,
     point_on_segment_in_triangle, Along, AlongSource, AlongTensor, DipAt, ParamSource, ParamValue,
 };
+use rayon::prelude::*;
 use std::cmp::Ordering;
 
 /// One violating sample.
@@ -39,6 +40,9 @@ pub struct WalkReport {
     pub violations: Vec<Violation>,
     /// How many signs the filter and the exact stage decided.
     pub stages: StageCounts,
+    /// How many (segment, competitor) pairs were decided by the predicates, after the
+    /// rigorous pruning of competitors that cannot be closer anywhere on the segment.
+    pub competitors: u64,
 }
 
 impl WalkReport {
@@ -58,7 +62,53 @@ struct Piece {
     on_edge: bool,
 }
 
+/// Samples per parallel task of [`walk`].
+const CHUNK: usize = 1024;
+
+/// Samples between two progress reports of [`walk`] (a multiple of [`CHUNK`]).
+const BATCH: usize = 64 * CHUNK;
+
+/// What one chunk of samples produced.
+struct ChunkReport {
+    segments: u64,
+    competitors: u64,
+    violations: Vec<Violation>,
+    stages: StageCounts,
+}
+
+/// Walks `samples[first..first + chunk.len()]` on the current thread.
+fn walk_chunk(diagram: &Diagram, chunk: &[[f64; 2]], first: usize) -> ChunkReport {
+    let before = stage_counts();
+    let mut violations = Vec::new();
+    let mut segments = 0;
+    let mut competitors = 0;
+    for (k, &q) in chunk.iter().enumerate() {
+        for v in diagram.nearest_unchecked(q) {
+            segments += 1;
+            if let SegmentVerdict::Leaves(witness) = segment_verdict_counted(diagram, v, q, &mut competitors) {
+                violations.push(Violation {
+                    sample: first + k,
+                    witness,
+                });
+                break;
+            }
+        }
+    }
+    ChunkReport {
+        segments,
+        competitors,
+        violations,
+        stages: stage_counts().since(&before),
+    }
+}
+
 /// Walks every sample (see the module docs). Samples must lie in the domain.
+///
+/// Samples are walked in parallel (rayon) in chunks of fixed size, and the report is
+/// assembled in sample order, so it is the same for every number of threads.
+/// `progress(done)` is called on the calling thread every 65,536 samples and at the end.
+/// The stage counters of the report add up every thread's decisions; a walk inside
+/// [`crate::arith::with_exact_only`] is exact-only on every thread.
 ///
 /// ```
 /// use orphanfree::{walk, Diagram, Distance, Domain, MetricField, Tensor};
@@ -82,30 +132,34 @@ pub fn walk(
     for (k, &q) in samples.iter().enumerate() {
         diagram.check_point(|| format!("sample {k}"), q)?;
     }
-    let before = stage_counts();
-    let mut violations = Vec::new();
-    let mut segments = 0;
-    for (k, &q) in samples.iter().enumerate() {
-        for v in diagram.nearest_unchecked(q) {
-            segments += 1;
-            if let SegmentVerdict::Leaves(witness) = segment_verdict(diagram, v, q) {
-                violations.push(Violation { sample: k, witness });
-                break;
-            }
-        }
-        if k % 1024 == 1023 {
-            progress(k + 1);
-        }
-    }
-    progress(samples.len());
-    let after = stage_counts();
-    let stages = after.since(&before);
-    Ok(WalkReport {
+    let exact_only = is_exact_only();
+    let mut report = WalkReport {
         samples: samples.len(),
-        segments,
-        violations,
-        stages,
-    })
+        segments: 0,
+        violations: Vec::new(),
+        stages: StageCounts::default(),
+        competitors: 0,
+    };
+    for (b, batch) in samples.chunks(BATCH).enumerate() {
+        let parts: Vec<ChunkReport> = batch
+            .par_chunks(CHUNK)
+            .enumerate()
+            .map(|(c, chunk)| {
+                with_exact_only_if(exact_only, || walk_chunk(diagram, chunk, b * BATCH + c * CHUNK))
+            })
+            .collect();
+        for part in parts {
+            report.segments += part.segments;
+            report.competitors += part.competitors;
+            report.violations.extend(part.violations);
+            report.stages = report.stages.plus(&part.stages);
+        }
+        progress((b * BATCH + batch.len()).min(samples.len()));
+    }
+    if samples.is_empty() {
+        progress(0);
+    }
+    Ok(report)
 }
 
 /// Whether a segment from a site stays in its closed region.
@@ -122,6 +176,11 @@ pub enum SegmentVerdict {
 ///
 /// Panics if `q` is not owned by `v` (the witness would not verify).
 pub(crate) fn segment_verdict(diagram: &Diagram, v: usize, q: [f64; 2]) -> SegmentVerdict {
+    segment_verdict_counted(diagram, v, q, &mut 0)
+}
+
+/// [`segment_verdict`], adding to `tested` the competitors decided by the predicates.
+fn segment_verdict_counted(diagram: &Diagram, v: usize, q: [f64; 2], tested: &mut u64) -> SegmentVerdict {
     let vp = diagram.sites()[v];
     if vp == q {
         return SegmentVerdict::Inside;
@@ -130,6 +189,7 @@ pub(crate) fn segment_verdict(diagram: &Diagram, v: usize, q: [f64; 2]) -> Segme
     match diagram.distance() {
         Distance::LabelleShewchuk => {
             let tv = diagram.site_tensor(v);
+            *tested += competitors.len() as u64;
             for &w in &competitors {
                 let tw = diagram.site_tensor(w);
                 if let Along::Dips(_) = ls_segment(vp, q, tv, diagram.sites()[w], tw) {
@@ -142,6 +202,16 @@ pub(crate) fn segment_verdict(diagram: &Diagram, v: usize, q: [f64; 2]) -> Segme
         Distance::DuWang => {
             let pieces = pieces(diagram, vp, q);
             let edge_union = matches!(diagram.metric(), MetricField::PiecewiseConstant(_));
+            // a continuous field: prune competitors that are farther on the whole segment
+            let hull = (!edge_union).then(|| tensor_hull(diagram, &pieces));
+            let competitors: Vec<usize> = match &hull {
+                Some(Some(hull)) => competitors
+                    .into_iter()
+                    .filter(|&w| !farther_on_segment(hull, vp, q, diagram.sites()[w]))
+                    .collect(),
+                _ => competitors,
+            };
+            *tested += competitors.len() as u64;
             for &w in &competitors {
                 let wp = diagram.sites()[w];
                 for piece in &pieces {
@@ -228,6 +298,46 @@ pub(crate) fn competitors(diagram: &Diagram, v: usize, q: [f64; 2]) -> Vec<usize
         out.extend((0..diagram.sites().len()).filter(|&w| w != v));
     }
     out
+}
+
+/// An entrywise interval enclosure of every tensor the field takes on the segment:
+/// the hull of the corner tensors of the triangles it crosses (each tensor on a
+/// triangle is a convex combination of its corners'), or the uniform tensor.
+/// `None` when a piece carries no tensor source this understands.
+fn tensor_hull(diagram: &Diagram, pieces: &[Piece]) -> Option<[Interval; 3]> {
+    let union = |a: [Interval; 3], b: [Interval; 3]| [0, 1, 2].map(|k| a[k].union(&b[k]));
+    match diagram.metric() {
+        MetricField::Uniform(t) => Some(t.lift()),
+        MetricField::PiecewiseLinear(f) => pieces
+            .iter()
+            .filter_map(|p| p.triangle)
+            .flat_map(|t| f.corner_tensors(t))
+            .map(|t| t.lift::<Interval>())
+            .reduce(union),
+        _ => None,
+    }
+}
+
+/// Whether `w` is proven strictly farther than `v` on all of `[v, q]` under a Du/Wang
+/// metric whose tensors on the segment lie in `hull`. With `f = v - w`, `e = q - v` and
+/// the same tensor `Q = Q(p)` for both sites at `p = v + t e`, the `t^2` terms cancel:
+/// `g_vw(p) = f^T Q f + 2 t e^T Q f`, which is at least `C + t B` for every
+/// `Q` in the hull, `C` and `B` the lower ends of the enclosures of `f^T Q f` and
+/// `2 e^T Q f`. That is affine in `t`, so positive at `t = 0` and `t = 1` means positive
+/// on the segment: no point of it is as close to `w` as to `v`.
+fn farther_on_segment(hull: &[Interval; 3], v: [f64; 2], q: [f64; 2], w: [f64; 2]) -> bool {
+    let lift = |a: f64, b: f64| Interval::from_f64(a).sub(&Interval::from_f64(b));
+    let f = [lift(v[0], w[0]), lift(v[1], w[1])];
+    let e = [lift(q[0], v[0]), lift(q[1], v[1])];
+    let form = |a: &[Interval; 2], b: &[Interval; 2]| {
+        hull[0]
+            .mul(&a[0].mul(&b[0]))
+            .add(&hull[1].mul(&a[0].mul(&b[1]).add(&a[1].mul(&b[0]))))
+            .add(&hull[2].mul(&a[1].mul(&b[1])))
+    };
+    let c = form(&f, &f);
+    let b = form(&e, &f).double();
+    c.is_positive() && c.add(&b).is_positive()
 }
 
 /// The pieces of `[v, q]` on which the Du/Wang metric is a single polynomial.

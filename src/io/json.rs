@@ -119,6 +119,12 @@ struct SamplesFile {
     samples: Vec<[f64; 2]>,
 }
 
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SitesFile {
+    sites: Vec<[f64; 2]>,
+}
+
 /// Parses and validates the text of an `INPUT.json` (format in the [module
 /// docs](super)).
 ///
@@ -179,6 +185,11 @@ pub(super) fn parse_parts_from(text: &str, path: Option<&Path>) -> Result<InputP
 pub(super) fn parse_samples_from(text: &str, path: Option<&Path>) -> Result<Vec<[f64; 2]>, IoError> {
     let file: SamplesFile = from_json(text, path, r#"a samples object {"samples": [[x, y], ...]}"#)?;
     Ok(file.samples)
+}
+
+pub(super) fn parse_sites_from(text: &str, path: Option<&Path>) -> Result<Vec<[f64; 2]>, IoError> {
+    let file: SitesFile = from_json(text, path, r#"a sites object {"sites": [[x, y], ...]}"#)?;
+    Ok(file.sites)
 }
 
 /// Reads one JSON object (see [`object`]) and nothing after it.

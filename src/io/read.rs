@@ -1,5 +1,6 @@
-//! Reading a file's text within a size limit, stopping at the first byte that cannot be
-//! part of the expected JSON object.
+//! Reading a file within a size limit, stopping at the first byte that cannot be part of
+//! the expected JSON object (or, for Medit files, of the expected format: see
+//! [`Reader::mesh`]).
 //!
 //! A reader that takes whatever a path yields can be made to allocate without bound
 //! (`/dev/zero`, `/dev/urandom`, a named pipe, a huge file). [`Reader`] reads at most
@@ -16,7 +17,7 @@
 //! names the line and column itself. Memory: the text read (at most the limit) plus
 //! what is parsed from it.
 
-use super::json::{parse_parts_from, parse_samples_from};
+use super::json::{parse_parts_from, parse_samples_from, parse_sites_from};
 use super::{Input, InputParts, IoError};
 use std::io::Read;
 use std::path::Path;
@@ -24,8 +25,9 @@ use std::path::Path;
 /// The default limit of [`Reader::max_bytes`]: 1 GiB.
 pub const MAX_INPUT_BYTES: u64 = 1 << 30;
 
-/// Reads `INPUT.json` and `SAMPLES.json` files within a size limit (see the [module
-/// docs](self) for what it stops at).
+/// Reads `INPUT.json`, `SAMPLES.json` and sites files, and Medit meshes and solutions
+/// ([`Reader::mesh`], [`Reader::sol`], [`Reader::metric`]), within a size limit (see the
+/// [module docs](self) for what it stops at).
 ///
 /// ```
 /// use orphanfree::io::{IoError, Reader};
@@ -83,8 +85,37 @@ impl Reader {
         parse_samples_from(&self.text(path)?, Some(path))
     }
 
+    /// Reads a sites file, `{"sites": [[x, y], ...]}` (the points only: whether they are
+    /// valid sites is decided by [`crate::Diagram::new`]); errors name the file.
+    pub fn sites(&self, path: &Path) -> Result<Vec<[f64; 2]>, IoError> {
+        parse_sites_from(&self.text(path)?, Some(path))
+    }
+
     /// The file's text: at most `max_bytes` bytes, checked byte by byte as they arrive.
     pub fn text(&self, path: &Path) -> Result<String, IoError> {
+        let mut scan = Scan::default();
+        let text = self.bytes_checked(path, |chunk| scan.check(chunk).map_err(|stop| stop.error(path)))?;
+        String::from_utf8(text).map_err(|e| {
+            let (valid, rest) = e.as_bytes().split_at(e.utf8_error().valid_up_to());
+            let mut at = Scan::default();
+            at.advance(valid);
+            Stop {
+                line: at.line,
+                column: at.column,
+                byte: rest.first().copied().unwrap_or_default(),
+                reason: "invalid UTF-8 (the text must be UTF-8)",
+            }
+            .error(path)
+        })
+    }
+
+    /// The file's bytes, at most `max_bytes` of them ([`IoError::TooLarge`] beyond),
+    /// each chunk passed to `check` as it arrives so that reading can stop early.
+    pub(crate) fn bytes_checked(
+        &self,
+        path: &Path,
+        mut check: impl FnMut(&[u8]) -> Result<(), IoError>,
+    ) -> Result<Vec<u8>, IoError> {
         let failed = |source| IoError::Read {
             path: path.to_path_buf(),
             source,
@@ -98,8 +129,7 @@ impl Reader {
         if file.metadata().is_ok_and(|m| m.is_file() && m.len() > self.max_bytes) {
             return Err(too_large());
         }
-        let mut text = Vec::new();
-        let mut scan = Scan::default();
+        let mut bytes = Vec::new();
         let mut chunk = vec![0u8; 1 << 16];
         loop {
             let n = match file.read(&mut chunk) {
@@ -108,24 +138,13 @@ impl Reader {
                 Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
                 Err(e) => return Err(failed(e)),
             };
-            if text.len() as u64 + n as u64 > self.max_bytes {
+            if bytes.len() as u64 + n as u64 > self.max_bytes {
                 return Err(too_large());
             }
-            scan.check(&chunk[..n]).map_err(|stop| stop.error(path))?;
-            text.extend_from_slice(&chunk[..n]);
+            check(&chunk[..n])?;
+            bytes.extend_from_slice(&chunk[..n]);
         }
-        String::from_utf8(text).map_err(|e| {
-            let (valid, rest) = e.as_bytes().split_at(e.utf8_error().valid_up_to());
-            let mut at = Scan::default();
-            at.advance(valid);
-            Stop {
-                line: at.line,
-                column: at.column,
-                byte: rest.first().copied().unwrap_or_default(),
-                reason: "invalid UTF-8 (the text must be UTF-8)",
-            }
-            .error(path)
-        })
+        Ok(bytes)
     }
 }
 

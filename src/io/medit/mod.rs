@@ -51,6 +51,7 @@
 //! ```
 
 mod ascii;
+mod at_points;
 mod binary;
 mod error;
 mod keywords;
@@ -58,13 +59,14 @@ mod model;
 mod records;
 mod write;
 
+pub use at_points::sol_at_points;
 pub use binary::{BinaryVersion, ByteOrder};
 pub use error::{MeditError, MeditProblem, Place};
 pub use keywords::SolLocation;
 pub use model::{size_tensor, MeditMesh, MeditSol, SolValues};
 pub use write::{encode_mesh, encode_sol, format_mesh, format_sol, BinaryLayout};
 
-use super::IoError;
+use super::{IoError, Reader};
 use crate::{MetricField, PiecewiseConstant, PiecewiseLinear};
 use records::Contents;
 use std::path::Path;
@@ -96,23 +98,6 @@ pub fn parse_sol(bytes: &[u8], mesh: &MeditMesh) -> Result<MeditSol, MeditError>
     let mut contents = Contents::new(Some(mesh));
     parse(bytes, &mut contents)?;
     contents.into_sol()
-}
-
-fn read(path: &Path) -> Result<Vec<u8>, IoError> {
-    std::fs::read(path).map_err(|source| IoError::Read {
-        path: path.to_path_buf(),
-        source,
-    })
-}
-
-/// Reads a `.mesh` or `.meshb` with [`parse_mesh`]; errors name the file.
-pub fn read_mesh(path: &Path) -> Result<MeditMesh, IoError> {
-    parse_mesh(&read(path)?).map_err(|e| IoError::Medit(e.in_file(path)))
-}
-
-/// Reads a `.sol` or `.solb` with [`parse_sol`]; errors name the file.
-pub fn read_sol(path: &Path, mesh: &MeditMesh) -> Result<MeditSol, IoError> {
-    parse_sol(&read(path)?, mesh).map_err(|e| IoError::Medit(e.in_file(path)))
 }
 
 /// The metric field of a mesh and a solution: [`MetricField::PiecewiseLinear`] for
@@ -153,21 +138,90 @@ pub fn metric_field(mesh: &MeditMesh, sol: &MeditSol) -> Result<MetricField, Med
     field.map_err(rejected)
 }
 
-/// Reads a mesh and a solution and builds their metric field ([`metric_field`]); each
-/// error names the file it concerns (the mesh for a rejected mesh, the solution for a
-/// count mismatch). Returns the mesh too, whose vertices or bounding box a caller may use
-/// for sites or the domain.
+/// Reads a `.mesh` or `.meshb` with [`parse_mesh`] through the default [`Reader`] (at
+/// most [`super::MAX_INPUT_BYTES`]); errors name the file.
+pub fn read_mesh(path: &Path) -> Result<MeditMesh, IoError> {
+    Reader::new().mesh(path)
+}
+
+/// Reads a `.sol` or `.solb` with [`parse_sol`] through the default [`Reader`]; errors
+/// name the file.
+pub fn read_sol(path: &Path, mesh: &MeditMesh) -> Result<MeditSol, IoError> {
+    Reader::new().sol(path, mesh)
+}
+
+/// Reads a mesh and a solution through the default [`Reader`] and builds their metric
+/// field ([`Reader::metric`]).
 pub fn read_metric(mesh_path: &Path, sol_path: &Path) -> Result<(MeditMesh, MetricField), IoError> {
-    let mesh = read_mesh(mesh_path)?;
-    let sol = read_sol(sol_path, &mesh)?;
-    let field = metric_field(&mesh, &sol).map_err(|e| {
-        let path = match e.problem {
-            MeditProblem::CountMismatch { .. } => sol_path,
-            _ => mesh_path,
-        };
-        IoError::Medit(e.in_file(path))
-    })?;
-    Ok((mesh, field))
+    Reader::new().metric(mesh_path, sol_path)
+}
+
+impl Reader {
+    /// Reads a `.mesh` or `.meshb` with [`parse_mesh`], at most [`Reader::max_bytes`]
+    /// bytes ([`IoError::TooLarge`] beyond); errors name the file.
+    ///
+    /// Reading stops early at a byte no Medit file of the detected kind holds: a file whose
+    /// first four bytes are not the binary code word 1 (in either byte order) is ASCII,
+    /// and an ASCII file holds no control byte other than whitespace (tab, line feed,
+    /// form feed, carriage return), not even in a comment; so `/dev/zero` or
+    /// a misnamed binary file fails at once, naming the byte offset.
+    pub fn mesh(&self, path: &Path) -> Result<MeditMesh, IoError> {
+        parse_mesh(&self.medit_bytes(path)?).map_err(|e| IoError::Medit(e.in_file(path)))
+    }
+
+    /// Reads a `.sol` or `.solb` with [`parse_sol`], bounded as [`Reader::mesh`];
+    /// errors name the file.
+    pub fn sol(&self, path: &Path, mesh: &MeditMesh) -> Result<MeditSol, IoError> {
+        parse_sol(&self.medit_bytes(path)?, mesh).map_err(|e| IoError::Medit(e.in_file(path)))
+    }
+
+    /// Reads a mesh and a solution ([`Reader::mesh`], [`Reader::sol`]) and builds their
+    /// metric field ([`metric_field`]); each error names the file it concerns (the mesh
+    /// for a rejected mesh, the solution for a count mismatch). Returns the mesh too,
+    /// whose vertices or bounding box a caller may use for sites or the domain.
+    pub fn metric(&self, mesh_path: &Path, sol_path: &Path) -> Result<(MeditMesh, MetricField), IoError> {
+        let mesh = self.mesh(mesh_path)?;
+        let sol = self.sol(sol_path, &mesh)?;
+        let field = metric_field(&mesh, &sol).map_err(|e| {
+            let path = match e.problem {
+                MeditProblem::CountMismatch { .. } => sol_path,
+                _ => mesh_path,
+            };
+            IoError::Medit(e.in_file(path))
+        })?;
+        Ok((mesh, field))
+    }
+
+    /// A Medit file's bytes, bounded, stopping at a control byte in an ASCII file.
+    fn medit_bytes(&self, path: &Path) -> Result<Vec<u8>, IoError> {
+        let mut head: Vec<u8> = Vec::with_capacity(4);
+        let mut offset = 0u64;
+        let mut ascii = None;
+        self.bytes_checked(path, |chunk| {
+            if ascii.is_none() {
+                head.extend(chunk.iter().take(4 - head.len()));
+                if head.len() < 4 && head.iter().all(|&b| b <= 1) {
+                    // too short to tell (a binary code word starts with 0 or 1)
+                    offset += chunk.len() as u64;
+                    return Ok(());
+                }
+                ascii = Some(binary::byte_order(&head).is_none());
+            }
+            if ascii == Some(true) {
+                let stray = chunk.iter().position(|&b| b < 0x20 && !b.is_ascii_whitespace());
+                if let Some(k) = stray {
+                    let problem = MeditProblem::Unexpected {
+                        expected: "text (an ASCII Medit file) or the binary code word 1 in the first four bytes".into(),
+                        found: format!("the control byte {:#04x}; reading stopped there", chunk[k]),
+                    };
+                    let place = Some(Place::Byte(offset + k as u64));
+                    return Err(IoError::Medit(MeditError::new(place, None, problem).in_file(path)));
+                }
+            }
+            offset += chunk.len() as u64;
+            Ok(())
+        })
+    }
 }
 
 /// Whether `path` ends in `.meshb` or `.solb` (case-insensitive).

@@ -266,7 +266,7 @@ pub fn size_tensor(h: f64) -> Option<Tensor> {
 }
 
 /// The `f64` nearest to `r` (ties to an even significand), for `|r| <= f64::MAX`.
-fn nearest(r: &Rational) -> f64 {
+pub(super) fn nearest(r: &Rational) -> f64 {
     // `to_f64` is within one ulp of `r` (GMP truncates), so the nearest is among these
     let x = r.to_f64();
     let distance = |c: f64| Rational::from_f64(c).map(|c| Rational::from(&c - r).abs());

@@ -21,9 +21,9 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
-    /// Read at most this many bytes from each input file (a larger file is refused,
-    /// exit 2); reading also stops at the first byte that cannot begin or be part of a
-    /// JSON object.
+    /// Read at most this many bytes from each input file, JSON or Medit (a larger file
+    /// is refused, exit 2); reading also stops at the first byte that cannot begin or be
+    /// part of a JSON object, or at a control byte in an ASCII Medit file.
     #[arg(long, global = true, value_name = "BYTES", default_value_t = MAX_INPUT_BYTES)]
     max_input_bytes: u64,
 }
@@ -77,9 +77,9 @@ enum Command {
 
 #[derive(Args)]
 struct WalkArgs {
-    /// The diagram (distance, domain, sites, metric) as JSON.
-    #[arg(value_name = "INPUT.json")]
-    input: PathBuf,
+    /// The diagram: INPUT.json, or --mesh, --sol, --distance, --sites [--domain].
+    #[command(flatten)]
+    source: cli::source::Source,
     /// Walk the samples of this file ({"samples": [[x, y], ...]}) instead of a grid.
     #[arg(long, value_name = "SAMPLES.json", conflicts_with = "grid")]
     samples: Option<PathBuf>,
@@ -128,10 +128,7 @@ fn main() -> ExitCode {
 }
 
 fn run_walk(args: &WalkArgs, reader: &Reader) -> Result<ExitCode, Failure> {
-    let diagram = reader
-        .input(&args.input)
-        .map_err(|e| io_failure(&args.input, e))?
-        .diagram;
+    let diagram = args.source.diagram(reader)?;
     let samples = match &args.samples {
         Some(path) => reader.samples(path).map_err(|e| io_failure(path, e))?,
         None => {
@@ -161,12 +158,8 @@ fn run_walk(args: &WalkArgs, reader: &Reader) -> Result<ExitCode, Failure> {
 }
 
 fn run_certify(args: &cli::certify::CertifyArgs, reader: &Reader) -> Result<ExitCode, Failure> {
-    let diagram = reader
-        .input(&args.input)
-        .map_err(|e| io_failure(&args.input, e))?
-        .diagram;
-    let (certificate, seconds) =
-        cli::certify::run(&diagram, args).map_err(|e| Failure(format!("{}: {e}", args.input.display())))?;
+    let diagram = args.source.diagram(reader)?;
+    let (certificate, seconds) = cli::certify::run(&diagram, args).map_err(|e| args.source.named(&e))?;
     match cli::certify::write(&certificate, seconds, args.json) {
         Ok(()) => {}
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}

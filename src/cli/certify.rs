@@ -1,20 +1,22 @@
-//! `orphanfree certify INPUT.json [--json] [--max-depth D] [--max-cells N] [--time-limit SECONDS]`.
+//! `orphanfree certify SOURCE [--json] [--max-depth D] [--max-cells N] [--time-limit SECONDS]`.
+//!
+//! SOURCE is `INPUT.json` or `--mesh M --sol S --distance ls|dw --sites F [--domain B]`
+//! ([`super::source::Source`]).
 
 use clap::Args;
 use orphanfree::certify::{certify, Certificate, CertifyOptions, Verdict};
 use orphanfree::Diagram;
 use serde::Serialize;
 use std::io::{IsTerminal, Write};
-use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 /// Arguments of `certify`.
 #[derive(Args)]
 pub struct CertifyArgs {
-    /// The diagram (distance, domain, sites, metric) as JSON.
-    #[arg(value_name = "INPUT.json")]
-    pub input: PathBuf,
+    /// The diagram: INPUT.json, or --mesh, --sol, --distance, --sites [--domain].
+    #[command(flatten)]
+    pub source: super::source::Source,
     /// Print one JSON object on stdout instead of a summary.
     #[arg(long)]
     pub json: bool,

@@ -1,4 +1,4 @@
-//! `orphanfree check-net INPUT.json --eps E [--json]`: whether the sites are an
+//! `orphanfree check-net SOURCE --eps E [--json]`: whether the sites are an
 //! asymmetric eps-net (paper, Definition 1) for a given `eps`.
 //!
 //! - Cover (`max_p min_v D(v, p) <= eps` over the whole domain): proven when the
@@ -9,24 +9,27 @@
 //!   says it was neither proven nor refuted.
 //! - Packing (every pair has `D(v, w) > eps` or `D(w, v) > eps`): decided exactly
 //!   ([`check_packing`]), with the smallest violating pair.
+//!
+//! SOURCE is `INPUT.json` or `--mesh M --sol S --distance ls|dw --sites F [--domain B]`
+//! ([`super::source::Source`]).
 
 use super::{bound as bound_text, certify_quietly, number, print_json, print_text};
-use crate::{io_failure, Failure};
+use crate::Failure;
 use clap::Args;
 use orphanfree::io::Reader;
 use orphanfree::net::{check_packing, cover_over_points, Packing};
 use orphanfree::{jittered_grid_for, Diagram, InputError};
 use serde::Serialize;
 use std::cmp::Ordering;
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `check-net`.
 #[derive(Args)]
 pub struct CheckNetArgs {
-    /// The diagram (distance, domain, sites, metric) as JSON; a `net` object is ignored.
-    #[arg(value_name = "INPUT.json")]
-    pub input: PathBuf,
+    /// The diagram: INPUT.json (a `net` object is ignored), or --mesh, --sol,
+    /// --distance, --sites [--domain].
+    #[command(flatten)]
+    pub source: super::source::Source,
     /// The radius to check (a distance D, not squared).
     #[arg(long, value_name = "E", allow_negative_numbers = true)]
     pub eps: f64,
@@ -81,15 +84,12 @@ struct CheckNetJson {
 /// Runs `check-net`: exit 0 for an asymmetric eps-net, 1 if not (or if the cover was
 /// neither proven nor refuted), 2 for bad input.
 pub fn run(args: &CheckNetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
-    let diagram = reader
-        .input(&args.input)
-        .map_err(|e| io_failure(&args.input, e))?
-        .diagram;
+    let diagram = args.source.diagram(reader)?;
     let eps = args.eps;
     if !(eps.is_finite() && eps >= 0.0) {
         return Err(Failure(format!("--eps: {eps} is not a finite radius >= 0")));
     }
-    let named = |e: InputError| Failure(format!("{}: {e}", args.input.display()));
+    let named = |e: InputError| args.source.named(&e);
     let bound = certify_quietly(&diagram, args.max_depth)
         .map_err(named)?
         .stats

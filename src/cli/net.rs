@@ -1,4 +1,5 @@
-//! `orphanfree net INPUT.json (--count N | --eps E | --until-certified) [-o OUT.json]`.
+//! `orphanfree net (INPUT.json | --mesh M --sol S --distance D [--sites F] [--domain B])
+//! (--count N | --eps E | --until-certified) [-o OUT.json] [--medit OUT]`.
 //!
 //! Builds a greedy asymmetric eps-net ([`NetBuilder`]) over the input's domain and metric,
 //! seeded with the input's sites, and writes a complete `INPUT.json` with the net as
@@ -11,12 +12,13 @@
 //! on [`until_certified`].
 
 use super::{certify_quietly, print_text, Progress};
-use crate::{io_failure, Failure};
+use crate::Failure;
 use clap::{ArgGroup, Args};
 use orphanfree::certify::{Certificate, Verdict};
+use orphanfree::io::medit::{sol_at_points, write_mesh, write_sol, MeditMesh, MeditSol};
 use orphanfree::io::{format_input, write_input, InputParts, NetInfo, Reader};
 use orphanfree::net::{Candidates, Net, NetBuilder, NetError, Packing, StopAt};
-use orphanfree::Diagram;
+use orphanfree::{Diagram, MetricField};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -25,9 +27,10 @@ use std::process::ExitCode;
 #[derive(Args)]
 #[command(group(ArgGroup::new("stop").required(true).args(["count", "eps", "until_certified"])))]
 pub struct NetArgs {
-    /// The domain, metric and distance as JSON; its sites, if any, seed the net.
-    #[arg(value_name = "INPUT.json")]
-    pub input: PathBuf,
+    /// The domain, metric and distance: INPUT.json, or --mesh, --sol, --distance
+    /// [--domain]; the sites, if any (INPUT.json's or --sites), seed the net.
+    #[command(flatten)]
+    pub source: super::source::Source,
     /// Stop at N sites, seeds included (more only past exact ties of the farthest
     /// distance, where the strict packing needs more insertions).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=MAX_SITES))]
@@ -44,6 +47,12 @@ pub struct NetArgs {
     /// Write the result here instead of stdout.
     #[arg(short = 'o', long = "output", value_name = "OUT.json")]
     pub output: Option<PathBuf>,
+    /// Also write the net for a mesher: the sites as OUT.mesh (Vertices only, vertex
+    /// i + 1 = site i) and the metric at them as OUT.sol (SolAtVertices, type 3,
+    /// m11 m12 m22; a piecewise-linear value rounded to the nearest f64, a
+    /// piecewise-constant one from the lowest-numbered triangle containing the site).
+    #[arg(long, value_name = "OUT")]
+    pub medit: Option<PathBuf>,
     /// Choose the net from a jittered grid of at least K points plus the domain corners
     /// [default: about 10 per site, at least 1024; with --until-certified 65536, raised
     /// to 524288 and 4194304 as the net grows].
@@ -85,12 +94,12 @@ const PER_SITE: usize = 10;
 /// written), or two seeds violate the packing or `eps` overflows (written anyway); 2
 /// for bad input.
 pub fn run(args: &NetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
-    let parts = reader.parts(&args.input).map_err(|e| io_failure(&args.input, e))?;
-    let named = |e: &dyn std::fmt::Display| Failure(format!("{}: {e}", args.input.display()));
+    let parts = args.source.parts(reader)?;
+    let named = |e: &dyn std::fmt::Display| args.source.named(e);
     let seeds = parts.sites.clone().unwrap_or_default();
     if !seeds.is_empty() {
         // the sites as a diagram: errors name "site i", as every other command's do
-        Diagram::new(parts.distance, parts.domain, seeds.clone(), parts.metric.clone()).map_err(|e| named(&e))?;
+        args.source.diagram_of(parts.clone())?;
     }
     if let Some(e) = args.eps {
         if !(e.is_finite() && e >= 0.0) {
@@ -112,7 +121,7 @@ pub fn run(args: &NetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
         return Err(Failure(format!(
             "--max-count: {max_count} is less than the {} sites of {} that seed the net",
             seeds.len(),
-            args.input.display()
+            args.source.label()
         )));
     }
     let setting = Setting {
@@ -198,7 +207,15 @@ fn write_net(parts: &InputParts, net: Net, certificate: &Certificate, args: &Net
         }),
         ..parts.clone()
     };
+    // computed before anything is written, so that an error leaves no partial output
+    let medit = match &args.medit {
+        Some(base) => Some((base, medit_net(&parts.metric, &net.sites, base)?)),
+        None => None,
+    };
     write_out(&out, args.output.as_deref())?;
+    if let Some((base, (mesh, sol))) = medit {
+        write_medit(base, &mesh, &sol)?;
+    }
     if !certificate.stats.eps_upper.is_finite() {
         eprintln!(
             "net: eps_bound is null: the certificate's whole-domain cover bound overflows f64 (coordinates or \
@@ -221,6 +238,31 @@ fn write_net(parts: &InputParts, net: Net, certificate: &Certificate, args: &Net
         return Ok(ExitCode::from(1));
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// `OUT` with `extension` appended (`net` gives `net.mesh`, `out.v2` gives `out.v2.mesh`).
+fn with_suffix(base: &Path, extension: &str) -> PathBuf {
+    let mut name = base.as_os_str().to_owned();
+    name.push(".");
+    name.push(extension);
+    PathBuf::from(name)
+}
+
+/// The net as a Medit mesh of vertices and the metric at them ([`sol_at_points`]); an
+/// error names the site and the file it was meant for.
+fn medit_net(metric: &MetricField, sites: &[[f64; 2]], base: &Path) -> Result<(MeditMesh, MeditSol), Failure> {
+    let in_file = |e: &dyn std::fmt::Display, extension| {
+        Failure(format!("--medit: {}: {e}", with_suffix(base, extension).display()))
+    };
+    let mesh = MeditMesh::new(sites.to_vec(), Vec::new()).map_err(|e| in_file(&e, "mesh"))?;
+    let sol = sol_at_points(metric, sites).map_err(|e| in_file(&e, "sol"))?;
+    Ok((mesh, sol))
+}
+
+/// Writes `OUT.mesh` and `OUT.sol` (ASCII).
+fn write_medit(base: &Path, mesh: &MeditMesh, sol: &MeditSol) -> Result<(), Failure> {
+    write_mesh(&with_suffix(base, "mesh"), mesh).map_err(|e| Failure(e.to_string()))?;
+    write_sol(&with_suffix(base, "sol"), sol).map_err(|e| Failure(e.to_string()))
 }
 
 /// Writes OUT.json to `path`, or to stdout.

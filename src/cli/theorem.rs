@@ -1,4 +1,4 @@
-//! `orphanfree theorem INPUT.json [--json]`: whether Theorem 1 (Du/Wang) or Theorem 2
+//! `orphanfree theorem SOURCE [--json]`: whether Theorem 1 (Du/Wang) or Theorem 2
 //! (Labelle/Shewchuk) proves the diagram orphan-free a priori.
 //!
 //! `eps` is the certificate's rigorous bound of the whole-domain cover radius, so the
@@ -14,23 +14,26 @@
 //! certificate's cover bound overflows the `f64` range (coordinates or tensors so large
 //! that `D` itself overflows). An unbounded `eps` is a result, not an error: the theorem
 //! does not apply (exit 1) and the text output says why.
+//!
+//! SOURCE is `INPUT.json` or `--mesh M --sol S --distance ls|dw --sites F [--domain B]`
+//! ([`super::source::Source`]).
 
 use super::{bound, certify_quietly, number, print_json, print_text};
-use crate::{io_failure, Failure};
+use crate::Failure;
 use clap::Args;
 use orphanfree::io::Reader;
 use orphanfree::net::{Packing, TheoremCheck};
 use orphanfree::{Distance, InputError, MetricField};
 use serde::Serialize;
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `theorem`.
 #[derive(Args)]
 pub struct TheoremArgs {
-    /// The diagram (distance, domain, sites, metric) as JSON; a `net` object is ignored.
-    #[arg(value_name = "INPUT.json")]
-    pub input: PathBuf,
+    /// The diagram: INPUT.json (a `net` object is ignored), or --mesh, --sol,
+    /// --distance, --sites [--domain].
+    #[command(flatten)]
+    pub source: super::source::Source,
     /// Print one JSON object on stdout instead of a summary.
     #[arg(long)]
     pub json: bool,
@@ -67,11 +70,8 @@ fn sigma_lower(check: &TheoremCheck, metric: &MetricField) -> Option<f64> {
 
 /// Runs `theorem`: exit 0 when the theorem applies, 1 when not, 2 for bad input.
 pub fn run(args: &TheoremArgs, reader: &Reader) -> Result<ExitCode, Failure> {
-    let diagram = reader
-        .input(&args.input)
-        .map_err(|e| io_failure(&args.input, e))?
-        .diagram;
-    let named = |e: InputError| Failure(format!("{}: {e}", args.input.display()));
+    let diagram = args.source.diagram(reader)?;
+    let named = |e: InputError| args.source.named(&e);
     let eps = certify_quietly(&diagram, args.max_depth)
         .map_err(named)?
         .stats

@@ -44,7 +44,7 @@ pub struct Source {
     pub sites: Option<PathBuf>,
     /// The domain box, with --mesh [default: the mesh's bounding box, which the mesh must
     /// cover].
-    #[arg(long, value_name = "XMIN,YMIN,XMAX,YMAX", requires = "mesh", value_parser = parse_domain, allow_negative_numbers = true, help_heading = "Medit input")]
+    #[arg(long, value_name = "XMIN,YMIN,XMAX,YMAX", requires = "mesh", value_parser = parse_domain, allow_hyphen_values = true, help_heading = "Medit input")]
     pub domain: Option<Domain>,
 }
 

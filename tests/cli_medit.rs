@@ -1,0 +1,444 @@
+//! The Medit source of every subcommand (`--mesh --sol --distance --sites [--domain]`)
+//! and `net --medit`: the same answers as the equivalent `INPUT.json`, byte for byte;
+//! files written by `net --medit` read back as the net; every bad file exits 2 naming
+//! the file.
+
+mod common;
+
+use common::{example, run, temp_dir, temp_file, Run};
+use orphanfree::io::medit::{read_mesh, read_metric, read_sol, sol_at_points, write_mesh, MeditMesh, SolLocation};
+use orphanfree::io::{format_input, read_parts, InputParts};
+use orphanfree::{Distance, Domain};
+use std::path::{Path, PathBuf};
+
+fn s(path: &Path) -> &str {
+    path.to_str().expect("temporary paths are UTF-8")
+}
+
+/// Sites inside the unit square of `square.mesh`, one on a mesh edge, one at a vertex.
+const SITES: [[f64; 2]; 4] = [[0.2, 0.3], [0.7, 0.6], [0.4, 0.8], [1.0 / 3.0, 1.0 / 3.0]];
+
+fn sites_json(sites: &[[f64; 2]]) -> PathBuf {
+    let list: Vec<String> = sites.iter().map(|[x, y]| format!("[{x:?}, {y:?}]")).collect();
+    temp_file("sites.json", &format!("{{\"sites\": [{}]}}", list.join(", ")))
+}
+
+/// The `INPUT.json` equivalent to the example pair with `sites`, written by the library.
+fn equivalent_json(distance: Distance, sites: &[[f64; 2]]) -> PathBuf {
+    let (mesh, metric) = read_metric(&example("square.mesh"), &example("square.sol")).unwrap();
+    let (min, max) = mesh.bounding_box().unwrap();
+    let parts = InputParts {
+        distance,
+        domain: Domain::new(min, max).unwrap(),
+        sites: Some(sites.to_vec()),
+        metric,
+        net: None,
+    };
+    temp_file("input.json", &format_input(&parts).unwrap())
+}
+
+/// `--mesh square.mesh --sol square.sol --distance D`.
+fn pair(distance: &'static str) -> Vec<String> {
+    vec![
+        "--mesh".into(),
+        s(&example("square.mesh")).into(),
+        "--sol".into(),
+        s(&example("square.sol")).into(),
+        "--distance".into(),
+        distance.into(),
+    ]
+}
+
+fn run_owned(args: &[String]) -> Run {
+    run(&args.iter().map(String::as_str).collect::<Vec<_>>())
+}
+
+/// `command` on the Medit pair with `--sites sites` and `extra`.
+fn on_pair(command: &str, distance: &'static str, sites: &Path, extra: &[&str]) -> Run {
+    let mut args = vec![command.to_string()];
+    args.extend(pair(distance));
+    args.extend(["--sites".into(), s(sites).into()]);
+    args.extend(extra.iter().map(|a| a.to_string()));
+    run_owned(&args)
+}
+
+/// The output without the value of its `"seconds"` field (the only timing).
+fn without_seconds(stdout: &str) -> String {
+    match stdout.find("\"seconds\":") {
+        Some(start) => {
+            let rest = &stdout[start..];
+            let end = rest.find(['}', ',']).expect("a number ends");
+            format!("{}{}", &stdout[..start], &rest[end..])
+        }
+        None => stdout.to_string(),
+    }
+}
+
+#[test]
+fn walk_and_certify_on_the_medit_pair_print_what_the_equivalent_json_prints() {
+    let sites = sites_json(&SITES);
+    for (distance, kind) in [("ls", Distance::LabelleShewchuk), ("dw", Distance::DuWang)] {
+        let json = equivalent_json(kind, &SITES);
+        for (command, extra) in [
+            ("walk", &["--json", "--grid", "24"][..]),
+            ("certify", &["--json", "--max-depth", "6"][..]),
+        ] {
+            let medit = on_pair(command, distance, &sites, extra);
+            let mut args = vec![command, s(&json)];
+            args.extend(extra);
+            let reference = run(&args);
+            assert!(
+                [0, 1, 3].contains(&reference.code),
+                "{command} {distance}: {}",
+                reference.stderr
+            );
+            assert_eq!(medit.code, reference.code, "{command} {distance}: {}", medit.stderr);
+            assert!(medit.stdout.contains("\"verdict\""), "{}", medit.stdout);
+            assert_eq!(
+                without_seconds(&medit.stdout),
+                without_seconds(&reference.stdout),
+                "{command} {distance}"
+            );
+        }
+    }
+}
+
+#[test]
+fn sites_from_a_mesh_are_its_vertices_ascii_or_binary() {
+    let vertices = read_mesh(&example("square.mesh")).unwrap().vertices().to_vec();
+    let binary = temp_dir().join("sites.meshb");
+    write_mesh(&binary, &MeditMesh::new(vertices.clone(), Vec::new()).unwrap()).unwrap();
+    let reference = run(&[
+        "walk",
+        s(&equivalent_json(Distance::DuWang, &vertices)),
+        "--json",
+        "--grid",
+        "16",
+    ]);
+    assert_eq!(reference.code, 0, "{}", reference.stderr);
+    for sites in [example("square.mesh"), binary] {
+        let r = on_pair("walk", "dw", &sites, &["--json", "--grid", "16"]);
+        assert_eq!((r.code, &r.stdout), (0, &reference.stdout), "{}", r.stderr);
+    }
+}
+
+/// A net of `n` sites over the example pair's metric, from the Medit pair (with
+/// `--medit base`) or from the equivalent JSON: the OUT.json text.
+fn net(n: usize, medit: Option<&Path>) -> String {
+    let out = temp_dir().join("net.json");
+    let count = n.to_string();
+    let mut args: Vec<String> = vec!["net".into()];
+    match medit {
+        Some(base) => {
+            args.extend(pair("ls"));
+            args.extend(["--medit".into(), s(base).into()]);
+        }
+        None => args.push(s(&equivalent_json(Distance::LabelleShewchuk, &[])).into()),
+    }
+    args.extend(
+        [
+            "--count",
+            &count,
+            "--candidates",
+            "512",
+            "--max-depth",
+            "4",
+            "-o",
+            s(&out),
+        ]
+        .map(String::from),
+    );
+    let r = run_owned(&args);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    std::fs::read_to_string(out).unwrap()
+}
+
+#[test]
+fn net_medit_writes_the_net_as_vertices_and_the_metric_at_them() {
+    let n = 7;
+    let base = temp_dir().join("net");
+    let from_medit = net(n, Some(&base));
+    // the JSON net of the equivalent input is the same text
+    assert_eq!(from_medit, net(n, None));
+    let parts = read_parts(&temp_file("net.json", &from_medit)).unwrap();
+    let sites = parts.sites.clone().unwrap();
+    assert_eq!(sites.len(), n);
+
+    let mesh = read_mesh(&base.with_extension("mesh")).unwrap();
+    assert_eq!(mesh.vertices(), &sites[..]);
+    assert!(mesh.triangles().is_empty());
+    let sol = read_sol(&base.with_extension("sol"), &mesh).unwrap();
+    assert_eq!(sol.location(), SolLocation::Vertices);
+    assert_eq!(sol, sol_at_points(&parts.metric, &sites).unwrap());
+    // a site at a vertex of square.mesh gets that vertex's tensor exactly
+    let (square, _) = read_metric(&example("square.mesh"), &example("square.sol")).unwrap();
+    let square_sol = read_sol(&example("square.sol"), &square).unwrap();
+    let mut at_vertices = 0;
+    for (i, site) in sites.iter().enumerate() {
+        if let Some(v) = square.vertices().iter().position(|v| v == site) {
+            assert_eq!(sol.tensor(i), square_sol.tensor(v), "site {i}");
+            at_vertices += 1;
+        }
+    }
+    assert!(at_vertices > 0, "the greedy net starts at the domain's corners");
+
+    // the written pair is a valid source for every command: its sites are the net
+    for command in ["walk", "certify"] {
+        let r = on_pair(command, "ls", &base.with_extension("mesh"), &["--json"]);
+        assert!([0, 1, 3].contains(&r.code), "{command}: {}", r.stderr);
+    }
+}
+
+#[test]
+fn every_subcommand_runs_on_the_medit_pair() {
+    let sites = sites_json(&SITES);
+    for distance in ["ls", "dw"] {
+        for (command, extra, codes) in [
+            ("walk", &["--grid", "8"][..], &[0, 1][..]),
+            ("certify", &["--max-depth", "4"][..], &[0, 1, 3][..]),
+            (
+                "check-net",
+                &["--eps", "0.5", "--max-depth", "3", "--grid", "16"][..],
+                &[0, 1][..],
+            ),
+            ("theorem", &["--max-depth", "3", "--json"][..], &[0, 1][..]),
+        ] {
+            let r = on_pair(command, distance, &sites, extra);
+            assert!(codes.contains(&r.code), "{command} {distance}: {} {}", r.code, r.stderr);
+            assert!(!r.stdout.is_empty() && r.stderr.is_empty(), "{command}: {}", r.stderr);
+        }
+        // net needs no sites; --sites seeds it
+        let mut args = vec!["net".to_string()];
+        args.extend(pair(distance));
+        args.extend(["--count", "6", "--candidates", "256", "--max-depth", "3"].map(String::from));
+        let r = run_owned(&args);
+        assert_eq!(r.code, 0, "net {distance}: {}", r.stderr);
+        args.extend(["--sites".into(), s(&sites).into()]);
+        let seeded = run_owned(&args);
+        // 0, or 1 when two seeds are too close for a net (written all the same)
+        assert!([0, 1].contains(&seeded.code), "net {distance}: {}", seeded.stderr);
+        let out = read_parts(&temp_file("seeded.json", &seeded.stdout)).unwrap();
+        assert_eq!(&out.sites.unwrap()[..SITES.len()], &SITES[..]);
+    }
+}
+
+#[test]
+fn an_explicit_domain_inside_the_mesh_is_used_and_one_outside_is_refused() {
+    let sites = sites_json(&SITES[..2]);
+    let r = on_pair(
+        "walk",
+        "ls",
+        &sites,
+        &["--domain", "0.1,0.2,0.8,0.9", "--grid", "4", "--json"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    // the equivalent JSON with that domain
+    let json = std::fs::read_to_string(equivalent_json(Distance::LabelleShewchuk, &SITES[..2])).unwrap();
+    let json = json.replacen("[[0.0, 0.0], [1.0, 1.0]]", "[[0.1, 0.2], [0.8, 0.9]]", 1);
+    let reference = run(&["walk", s(&temp_file("domain.json", &json)), "--grid", "4", "--json"]);
+    assert_eq!(r.stdout, reference.stdout);
+
+    let r = on_pair("walk", "ls", &sites, &["--domain", "-1,0,1,1"]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.contains("square.mesh") && r.stderr.contains("do not cover"),
+        "{}",
+        r.stderr
+    );
+    let r = on_pair("walk", "ls", &sites, &["--domain", "0,0,0,1"]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("--domain"), "{}", r.stderr);
+}
+
+/// Exit 2, one `error:` line, containing every needle.
+fn assert_rejected(r: &Run, needles: &[&str]) {
+    assert_eq!(r.code, 2, "stdout {} stderr {}", r.stdout, r.stderr);
+    assert!(r.stderr.starts_with("error: "), "{}", r.stderr);
+    for needle in needles {
+        assert!(r.stderr.contains(needle), "{needle:?} not in {}", r.stderr);
+    }
+}
+
+/// `square.sol` with its text changed by `edit`, as a temporary file.
+fn bad_sol(name: &str, edit: impl Fn(&str) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(example("square.sol")).unwrap();
+    temp_file(name, &edit(&text))
+}
+
+/// `walk` on square.mesh with `sol` and the test sites.
+fn walk_with_sol(sol: &Path) -> Run {
+    let sites = sites_json(&SITES);
+    run(&[
+        "walk",
+        "--mesh",
+        s(&example("square.mesh")),
+        "--sol",
+        s(sol),
+        "--distance",
+        "ls",
+        "--sites",
+        s(&sites),
+    ])
+}
+
+#[test]
+fn bad_solution_files_exit_two_naming_the_file_and_the_entity() {
+    // truncated: the file ends in the middle of vertex 16's tensor
+    let truncated = bad_sol("truncated.sol", |t| {
+        let cut = t.find("4.117002085097113 -4.2822093325028225").unwrap();
+        t[..cut + "4.117002085097113".len()].to_string()
+    });
+    assert_rejected(
+        &walk_with_sol(&truncated),
+        &["truncated.sol", "line", "SolAtVertices", "vertex 16"],
+    );
+    // a count that does not match the mesh
+    let mismatch = bad_sol("mismatch.sol", |t| {
+        t.replacen("SolAtVertices\n16\n", "SolAtVertices\n15\n", 1)
+    });
+    assert_rejected(&walk_with_sol(&mismatch), &["mismatch.sol", "15", "16 vertices"]);
+    // not positive definite at vertex 5 (1-based, as in the file)
+    let not_pd = bad_sol("not_pd.sol", |t| {
+        t.replacen("3.839609429797644 0.6748678208339994 1.160390570202356", "1 2 1", 1)
+    });
+    assert_rejected(
+        &walk_with_sol(&not_pd),
+        &["not_pd.sol", "vertex 5", "not positive definite"],
+    );
+    // a binary file that is not one, and a device that never ends
+    let garbage = temp_file("garbage.sol", "MeshVersionFormatted 2\nDimension 2\n\0\0\0\0");
+    assert_rejected(
+        &walk_with_sol(&garbage),
+        &["garbage.sol", "byte offset 35", "control byte 0x00"],
+    );
+    if Path::new("/dev/zero").exists() {
+        assert_rejected(&walk_with_sol(Path::new("/dev/zero")), &["/dev/zero", "byte offset 0"]);
+    }
+}
+
+#[test]
+fn bad_meshes_sites_and_limits_exit_two_naming_the_file() {
+    let sites = sites_json(&SITES);
+    let args = |mesh: &Path, sites: &Path, extra: &[&str]| {
+        let mut a = vec![
+            "walk".to_string(),
+            "--mesh".into(),
+            s(mesh).into(),
+            "--sol".into(),
+            s(&example("square.sol")).into(),
+            "--distance".into(),
+            "dw".into(),
+            "--sites".into(),
+            s(sites).into(),
+        ];
+        a.extend(extra.iter().map(|x| x.to_string()));
+        run_owned(&a)
+    };
+    let text = std::fs::read_to_string(example("square.mesh")).unwrap();
+    let out_of_range = temp_file("range.mesh", &text.replacen("1 2 6 0", "1 2 17 0", 1));
+    assert_rejected(
+        &args(&out_of_range, &sites, &[]),
+        &["range.mesh", "triangle 1", "vertex 17"],
+    );
+    let three_d = temp_file("three.mesh", &text.replacen("Dimension 2", "Dimension 3", 1));
+    assert_rejected(&args(&three_d, &sites, &[]), &["three.mesh", "Dimension"]);
+    assert_rejected(
+        &args(&example("square.mesh"), &sites, &["--max-input-bytes", "100"]),
+        &["square.mesh", "larger than the input limit of 100 bytes"],
+    );
+    // sites: outside the domain, duplicated, not JSON, a bad .mesh
+    let outside = sites_json(&[[0.5, 0.5], [1.5, 0.5]]);
+    assert_rejected(&args(&example("square.mesh"), &outside, &[]), &["sites.json", "site 1"]);
+    let twice = sites_json(&[[0.5, 0.5], [0.5, 0.5]]);
+    assert_rejected(&args(&example("square.mesh"), &twice, &[]), &["sites.json", "0", "1"]);
+    let not_json = temp_file("points.json", "{\"points\": []}");
+    assert_rejected(
+        &args(&example("square.mesh"), &not_json, &[]),
+        &["points.json", "unknown field"],
+    );
+    let bad_mesh = temp_file(
+        "sites.mesh",
+        "MeshVersionFormatted 2\nDimension 2\nVertices 2\n0.5 0.5 0\n",
+    );
+    assert_rejected(
+        &args(&example("square.mesh"), &bad_mesh, &[]),
+        &["sites.mesh", "line 3 (Vertices)"],
+    );
+}
+
+#[test]
+fn usage_errors_exit_two() {
+    let mesh = example("square.mesh");
+    let sol = example("square.sol");
+    let sites = sites_json(&SITES);
+    let json = example("uniform.json");
+    let usage = |args: &[&str], needle: &str| {
+        let r = run(args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(r.stderr.contains(needle), "{args:?}: {needle:?} not in {}", r.stderr);
+    };
+    for command in ["walk", "certify", "net", "check-net", "theorem"] {
+        // neither
+        usage(&[command], "INPUT.json|--mesh");
+        // --mesh without --sol
+        usage(&[command, "--mesh", s(&mesh), "--distance", "ls"], "--sol");
+        // --mesh without --distance
+        usage(&[command, "--mesh", s(&mesh), "--sol", s(&sol)], "--distance");
+        // both
+        usage(
+            &[
+                command,
+                s(&json),
+                "--mesh",
+                s(&mesh),
+                "--sol",
+                s(&sol),
+                "--distance",
+                "ls",
+            ],
+            "cannot be used with",
+        );
+        // Medit companions without --mesh
+        usage(&[command, s(&json), "--sites", s(&sites)], "--mesh");
+        usage(&[command, s(&json), "--distance", "dw"], "--mesh");
+    }
+    // the diagram commands need sites; net does not
+    for command in ["walk", "certify", "theorem"] {
+        usage(
+            &[command, "--mesh", s(&mesh), "--sol", s(&sol), "--distance", "ls"],
+            "--sites FILE is required with --mesh",
+        );
+    }
+    usage(
+        &[
+            "walk",
+            "--mesh",
+            s(&mesh),
+            "--sol",
+            s(&sol),
+            "--distance",
+            "ls",
+            "--sites",
+            s(&sites),
+            "--domain",
+            "0,0,1",
+        ],
+        "four numbers",
+    );
+    usage(
+        &["walk", "--mesh", s(&mesh), "--sol", s(&sol), "--distance", "xy"],
+        "--distance",
+    );
+}
+
+#[test]
+fn net_medit_reports_unwritable_files() {
+    let base = temp_dir().join("missing").join("net");
+    let mut args = vec!["net".to_string()];
+    args.extend(pair("dw"));
+    args.extend(["--count", "3", "--candidates", "64", "--max-depth", "2", "-o"].map(String::from));
+    args.push(s(&temp_dir().join("net.json")).into());
+    args.extend(["--medit".into(), s(&base).into()]);
+    let r = run_owned(&args);
+    assert_rejected(&r, &["missing/net.mesh", "cannot write"]);
+}

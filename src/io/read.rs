@@ -26,8 +26,9 @@ use std::path::Path;
 pub const MAX_INPUT_BYTES: u64 = 1 << 30;
 
 /// Reads `INPUT.json`, `SAMPLES.json` and sites files, and Medit meshes and solutions
-/// ([`Reader::mesh`], [`Reader::sol`], [`Reader::metric`]), within a size limit (see the
-/// [module docs](self) for what it stops at).
+/// ([`Reader::mesh`], [`Reader::sol`], [`Reader::metric`]), within a size limit. A JSON
+/// file stops at once at a first byte (after whitespace) other than `{`, and at a
+/// control byte or a byte never in UTF-8; a Medit file as [`Reader::mesh`] says.
 ///
 /// ```
 /// use orphanfree::io::{IoError, Reader};

@@ -267,6 +267,14 @@ fn write_summary(report: &WalkReport) -> std::io::Result<()> {
     writeln!(out, "samples: {}", report.samples)?;
     writeln!(out, "segments: {}", report.segments)?;
     writeln!(out, "violations: {}", report.violations.len())?;
+    if report.segments > 0 {
+        writeln!(
+            out,
+            "competitors decided: {} ({:.2} per segment, after rigorous pruning)",
+            report.competitors,
+            report.competitors as f64 / report.segments as f64
+        )?;
+    }
     for v in report.violations.iter().take(LISTED) {
         let w = &v.witness;
         let exact = match &w.t_exact {

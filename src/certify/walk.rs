@@ -144,9 +144,7 @@ pub fn walk(
         let parts: Vec<ChunkReport> = batch
             .par_chunks(CHUNK)
             .enumerate()
-            .map(|(c, chunk)| {
-                with_exact_only_if(exact_only, || walk_chunk(diagram, chunk, b * BATCH + c * CHUNK))
-            })
+            .map(|(c, chunk)| with_exact_only_if(exact_only, || walk_chunk(diagram, chunk, b * BATCH + c * CHUNK)))
             .collect();
         for part in parts {
             report.segments += part.segments;
@@ -599,4 +597,60 @@ fn containing_triangles(mesh: &crate::Mesh, v: [f64; 2], q: [f64; 2], t: &ParamV
         .into_iter()
         .filter(|&tri| point_on_segment_in_triangle(v, q, t, &mesh.triangle_corners(tri)))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Domain, Mesh, PiecewiseLinear, Tensor};
+
+    fn rng(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Pruning never drops a competitor the brute-force walk needs: every competitor
+    /// that `farther_on_segment` drops stays farther on every piece of the segment, as
+    /// the exact piece predicate decides, on random anisotropic fields.
+    #[test]
+    fn pruned_competitors_never_dip_on_any_piece() {
+        let mut s = 7u64;
+        let mut pruned = 0;
+        for case in 0..12 {
+            let k = 1 + case % 3;
+            let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], k, k).unwrap();
+            let tensors = (0..mesh.vertices().len())
+                .map(|_| {
+                    let (l1, l2, th) = (1.0 + 30.0 * rng(&mut s), 1.0 + 3.0 * rng(&mut s), 3.2 * rng(&mut s));
+                    let (c, n) = (th.cos(), th.sin());
+                    Tensor::new(l1 * c * c + l2 * n * n, (l1 - l2) * c * n, l1 * n * n + l2 * c * c).unwrap()
+                })
+                .collect();
+            let metric = MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap());
+            let sites: Vec<[f64; 2]> = (0..20).map(|_| [rng(&mut s), rng(&mut s)]).collect();
+            let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
+            for _ in 0..200 {
+                let q = [rng(&mut s), rng(&mut s)];
+                let v = d.nearest_unchecked(q)[0];
+                let vp = d.sites()[v];
+                if vp == q {
+                    continue;
+                }
+                let pieces = pieces(&d, vp, q);
+                let hull = tensor_hull(&d, &pieces).expect("a piecewise-linear field has a hull");
+                for w in competitors(&d, v, q) {
+                    let wp = d.sites()[w];
+                    if farther_on_segment(&hull, vp, q, wp) {
+                        pruned += 1;
+                        for p in &pieces {
+                            assert_eq!(dw_piece(vp, q, wp, &p.tensor, &p.lo, &p.hi), Along::Stays);
+                        }
+                    }
+                }
+            }
+        }
+        assert!(pruned > 1000, "the test must exercise pruning: {pruned}");
+    }
 }

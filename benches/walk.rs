@@ -1,53 +1,66 @@
-//! Walk throughput: segments per second for 10k sites and 100k samples.
-//! Run: `cargo bench --bench walk`.
+//! Walk throughput: segments per second for 10,000 sites (a jittered grid) and 1,000,000
+//! samples (a jittered 1000 x 1000 grid), for both distances and uniform,
+//! piecewise-constant and piecewise-linear metrics (anisotropy ratio 10, 32 x 32 grid
+//! mesh), on one thread and on all threads, with the competitors decided per segment.
+//! Prints a table. Run: `cargo bench --bench walk` (add `-- quick` for 100,000 samples).
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use orphanfree::{jittered_grid, walk, Diagram, Distance, Domain, MetricField, Tensor};
+use orphanfree::{jittered_grid, walk, Diagram, Distance, Domain, MetricField, PiecewiseConstant, Tensor};
 use std::time::Instant;
 
 mod common;
 use common::smooth_pl;
 
-fn bench(crit: &mut Criterion) {
-    let domain = Domain::unit();
-    let sites = jittered_grid(&domain, 100, 1); // 10k sites
-    let samples = jittered_grid(&domain, 316, 2); // ~100k samples
-    let configs: Vec<(&str, Distance, MetricField)> = vec![
-        (
-            "ls_uniform",
-            Distance::LabelleShewchuk,
-            MetricField::Uniform(Tensor::new(4.0, 1.0, 1.0).unwrap()),
-        ),
-        (
-            "dw_uniform",
-            Distance::DuWang,
-            MetricField::Uniform(Tensor::new(4.0, 1.0, 1.0).unwrap()),
-        ),
-        ("ls_pl_ratio10", Distance::LabelleShewchuk, smooth_pl(32)),
-        ("dw_pl_ratio10", Distance::DuWang, smooth_pl(32)),
-    ];
-    let mut g = crit.benchmark_group("walk_10k_sites_100k_samples");
-    g.sample_size(10);
-    g.throughput(Throughput::Elements(samples.len() as u64));
-    for (name, distance, metric) in configs {
-        let d = Diagram::new(distance, domain, sites.clone(), metric).unwrap();
-        let start = Instant::now();
-        let r = walk(&d, &samples, |_| {}).unwrap();
-        let secs = start.elapsed().as_secs_f64();
-        println!(
-            "{name}: {} segments in {secs:.2} s = {:.0} segments/s, {} violations; of {} signs: static filter {}, dynamic filter {}, exact {}",
-            r.segments,
-            r.segments as f64 / secs,
-            r.violations.len(),
-            r.stages.total(),
-            r.stages.static_filter,
-            r.stages.filter,
-            r.stages.exact
-        );
-        g.bench_function(name, |b| b.iter(|| walk(&d, &samples, |_| {}).unwrap().segments));
-    }
-    g.finish();
+/// The smooth field's tensors, one per triangle (at its first corner).
+fn smooth_pc() -> MetricField {
+    let MetricField::PiecewiseLinear(f) = smooth_pl(32) else {
+        unreachable!()
+    };
+    let tensors = (0..f.mesh().num_triangles()).map(|t| f.corner_tensors(t)[0]).collect();
+    MetricField::PiecewiseConstant(PiecewiseConstant::new(f.mesh().clone(), tensors).unwrap())
 }
 
-criterion_group!(benches, bench);
-criterion_main!(benches);
+fn main() {
+    let quick = std::env::args().any(|a| a == "quick");
+    let domain = Domain::unit();
+    let sites = jittered_grid(&domain, 100, 1);
+    let samples = jittered_grid(&domain, if quick { 316 } else { 1000 }, 2);
+    let uniform = || MetricField::Uniform(Tensor::new(4.0, 1.0, 1.0).unwrap());
+    let configs: Vec<(&str, Distance, MetricField)> = vec![
+        ("LS uniform", Distance::LabelleShewchuk, uniform()),
+        ("DW uniform", Distance::DuWang, uniform()),
+        ("LS piecewise-linear", Distance::LabelleShewchuk, smooth_pl(32)),
+        ("DW piecewise-constant", Distance::DuWang, smooth_pc()),
+        ("DW piecewise-linear", Distance::DuWang, smooth_pl(32)),
+    ];
+    let threads = rayon::current_num_threads();
+    println!(
+        "{} sites, {} samples; segments per second on 1 thread and on {threads}",
+        sites.len(),
+        samples.len()
+    );
+    println!("| configuration | segments | 1 thread (M/s) | {threads} threads (M/s) | competitors per segment | signs per segment | exact signs |");
+    println!("|---|---|---|---|---|---|---|");
+    for (name, distance, metric) in configs {
+        let d = Diagram::new(distance, domain, sites.clone(), metric).unwrap();
+        let timed = |pool: &rayon::ThreadPool| {
+            let start = Instant::now();
+            let r = pool.install(|| walk(&d, &samples, |_| {}).unwrap());
+            (r, start.elapsed().as_secs_f64())
+        };
+        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let all = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let (r1, s1) = timed(&one);
+        let (r, s) = timed(&all);
+        assert_eq!(r1, r, "the report does not depend on the thread count");
+        let seg = r.segments as f64;
+        println!(
+            "| {name} | {} | {:.2} | {:.2} | {:.2} | {:.1} | {} |",
+            r.segments,
+            seg / s1 / 1e6,
+            seg / s / 1e6,
+            r.competitors as f64 / seg,
+            r.stages.total() as f64 / seg,
+            r.stages.exact
+        );
+    }
+}

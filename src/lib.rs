@@ -12,6 +12,8 @@ pub mod io;
 pub mod metric;
 pub mod net;
 pub mod predicates;
+#[cfg(feature = "render")]
+pub mod render;
 mod samples;
 mod scaling;
 

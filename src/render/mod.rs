@@ -1,0 +1,318 @@
+//! Pictures of a diagram: each region in its own colour, decided exactly per pixel,
+//! with sites, optional metric ellipses, and a certificate's evidence on top; as PNG or
+//! SVG.
+//!
+//! # What is drawn
+//!
+//! - **Regions.** The raster ([`Raster`]) labels each pixel centre with its nearest
+//!   sites through the exact predicate [`Diagram::nearest_sites`]. A pixel takes its
+//!   site's fill ([`Palette`]: sites whose labels meet get different fills). A pixel
+//!   whose centre is an exact tie, or whose label differs from the pixel to its right or
+//!   below it, is drawn in [`palette::BOUNDARY`]: a one-pixel dark line.
+//! - **Sites** as dots ([`palette::SITE`]).
+//! - **Metric ellipses** (optional): at each site `v` the curve
+//!   `{x : (x - v)^T Q_v (x - v) = r^2}`, `Q_v` the metric at the site, for one scale `r`
+//!   for every site (default: a third of the even spacing of the sites in the metric, see
+//!   [`RenderOptions::ellipse_radius`]). Ellipses are float constructions, for display.
+//! - **Evidence** of a [`Certificate`] ([`Picture::with_certificate`]): undecided cells
+//!   outlined in [`palette::UNDECIDED`]; witness segments from site to sample in
+//!   [`palette::WITNESS`] with a square at the sample and a diamond at the violating
+//!   point `site + t (sample - site)` in [`palette::VIOLATION`]; orphan points as a red
+//!   ring with a red dot ([`palette::ORPHAN`]), and the raster piece of the orphan's
+//!   site connected to the orphan point but not to the site outlined and hatched in red
+//!   (when the raster resolves it: [`Raster::cut_off_piece`]).
+//! - **A legend** (optional, on by default) in a white panel below the raster, in both
+//!   formats: the PNG writes its text with a built-in 5 x 7 bitmap font, the SVG as
+//!   `<text>`. The first line states the certificate's verdict and counts.
+//!
+//! The raster occupies the image's top `raster().height()` rows, so pixel `(col, row)`
+//! of the image is pixel `(col, row)` of the raster; the legend panel follows.
+//!
+//! # Cost
+//!
+//! [`Picture::new`] does one exact nearest-site query per pixel, in parallel; the
+//! drawing and encoding are linear in the pixels and marks.
+//!
+//! ```
+//! use orphanfree::render::{palette, Picture, RenderOptions};
+//! use orphanfree::{Diagram, Distance, Domain, MetricField, Tensor};
+//! let d = Diagram::new(
+//!     Distance::LabelleShewchuk,
+//!     Domain::unit(),
+//!     vec![[0.25, 0.5], [0.75, 0.5]],
+//!     MetricField::Uniform(Tensor::identity()),
+//! )?;
+//! let picture = Picture::new(&d, &RenderOptions::default().size_px(101).ellipses(true))?;
+//! let png: Vec<u8> = picture.to_png();
+//! assert_eq!(&png[1..4], b"PNG");
+//! let svg: String = picture.to_svg();
+//! assert_eq!(svg.matches("<circle class=\"site\"").count(), 2);
+//! // the middle column's centres lie on the bisector x = 0.5: exact ties
+//! assert!(picture.raster().is_tied(50, 10));
+//! assert_ne!(picture.site_colour(0), picture.site_colour(1));
+//! assert_ne!(picture.site_colour(0), palette::BOUNDARY);
+//! # Ok::<(), orphanfree::render::RenderError>(())
+//! ```
+
+mod bitmap;
+mod canvas;
+mod font;
+mod marks;
+pub mod palette;
+mod raster;
+mod svg;
+
+pub use palette::{Palette, Rgb};
+pub use raster::{Raster, MAX_SIDE_PX};
+
+use crate::certify::Certificate;
+use crate::{Diagram, InputError};
+use marks::{Evidence, Legend};
+use std::fmt;
+
+/// Options of a [`Picture`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderOptions {
+    size_px: usize,
+    ellipses: bool,
+    ellipse_radius: Option<f64>,
+    legend: bool,
+}
+
+impl Default for RenderOptions {
+    /// 800 pixels on the longer side, no ellipses, the default ellipse scale, a legend.
+    fn default() -> Self {
+        RenderOptions {
+            size_px: 800,
+            ellipses: false,
+            ellipse_radius: None,
+            legend: true,
+        }
+    }
+}
+
+impl RenderOptions {
+    /// The raster's longer side in pixels; the shorter side follows the domain's aspect
+    /// ratio, rounded, at least 1. Both must be at most [`MAX_SIDE_PX`].
+    pub fn size_px(mut self, size_px: usize) -> Self {
+        self.size_px = size_px;
+        self
+    }
+
+    /// Whether to draw the metric ellipse at each site.
+    pub fn ellipses(mut self, ellipses: bool) -> Self {
+        self.ellipses = ellipses;
+        self
+    }
+
+    /// The scale `r` of the ellipses `(x - v)^T Q_v (x - v) = r^2`, in metric length
+    /// units. Default: `r = 0.35 sqrt(A_Q / n)` for `n` sites, with the metric area
+    /// `A_Q = area(domain) * mean_v sqrt(det Q_v)`: about a third of the spacing of sites
+    /// spread evenly in the metric, so neighbouring ellipses rarely overlap.
+    pub fn ellipse_radius(mut self, r: f64) -> Self {
+        self.ellipse_radius = Some(r);
+        self
+    }
+
+    /// Whether to add the legend panel below the raster (default on).
+    pub fn legend(mut self, legend: bool) -> Self {
+        self.legend = legend;
+        self
+    }
+
+    /// Width and height of the raster for a domain of the given extent.
+    fn raster_size(&self, extent: [f64; 2]) -> Result<(usize, usize), RenderError> {
+        let n = self.size_px;
+        let bad = RenderError::Size { width: n, height: n };
+        if n == 0 || n > MAX_SIDE_PX {
+            return Err(bad);
+        }
+        let short = |long: f64, short: f64| ((n as f64 * short / long).round() as usize).clamp(1, n);
+        Ok(if extent[0] >= extent[1] {
+            (n, short(extent[0], extent[1]))
+        } else {
+            (short(extent[1], extent[0]), n)
+        })
+    }
+}
+
+/// Why a picture could not be made.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RenderError {
+    /// A raster side is 0 or above [`MAX_SIDE_PX`].
+    Size {
+        /// Requested width.
+        width: usize,
+        /// Requested height.
+        height: usize,
+    },
+    /// A pixel centre was rejected by the diagram (see [`Raster::new`]).
+    Input(InputError),
+    /// The certificate does not belong to the diagram: it names a site that does not
+    /// exist.
+    Certificate {
+        /// Which item, and the index.
+        reason: String,
+    },
+    /// The ellipse scale is not a positive finite number.
+    EllipseRadius {
+        /// The value given.
+        radius: f64,
+    },
+}
+
+impl fmt::Display for RenderError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RenderError::Size { width, height } => write!(
+                f,
+                "picture size {width} x {height}: each side must be between 1 and {MAX_SIDE_PX} pixels"
+            ),
+            RenderError::Input(e) => write!(f, "{e}"),
+            RenderError::Certificate { reason } => write!(f, "certificate: {reason}; was it made for this diagram?"),
+            RenderError::EllipseRadius { radius } => {
+                write!(f, "ellipse radius {radius:?}: must be positive and finite")
+            }
+        }
+    }
+}
+
+impl std::error::Error for RenderError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            RenderError::Input(e) => Some(e),
+            _ => None,
+        }
+    }
+}
+
+impl From<InputError> for RenderError {
+    fn from(e: InputError) -> Self {
+        RenderError::Input(e)
+    }
+}
+
+/// A rendered diagram, ready to encode as PNG ([`Picture::to_png`]) or SVG
+/// ([`Picture::to_svg`]). See the [module docs](self) for what is drawn.
+#[derive(Clone, Debug)]
+pub struct Picture {
+    raster: Raster,
+    palette: Palette,
+    sites: Vec<[f64; 2]>,
+    /// `(site, polygon)` of each ellipse, in domain coordinates (empty unless requested).
+    ellipses: Vec<(usize, Vec<[f64; 2]>)>,
+    show_ellipses: bool,
+    legend: bool,
+    evidence: Option<Evidence>,
+}
+
+impl Picture {
+    /// Labels the raster (the expensive step: one exact query per pixel, in parallel)
+    /// and colours it.
+    ///
+    /// Errors: [`RenderError::Size`] for a size of 0 or above [`MAX_SIDE_PX`],
+    /// [`RenderError::EllipseRadius`] for a non-positive or non-finite scale, and what
+    /// [`Raster::new`] returns.
+    pub fn new(diagram: &Diagram, options: &RenderOptions) -> Result<Picture, RenderError> {
+        if let Some(r) = options.ellipse_radius {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(RenderError::EllipseRadius { radius: r });
+            }
+        }
+        let (lo, hi) = (diagram.domain().min(), diagram.domain().max());
+        let (width, height) = options.raster_size([hi[0] - lo[0], hi[1] - lo[1]])?;
+        let raster = Raster::new(diagram, width, height)?;
+        let palette = Palette::new(&raster, diagram.sites().len());
+        let sites = diagram.sites().to_vec();
+        let ellipses = if options.ellipses {
+            let tensors: Vec<Option<[f64; 3]>> = (0..sites.len()).map(|v| marks::site_tensor(diagram, v)).collect();
+            match options
+                .ellipse_radius
+                .or_else(|| marks::default_radius(diagram, &tensors))
+            {
+                Some(r) => (0..sites.len())
+                    .filter_map(|v| Some((v, marks::ellipse(sites[v], tensors[v]?, r)?)))
+                    .collect(),
+                None => Vec::new(),
+            }
+        } else {
+            Vec::new()
+        };
+        Ok(Picture {
+            raster,
+            palette,
+            sites,
+            ellipses,
+            show_ellipses: options.ellipses,
+            legend: options.legend,
+            evidence: None,
+        })
+    }
+
+    /// Adds a certificate's evidence (replacing any added before).
+    ///
+    /// Errors: [`RenderError::Certificate`] when a witness or orphan names a site index
+    /// the diagram lacks. Points outside the domain are drawn as far as they are visible;
+    /// the cut-off pieces are searched only for orphan points inside it.
+    pub fn with_certificate(mut self, certificate: &Certificate) -> Result<Picture, RenderError> {
+        let n = self.sites.len();
+        let check = |what: &str, k: usize, v: usize| {
+            if v < n {
+                Ok(())
+            } else {
+                Err(RenderError::Certificate {
+                    reason: format!("{what} {k} names site {v}, but the diagram has {n} sites"),
+                })
+            }
+        };
+        for (k, w) in certificate.witnesses.iter().enumerate() {
+            check("witness", k, w.site)?;
+            check("witness", k, w.competitor)?;
+        }
+        for (k, o) in certificate.orphans.iter().enumerate() {
+            check("orphan", k, o.site)?;
+        }
+        self.evidence = Some(Evidence::new(certificate, &self.sites, &self.raster));
+        Ok(self)
+    }
+
+    /// The labelled raster.
+    pub fn raster(&self) -> &Raster {
+        &self.raster
+    }
+
+    /// The sites' fills.
+    pub fn palette(&self) -> &Palette {
+        &self.palette
+    }
+
+    /// The fill of site `v`'s region (see [`Palette::colour`]).
+    pub fn site_colour(&self, v: usize) -> Rgb {
+        self.palette.colour(v)
+    }
+
+    /// The image's width and height in pixels: the raster's, plus the legend panel's
+    /// height when there is a legend.
+    pub fn size_px(&self) -> (usize, usize) {
+        let legend = self.legend_layout().map_or(0, |l| l.height);
+        (self.raster.width(), self.raster.height() + legend)
+    }
+
+    /// The size of the site dots and marks: 1 up to 749 pixels, then one more per 500.
+    fn unit(&self) -> f64 {
+        (self.raster.width().max(self.raster.height()) as f64 / 500.0)
+            .round()
+            .max(1.0)
+    }
+
+    fn legend_layout(&self) -> Option<Legend> {
+        self.legend.then(|| {
+            Legend::new(
+                self.raster.width(),
+                self.unit() as i64,
+                self.show_ellipses,
+                self.evidence.as_ref(),
+            )
+        })
+    }
+}

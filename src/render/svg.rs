@@ -1,0 +1,363 @@
+//! Writing a [`Picture`] as SVG: the regions as an embedded PNG `<image>` (pixel-exact
+//! labels cannot be vectorised without deciding on float curves), the marks as vector
+//! elements, the legend as `<text>`.
+
+use super::marks::{Legend, Symbol};
+use super::palette::{self, Rgb};
+use super::Picture;
+use std::fmt::Write;
+
+impl Picture {
+    /// The picture as an SVG document in pixel units (the same size as the PNG).
+    ///
+    /// Structure: one `<image class="regions">` holding the regions as a base64 PNG
+    /// (fills, boundaries and ties, hatched cut-off pieces; drawn with
+    /// `image-rendering: pixelated`), then groups of vector marks, each element with a
+    /// `class` and the site indices it concerns as `data-*` attributes:
+    /// `<path class="ellipse" data-site>`, `<rect class="undecided">`,
+    /// `<line class="witness" data-site data-competitor>` with `<rect class="sample">`
+    /// and `<path class="violation">`, one `<circle class="site" data-site>` per site in
+    /// index order (the only circles apart from the legend's `class="legend-site"`),
+    /// `<path class="orphan" data-site>`, and a `<g class="legend">` below the raster.
+    pub fn to_svg(&self) -> String {
+        let (w, h) = self.size_px();
+        let mut out = String::new();
+        let _ = writeln!(out, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+        let _ = writeln!(
+            out,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#
+        );
+        let _ = writeln!(out, "<title>orphanfree: anisotropic Voronoi diagram</title>");
+        let (rw, rh) = (self.raster.width(), self.raster.height());
+        let _ = writeln!(
+            out,
+            r#"<image class="regions" x="0" y="0" width="{rw}" height="{rh}" preserveAspectRatio="none" style="image-rendering:pixelated" xlink:href="data:image/png;base64,{}"/>"#,
+            base64(&self.regions_canvas().to_png())
+        );
+        self.svg_marks(&mut out);
+        if let Some(legend) = self.legend_layout() {
+            self.svg_legend(&mut out, &legend);
+        }
+        out.push_str("</svg>\n");
+        out
+    }
+
+    fn svg_marks(&self, out: &mut String) {
+        let u = self.unit();
+        let px = |p: [f64; 2]| self.raster.to_pixel(p);
+        if !self.ellipses.is_empty() {
+            let _ = writeln!(
+                out,
+                r#"<g class="ellipses" fill="none" stroke="{}" stroke-width="{u}">"#,
+                hex(palette::ELLIPSE)
+            );
+            for (v, e) in &self.ellipses {
+                let d: Vec<String> = e.iter().map(|&p| point(px(p))).collect();
+                let _ = writeln!(out, r#"<path class="ellipse" data-site="{v}" d="M{}Z"/>"#, d.join("L"));
+            }
+            out.push_str("</g>\n");
+        }
+        let evidence = self.evidence.as_ref();
+        let undecided = evidence.map_or(&[][..], |e| &e.undecided);
+        if !undecided.is_empty() {
+            let _ = writeln!(
+                out,
+                r#"<g class="undecided" fill="none" stroke="{}" stroke-width="{u}">"#,
+                hex(palette::UNDECIDED)
+            );
+            for b in undecided {
+                let ([x0, y0], [x1, y1]) = (px(b[0]), px(b[1]));
+                let _ = writeln!(
+                    out,
+                    r#"<rect class="undecided" x="{}" y="{}" width="{}" height="{}"/>"#,
+                    num(x0.min(x1)),
+                    num(y0.min(y1)),
+                    num((x1 - x0).abs()),
+                    num((y1 - y0).abs())
+                );
+            }
+            out.push_str("</g>\n");
+        }
+        let witnesses = evidence.map_or(&[][..], |e| &e.witnesses);
+        if !witnesses.is_empty() {
+            let _ = writeln!(out, r#"<g class="witnesses" stroke-width="{}">"#, num(1.2 * u));
+            for w in witnesses {
+                let ([x0, y0], [x1, y1]) = (px(w.from), px(w.sample));
+                let _ = writeln!(
+                    out,
+                    r#"<line class="witness" data-site="{}" data-competitor="{}" x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}"/>"#,
+                    w.site,
+                    w.competitor,
+                    num(x0),
+                    num(y0),
+                    num(x1),
+                    num(y1),
+                    hex(palette::WITNESS)
+                );
+                let s = 2.5 * u;
+                let _ = writeln!(
+                    out,
+                    r#"<rect class="sample" x="{}" y="{}" width="{}" height="{}" fill="{}"/>"#,
+                    num(x1 - s),
+                    num(y1 - s),
+                    num(2.0 * s),
+                    num(2.0 * s),
+                    hex(palette::WITNESS)
+                );
+            }
+            out.push_str("</g>\n");
+        }
+        let _ = writeln!(out, r#"<g class="sites" fill="{}">"#, hex(palette::SITE));
+        for (v, &s) in self.sites.iter().enumerate() {
+            let [x, y] = px(s);
+            let _ = writeln!(
+                out,
+                r#"<circle class="site" data-site="{v}" cx="{}" cy="{}" r="{}"/>"#,
+                num(x),
+                num(y),
+                num(1.6 * u)
+            );
+        }
+        out.push_str("</g>\n");
+        let orphans = evidence.map_or(&[][..], |e| &e.orphans);
+        if !orphans.is_empty() {
+            let _ = writeln!(
+                out,
+                r#"<g class="orphans" fill="none" stroke="{}" stroke-width="{}">"#,
+                hex(palette::ORPHAN),
+                num(1.5 * u)
+            );
+            for &(v, p) in orphans {
+                let _ = writeln!(
+                    out,
+                    r#"<path class="orphan" data-site="{v}" d="{}"/>"#,
+                    ring(px(p), 6.0 * u)
+                );
+                let _ = writeln!(
+                    out,
+                    r#"<path class="orphan-point" d="{}" fill="{}"/>"#,
+                    ring(px(p), 1.0 * u),
+                    hex(palette::ORPHAN)
+                );
+            }
+            out.push_str("</g>\n");
+        }
+        if !witnesses.is_empty() {
+            let _ = writeln!(out, r#"<g class="violations" fill="{}">"#, hex(palette::VIOLATION));
+            for w in witnesses {
+                let _ = writeln!(
+                    out,
+                    r#"<path class="violation" data-site="{}" data-competitor="{}" d="{}"/>"#,
+                    w.site,
+                    w.competitor,
+                    diamond(px(w.violation), 4.0 * u)
+                );
+            }
+            out.push_str("</g>\n");
+        }
+    }
+
+    fn svg_legend(&self, out: &mut String, legend: &Legend) {
+        let (w, _) = self.size_px();
+        let s = legend.scale as f64;
+        let b = (Legend::BOX * legend.scale) as f64;
+        let _ = writeln!(
+            out,
+            r#"<g class="legend" transform="translate(0,{})" font-family="monospace" font-size="{}">"#,
+            self.raster.height(),
+            num(8.0 * s)
+        );
+        let _ = writeln!(
+            out,
+            r#"<rect x="0" y="0" width="{w}" height="{}" fill="{}"/>"#,
+            legend.height,
+            hex(palette::LEGEND_BACKGROUND)
+        );
+        for e in &legend.entries {
+            let (x, y) = (e.x as f64, e.y as f64);
+            let c = [x + b / 2.0, y + b / 2.0];
+            let symbol = match e.symbol {
+                Symbol::Text => String::new(),
+                Symbol::Regions => format!(
+                    r#"<rect x="{}" y="{}" width="{}" height="{b}" fill="{}"/><rect x="{}" y="{}" width="{}" height="{b}" fill="{}"/>"#,
+                    num(x),
+                    num(y),
+                    num(b / 2.0),
+                    hex(palette::fill(0)),
+                    num(x + b / 2.0),
+                    num(y),
+                    num(b / 2.0),
+                    hex(palette::fill(1))
+                ),
+                Symbol::Boundary => format!(
+                    r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="{s}"/>"#,
+                    num(c[0]),
+                    num(y),
+                    num(c[0]),
+                    num(y + b),
+                    hex(palette::BOUNDARY)
+                ),
+                Symbol::Site => format!(
+                    r#"<circle class="legend-site" cx="{}" cy="{}" r="{}" fill="{}"/>"#,
+                    num(c[0]),
+                    num(c[1]),
+                    num(1.6 * s),
+                    hex(palette::SITE)
+                ),
+                Symbol::Ellipse => format!(
+                    r#"<ellipse cx="{}" cy="{}" rx="{}" ry="{}" fill="none" stroke="{}" stroke-width="{s}"/>"#,
+                    num(c[0]),
+                    num(c[1]),
+                    num(0.45 * b),
+                    num(0.25 * b),
+                    hex(palette::ELLIPSE)
+                ),
+                Symbol::OrphanPiece => format!(
+                    r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{o}" stroke-width="{s}"/><line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{o}" stroke-width="{s}"/>"#,
+                    num(x + 0.5),
+                    num(y + 0.5),
+                    num(b - 1.0),
+                    num(b - 1.0),
+                    num(x),
+                    num(y + b),
+                    num(x + b),
+                    num(y),
+                    o = hex(palette::ORPHAN)
+                ),
+                Symbol::OrphanPoint => format!(
+                    r#"<path d="{}" fill="none" stroke="{o}" stroke-width="{}"/><path d="{}" fill="{o}"/>"#,
+                    ring(c, 0.4 * b),
+                    num(1.5 * s),
+                    ring(c, 1.5 * s),
+                    o = hex(palette::ORPHAN)
+                ),
+                Symbol::Witness => format!(
+                    r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{c}" stroke-width="{}"/><rect x="{}" y="{}" width="{}" height="{}" fill="{c}"/>"#,
+                    num(x),
+                    num(c[1]),
+                    num(x + b),
+                    num(c[1]),
+                    num(1.2 * s),
+                    num(x + b - 4.0 * s),
+                    num(c[1] - 2.0 * s),
+                    num(4.0 * s),
+                    num(4.0 * s),
+                    c = hex(palette::WITNESS)
+                ),
+                Symbol::Violation => format!(
+                    r#"<path d="{}" fill="{}"/>"#,
+                    diamond(c, 0.45 * b),
+                    hex(palette::VIOLATION)
+                ),
+                Symbol::Undecided => format!(
+                    r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{}" stroke-width="{s}"/>"#,
+                    num(x + 0.5),
+                    num(y + 0.5),
+                    num(b - 1.0),
+                    num(b - 1.0),
+                    hex(palette::UNDECIDED)
+                ),
+            };
+            let (tx, ty) = legend.text_origin(e);
+            let _ = writeln!(
+                out,
+                r#"{symbol}<text x="{tx}" y="{}" fill="{}">{}</text>"#,
+                ty as f64 + 7.0 * s,
+                hex(palette::LEGEND_TEXT),
+                escape(&e.text)
+            );
+        }
+        out.push_str("</g>\n");
+    }
+}
+
+/// A coordinate with two decimals, trailing zeros dropped.
+fn num(v: f64) -> String {
+    let s = format!("{v:.2}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.into()
+    }
+}
+
+fn point(p: [f64; 2]) -> String {
+    format!("{},{}", num(p[0]), num(p[1]))
+}
+
+/// A circle as a path of two arcs (so that circles in the document are only sites).
+fn ring(c: [f64; 2], r: f64) -> String {
+    format!(
+        "M{},{}a{r2},{r2} 0 1,0 {d},0a{r2},{r2} 0 1,0 -{d},0Z",
+        num(c[0] - r),
+        num(c[1]),
+        r2 = num(r),
+        d = num(2.0 * r)
+    )
+}
+
+fn diamond(c: [f64; 2], r: f64) -> String {
+    format!(
+        "M{}L{}L{}L{}Z",
+        point([c[0], c[1] - r]),
+        point([c[0] + r, c[1]]),
+        point([c[0], c[1] + r]),
+        point([c[0] - r, c[1]])
+    )
+}
+
+fn hex(c: Rgb) -> String {
+    format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
+}
+
+/// XML text escaping.
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+/// Standard base64 (RFC 4648, with padding).
+fn base64(bytes: &[u8]) -> String {
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for k in 0..4 {
+            if k <= chunk.len() {
+                out.push(ALPHABET[(n >> (18 - 6 * k) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base64_rfc4648_vectors() {
+        for (input, expected) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(base64(input.as_bytes()), expected);
+        }
+    }
+
+    #[test]
+    fn numbers_are_short() {
+        assert_eq!(num(1.0), "1");
+        assert_eq!(num(2.5), "2.5");
+        assert_eq!(num(-0.001), "0");
+        assert_eq!(num(1.234), "1.23");
+    }
+}

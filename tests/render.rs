@@ -1,0 +1,383 @@
+//! Pictures: the decoded PNG's colours agree with the exact nearest-site predicate, ties
+//! are drawn as boundary, the certificate's evidence appears where it should, and the
+//! SVG is well-formed XML with one circle per site.
+
+mod common;
+mod xml;
+
+use orphanfree::certify::{certify, Certificate, CertifyOptions, Verdict};
+use orphanfree::io::read_input;
+use orphanfree::render::{palette, Picture, RenderError, RenderOptions, Rgb};
+use orphanfree::{Diagram, Distance, Domain, MetricField, Tensor};
+
+/// A decoded RGB image.
+struct Image {
+    width: usize,
+    height: usize,
+    rgb: Vec<u8>,
+}
+
+impl Image {
+    fn at(&self, col: usize, row: usize) -> Rgb {
+        let i = 3 * (row * self.width + col);
+        [self.rgb[i], self.rgb[i + 1], self.rgb[i + 2]]
+    }
+}
+
+fn decode(png_bytes: &[u8]) -> Image {
+    let decoder = png::Decoder::new(std::io::Cursor::new(png_bytes));
+    let mut reader = decoder.read_info().expect("a PNG header");
+    let mut rgb = vec![0; reader.output_buffer_size().expect("a size")];
+    let info = reader.next_frame(&mut rgb).expect("one frame");
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    assert_eq!(info.bit_depth, png::BitDepth::Eight);
+    rgb.truncate(info.buffer_size());
+    Image {
+        width: info.width as usize,
+        height: info.height as usize,
+        rgb,
+    }
+}
+
+fn crossing() -> Diagram {
+    read_input(&common::example("crossing_ls.json")).unwrap().diagram
+}
+
+/// The colour the picture must have at pixel `(col, row)` of the raster, derived from
+/// `nearest_sites` alone: boundary on a tie or where the right or lower neighbour's
+/// nearest set differs, else the site's fill.
+fn expected_colour(d: &Diagram, p: &Picture, col: usize, row: usize) -> Rgb {
+    let r = p.raster();
+    let here = d.nearest_sites(r.pixel_centre(col, row)).unwrap();
+    let differs = |c: usize, w: usize| d.nearest_sites(r.pixel_centre(c, w)).unwrap() != here;
+    if here.len() > 1
+        || (col + 1 < r.width() && differs(col + 1, row))
+        || (row + 1 < r.height() && differs(col, row + 1))
+    {
+        palette::BOUNDARY
+    } else {
+        p.site_colour(here[0])
+    }
+}
+
+/// Whether a raster pixel is within `reach` pixels of a site (covered by its dot).
+fn near_site(d: &Diagram, p: &Picture, col: usize, row: usize, reach: f64) -> bool {
+    d.sites().iter().any(|&s| {
+        let [x, y] = p.raster().to_pixel(s);
+        (x - col as f64 - 0.5).hypot(y - row as f64 - 0.5) <= reach
+    })
+}
+
+/// Every `step`-th pixel away from the site dots has the colour that `nearest_sites`
+/// gives; returns how many pixels were compared and how many of them were boundary.
+fn check_regions(d: &Diagram, options: &RenderOptions, step: usize) -> (usize, usize) {
+    let picture = Picture::new(d, options).unwrap();
+    let image = decode(&picture.to_png());
+    let (w, h) = picture.size_px();
+    assert_eq!((image.width, image.height), (w, h));
+    let r = picture.raster();
+    let (mut compared, mut boundary) = (0, 0);
+    for row in (0..r.height()).step_by(step) {
+        for col in (0..r.width()).step_by(step) {
+            if near_site(d, &picture, col, row, 4.0) {
+                continue;
+            }
+            let want = expected_colour(d, &picture, col, row);
+            assert_eq!(image.at(col, row), want, "pixel ({col}, {row})");
+            compared += 1;
+            boundary += usize::from(want == palette::BOUNDARY);
+        }
+    }
+    (compared, boundary)
+}
+
+#[test]
+fn crossing_png_pixels_have_the_colour_of_the_exact_nearest_site() {
+    let d = crossing();
+    let (compared, boundary) = check_regions(&d, &RenderOptions::default().size_px(240), 3);
+    assert!(compared > 6000, "{compared}");
+    assert!(boundary > 0);
+}
+
+#[test]
+fn uniform_png_pixels_have_the_colour_of_the_exact_nearest_site() {
+    let d = read_input(&common::example("uniform.json")).unwrap().diagram;
+    let (compared, boundary) = check_regions(&d, &RenderOptions::default().size_px(150).legend(false), 1);
+    assert!(compared > 20000, "{compared}");
+    assert!(boundary > 100, "{boundary}");
+}
+
+#[test]
+fn neighbouring_regions_have_different_fills() {
+    let d = read_input(&common::example("uniform.json")).unwrap().diagram;
+    let picture = Picture::new(&d, &RenderOptions::default().size_px(200)).unwrap();
+    let pairs = picture.raster().adjacent_pairs();
+    assert!(pairs.len() >= d.sites().len());
+    for (a, b) in pairs {
+        assert_ne!(picture.site_colour(a), picture.site_colour(b), "sites {a} and {b}");
+    }
+}
+
+/// Two sites under the identity metric; with an odd width the middle column's centres
+/// have `x = 0.5` exactly, on the bisector.
+fn tie_diagram() -> Diagram {
+    Diagram::new(
+        Distance::LabelleShewchuk,
+        Domain::unit(),
+        vec![[0.25, 0.5], [0.75, 0.5]],
+        MetricField::Uniform(Tensor::identity()),
+    )
+    .unwrap()
+}
+
+#[test]
+fn exact_ties_on_pixel_centres_are_boundary() {
+    let d = tie_diagram();
+    let picture = Picture::new(&d, &RenderOptions::default().size_px(101).legend(false)).unwrap();
+    let r = picture.raster();
+    assert_eq!((r.width(), r.height()), (101, 101));
+    assert_eq!(r.tie_count(), 101);
+    let image = decode(&picture.to_png());
+    for row in 0..101 {
+        assert_eq!(r.pixel_centre(50, row)[0], 0.5);
+        assert_eq!(d.nearest_sites(r.pixel_centre(50, row)).unwrap(), vec![0, 1]);
+        assert_eq!(r.nearest(50, row), &[0, 1]);
+        assert_eq!(image.at(50, row), palette::BOUNDARY, "tie at row {row}");
+        // the column left of the tie differs from its right neighbour: boundary too
+        assert_eq!(image.at(49, row), palette::BOUNDARY);
+        if row.abs_diff(50) > 3 {
+            assert_eq!(image.at(48, row), picture.site_colour(0));
+            assert_eq!(image.at(51, row), picture.site_colour(1));
+        }
+    }
+}
+
+fn certificate(d: &Diagram) -> Certificate {
+    certify(d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap()
+}
+
+#[test]
+fn crossing_certificate_evidence_is_drawn() {
+    let d = crossing();
+    let c = certificate(&d);
+    assert_eq!(c.verdict, Verdict::Orphans);
+    assert!(!c.witnesses.is_empty() && !c.orphans.is_empty());
+    let picture = Picture::new(&d, &RenderOptions::default().size_px(300))
+        .unwrap()
+        .with_certificate(&c)
+        .unwrap();
+    let image = decode(&picture.to_png());
+    let r = picture.raster();
+    let pixel = |p: [f64; 2]| r.pixel_of(p).expect("inside the domain");
+    let violations: Vec<[f64; 2]> = c
+        .witnesses
+        .iter()
+        .map(|w| w.violating_point(d.sites()[w.site]))
+        .collect();
+    for v in &violations {
+        let (col, row) = pixel(*v);
+        assert_eq!(image.at(col, row), palette::VIOLATION);
+    }
+    let far_from = |q: [f64; 2], points: &[[f64; 2]], reach: f64| {
+        let [x, y] = r.to_pixel(q);
+        points.iter().all(|&p| {
+            let [a, b] = r.to_pixel(p);
+            (a - x).hypot(b - y) > reach
+        })
+    };
+    let orphan_points: Vec<[f64; 2]> = c.orphans.iter().map(|o| o.point).collect();
+    let mut segment_pixels = 0;
+    for w in &c.witnesses {
+        let s = d.sites()[w.site];
+        for k in 1..20 {
+            let t = k as f64 / 20.0;
+            let q = [s[0] + t * (w.point[0] - s[0]), s[1] + t * (w.point[1] - s[1])];
+            if far_from(q, d.sites(), 4.0)
+                && far_from(q, &[w.point], 5.0)
+                && far_from(q, &violations, 6.0)
+                && far_from(q, &orphan_points, 9.0)
+            {
+                let (col, row) = pixel(q);
+                assert_eq!(image.at(col, row), palette::WITNESS, "witness segment at t = {t}");
+                segment_pixels += 1;
+            }
+        }
+    }
+    assert!(segment_pixels > 0);
+    for o in &c.orphans {
+        let (col, row) = pixel(o.point);
+        if far_from(o.point, &violations, 6.0) {
+            assert_eq!(image.at(col, row), palette::ORPHAN, "orphan point");
+        }
+        // the ring, 6 pixels to the right of the point
+        let [x, y] = r.to_pixel(o.point);
+        let ring = [x + 6.0, y];
+        let ring_pixel = (ring[0] as usize, ring[1] as usize);
+        if ring_pixel.0 < r.width() {
+            assert_eq!(image.at(ring_pixel.0, ring_pixel.1), palette::ORPHAN, "orphan ring");
+        }
+        // the cut-off piece is resolved at this size, and outlined in red
+        let piece = r
+            .cut_off_piece(o.site, o.point, d.sites()[o.site])
+            .expect("a piece the raster resolves");
+        for &i in &piece {
+            assert!(r.nearest(i % r.width(), i / r.width()).contains(&o.site));
+        }
+        let red = piece
+            .iter()
+            .filter(|&&i| image.at(i % r.width(), i / r.width()) == palette::ORPHAN)
+            .count();
+        assert!(red > 0 && red < piece.len(), "{red} of {}", piece.len());
+    }
+}
+
+#[test]
+fn undecided_cells_are_outlined() {
+    let d = tie_diagram();
+    let mut c = certificate(&d);
+    assert_eq!(c.verdict, Verdict::Certified);
+    c.undecided.push([[0.1, 0.1], [0.3, 0.2]]);
+    let picture = Picture::new(&d, &RenderOptions::default().size_px(200))
+        .unwrap()
+        .with_certificate(&c)
+        .unwrap();
+    let image = decode(&picture.to_png());
+    let r = picture.raster();
+    // the box's lower edge y = 0.1 runs along pixel row boundary 180, its left edge
+    // x = 0.1 along column boundary 20
+    let (col, row) = r.pixel_of([0.2, 0.1]).unwrap();
+    assert_eq!(image.at(col, row), palette::UNDECIDED);
+    let (col, row) = r.pixel_of([0.1, 0.15]).unwrap();
+    assert_eq!(image.at(col, row), palette::UNDECIDED);
+    let (col, row) = r.pixel_of([0.2, 0.15]).unwrap();
+    assert_eq!(image.at(col, row), picture.site_colour(0), "the inside is not filled");
+}
+
+#[test]
+fn legend_panel_follows_the_raster() {
+    let d = crossing();
+    let with = Picture::new(&d, &RenderOptions::default().size_px(200)).unwrap();
+    let without = Picture::new(&d, &RenderOptions::default().size_px(200).legend(false)).unwrap();
+    assert_eq!(without.size_px(), (200, 200));
+    let (w, h) = with.size_px();
+    assert!(w == 200 && h > 200);
+    let image = decode(&with.to_png());
+    let panel: Vec<Rgb> = (200..h)
+        .flat_map(|row| (0..w).map(move |col| (col, row)))
+        .map(|(c, r)| image.at(c, r))
+        .collect();
+    assert!(panel.contains(&palette::LEGEND_TEXT));
+    assert!(panel.contains(&palette::LEGEND_BACKGROUND));
+}
+
+#[test]
+fn svg_is_xml_with_one_circle_per_site_and_the_evidence() {
+    use base64::Engine;
+    let d = crossing();
+    let c = certificate(&d);
+    let picture = Picture::new(&d, &RenderOptions::default().size_px(120).ellipses(true))
+        .unwrap()
+        .with_certificate(&c)
+        .unwrap();
+    let svg = picture.to_svg();
+    let all = xml::elements(&svg);
+    assert_eq!(all[0].name, "svg");
+    let of = |name: &str, class: &str| -> Vec<&xml::Element> {
+        all.iter()
+            .filter(|e| e.name == name && e.attr("class") == Some(class))
+            .collect()
+    };
+    let sites = of("circle", "site");
+    assert_eq!(sites.len(), d.sites().len());
+    let circles = all.iter().filter(|e| e.name == "circle").count();
+    assert_eq!(circles, d.sites().len() + 1, "the sites and the legend's symbol");
+    for (v, a) in sites.iter().enumerate() {
+        assert_eq!(a.attr("data-site"), Some(v.to_string().as_str()));
+        let [x, y] = picture.raster().to_pixel(d.sites()[v]);
+        let cx: f64 = a.attr("cx").unwrap().parse().unwrap();
+        let cy: f64 = a.attr("cy").unwrap().parse().unwrap();
+        assert!((cx - x).abs() < 0.01 && (cy - y).abs() < 0.01);
+    }
+    assert_eq!(of("line", "witness").len(), c.witnesses.len());
+    assert_eq!(of("path", "violation").len(), c.witnesses.len());
+    assert_eq!(of("path", "orphan").len(), c.orphans.len());
+    assert_eq!(of("path", "ellipse").len(), d.sites().len());
+    for (w, a) in c.witnesses.iter().zip(of("line", "witness")) {
+        assert_eq!(a.attr("data-site"), Some(w.site.to_string().as_str()));
+        assert_eq!(a.attr("data-competitor"), Some(w.competitor.to_string().as_str()));
+    }
+    assert!(all
+        .iter()
+        .any(|e| e.name == "text" && e.text.starts_with("certificate: orphans")));
+    // the embedded regions image decodes to the raster's size
+    let image = of("image", "regions");
+    assert_eq!(image.len(), 1);
+    let href = image[0].attr("xlink:href").unwrap();
+    let data = href.strip_prefix("data:image/png;base64,").unwrap();
+    let bytes = base64::engine::general_purpose::STANDARD.decode(data).unwrap();
+    let regions = decode(&bytes);
+    assert_eq!((regions.width, regions.height), (120, 120));
+    let (col, row) = (5, 5);
+    assert_eq!(regions.at(col, row), expected_colour(&d, &picture, col, row));
+}
+
+#[test]
+fn bad_options_and_foreign_certificates_are_rejected() {
+    let d = tie_diagram();
+    for size in [0, orphanfree::render::MAX_SIDE_PX + 1] {
+        let e = Picture::new(&d, &RenderOptions::default().size_px(size)).unwrap_err();
+        assert!(matches!(e, RenderError::Size { .. }), "{e}");
+    }
+    for radius in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let e = Picture::new(&d, &RenderOptions::default().ellipses(true).ellipse_radius(radius)).unwrap_err();
+        assert!(matches!(e, RenderError::EllipseRadius { .. }), "{e}");
+    }
+    let mut c = certificate(&crossing());
+    c.witnesses[0].competitor = 7;
+    let picture = Picture::new(&d, &RenderOptions::default().size_px(20)).unwrap();
+    let e = picture.with_certificate(&c).unwrap_err();
+    assert!(e.to_string().contains("site 7"), "{e}");
+}
+
+#[test]
+fn aspect_ratio_follows_the_domain() {
+    let d = Diagram::new(
+        Distance::DuWang,
+        Domain::new([0.0, 0.0], [2.0, 1.0]).unwrap(),
+        vec![[0.5, 0.5], [1.5, 0.5]],
+        MetricField::Uniform(Tensor::new(1.0, 0.0, 4.0).unwrap()),
+    )
+    .unwrap();
+    let p = Picture::new(&d, &RenderOptions::default().size_px(101).legend(false)).unwrap();
+    assert_eq!(p.size_px(), (101, 51));
+    assert_eq!(p.raster().pixel_centre(50, 25), [1.0, 0.5]);
+    assert_eq!(p.raster().nearest(50, 25), &[0, 1]);
+}
+
+/// Times the 10,000-site, 1000 x 1000 case (run with `--release -- --ignored`).
+#[test]
+#[ignore = "timing; run in release"]
+fn timing_10000_sites_1000_px() {
+    let domain = Domain::unit();
+    let d = Diagram::new(
+        Distance::LabelleShewchuk,
+        domain,
+        orphanfree::jittered_grid(&domain, 100, 7),
+        MetricField::Uniform(Tensor::new(3.0, 1.0, 1.0).unwrap()),
+    )
+    .unwrap();
+    let start = std::time::Instant::now();
+    let picture = Picture::new(&d, &RenderOptions::default().size_px(1000).ellipses(true)).unwrap();
+    let labelled = start.elapsed();
+    let png = picture.to_png();
+    let encoded = start.elapsed();
+    let svg = picture.to_svg();
+    let total = start.elapsed();
+    eprintln!(
+        "10000 sites, 1000 x 1000: labels {labelled:?}, + PNG {:?} ({} bytes), + SVG {:?} ({} bytes)",
+        encoded - labelled,
+        png.len(),
+        total - encoded,
+        svg.len()
+    );
+}

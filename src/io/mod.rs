@@ -1,5 +1,6 @@
 //! File formats: reading diagrams and sample sets from JSON, and writing diagrams back;
-//! reading and writing Medit meshes and solutions ([`medit`]).
+//! reading and writing Medit meshes and solutions ([`medit`]); writing a raster of owner
+//! labels with a certificate's evidence as a VTK `.vtu` file ([`write_vtu`]).
 //!
 //! This layer only translates text into the library's types. Every geometric check
 //! (positive definite tensors, a conforming mesh that covers the domain, distinct sites
@@ -42,11 +43,13 @@
 
 mod json;
 pub mod medit;
+mod vtk;
 
 pub use json::{
     format_input, parse_input, parse_parts, parse_samples, read_input, read_parts, read_samples, write_input, Input,
     InputParts, NetInfo,
 };
+pub use vtk::{vtu_bytes, vtu_model, write_vtu, VtkCellKind};
 
 use crate::InputError;
 use std::fmt;

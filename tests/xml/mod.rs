@@ -6,12 +6,14 @@
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::XmlVersion;
 
-/// An element: name, attributes, and the text directly inside it.
+/// An element: name, attributes, the text directly inside it, and the index of its
+/// parent element.
 #[derive(Clone, Debug)]
 pub struct Element {
     pub name: String,
     pub attrs: Vec<(String, String)>,
     pub text: String,
+    pub parent: Option<usize>,
 }
 
 impl Element {
@@ -21,7 +23,7 @@ impl Element {
     }
 }
 
-fn element(e: &BytesStart) -> Element {
+fn element(e: &BytesStart, parent: Option<usize>) -> Element {
     let attrs = e
         .attributes()
         .map(|a| {
@@ -34,6 +36,7 @@ fn element(e: &BytesStart) -> Element {
         name: e.name().as_ref().to_string(),
         attrs,
         text: String::new(),
+        parent,
     }
 }
 
@@ -47,10 +50,10 @@ pub fn elements(text: &str) -> Vec<Element> {
     loop {
         match reader.read_event().expect("well-formed XML") {
             Event::Start(e) => {
-                out.push(element(&e));
+                out.push(element(&e, open.last().copied()));
                 open.push(out.len() - 1);
             }
-            Event::Empty(e) => out.push(element(&e)),
+            Event::Empty(e) => out.push(element(&e, open.last().copied())),
             Event::Text(t) => {
                 if let Some(&i) = open.last() {
                     out[i].text.push_str(&t.xml10_content());

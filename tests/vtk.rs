@@ -1,0 +1,307 @@
+//! The `.vtu` writer, read back with an independent reader (quick-xml for the XML, the
+//! `base64` crate for the binary arrays, decoded here by hand): owner labels agree with
+//! `nearest_sites` at the cell centres, and the evidence matches the certificate.
+
+mod common;
+mod xml;
+
+use base64::Engine;
+use orphanfree::certify::{certify, Certificate, CertifyOptions, Verdict};
+use orphanfree::io::{read_input, vtu_bytes, write_vtu};
+use orphanfree::render::Raster;
+use orphanfree::{Diagram, Distance, Domain, InputError, MetricField, Tensor};
+use std::collections::HashMap;
+
+/// VTK cell types.
+const VTK_VERTEX: i64 = 1;
+const VTK_LINE: i64 = 3;
+const VTK_QUAD: i64 = 9;
+
+/// An unstructured grid as read back.
+struct Vtu {
+    points: Vec<[f64; 3]>,
+    connectivity: Vec<i64>,
+    offsets: Vec<i64>,
+    types: Vec<i64>,
+    point_ints: HashMap<String, Vec<i64>>,
+    cell_ints: HashMap<String, Vec<i64>>,
+    cell_floats: HashMap<String, Vec<f64>>,
+}
+
+impl Vtu {
+    fn cells(&self) -> usize {
+        self.types.len()
+    }
+
+    fn vertices(&self, k: usize) -> &[i64] {
+        let start = if k == 0 { 0 } else { self.offsets[k - 1] as usize };
+        &self.connectivity[start..self.offsets[k] as usize]
+    }
+
+    fn cell_int(&self, name: &str) -> &[i64] {
+        self.cell_ints.get(name).unwrap_or_else(|| panic!("cell field {name}"))
+    }
+
+    fn cell_point(&self, k: usize) -> [f64; 2] {
+        let p = &self.cell_floats["point"];
+        [p[3 * k], p[3 * k + 1]]
+    }
+}
+
+enum Values {
+    Int(Vec<i64>),
+    Float(Vec<f64>),
+}
+
+/// Decodes one `DataArray`: `binary` is base64 of a little-endian `UInt64` byte count
+/// followed by the values; `ascii` is whitespace-separated numbers.
+fn decode_array(e: &xml::Element) -> Values {
+    let ty = e.attr("type").expect("a type");
+    let width = match ty {
+        "Int64" | "UInt64" | "Float64" => 8,
+        "Int32" | "UInt32" | "Float32" => 4,
+        "UInt8" | "Int8" => 1,
+        other => panic!("unexpected type {other}"),
+    };
+    let float = ty.starts_with("Float");
+    match e.attr("format") {
+        Some("ascii") => {
+            let words = e.text.split_whitespace();
+            if float {
+                Values::Float(words.map(|w| w.parse().unwrap()).collect())
+            } else {
+                Values::Int(words.map(|w| w.parse().unwrap()).collect())
+            }
+        }
+        Some("binary") => {
+            assert_eq!(e.text.trim().len() % 4, 0);
+            let bytes = base64::engine::general_purpose::STANDARD
+                .decode(e.text.trim())
+                .expect("base64");
+            let n = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
+            let data = &bytes[8..8 + n];
+            assert_eq!(n % width, 0);
+            let words = data.chunks(width);
+            match (ty, width) {
+                ("Float64", _) => Values::Float(words.map(|w| f64::from_le_bytes(w.try_into().unwrap())).collect()),
+                ("Float32", _) => Values::Float(
+                    words
+                        .map(|w| f32::from_le_bytes(w.try_into().unwrap()) as f64)
+                        .collect(),
+                ),
+                ("Int64", _) => Values::Int(words.map(|w| i64::from_le_bytes(w.try_into().unwrap())).collect()),
+                ("UInt64", _) => Values::Int(
+                    words
+                        .map(|w| u64::from_le_bytes(w.try_into().unwrap()) as i64)
+                        .collect(),
+                ),
+                ("Int32", _) => Values::Int(
+                    words
+                        .map(|w| i32::from_le_bytes(w.try_into().unwrap()) as i64)
+                        .collect(),
+                ),
+                ("UInt32", _) => Values::Int(
+                    words
+                        .map(|w| u32::from_le_bytes(w.try_into().unwrap()) as i64)
+                        .collect(),
+                ),
+                (_, 1) => Values::Int(words.map(|w| w[0] as i64).collect()),
+                _ => unreachable!(),
+            }
+        }
+        other => panic!("unexpected format {other:?}"),
+    }
+}
+
+fn read_vtu(bytes: &[u8]) -> Vtu {
+    let text = std::str::from_utf8(bytes).expect("utf-8");
+    let all = xml::elements(text);
+    let root = &all[0];
+    assert_eq!(root.name, "VTKFile");
+    assert_eq!(root.attr("type"), Some("UnstructuredGrid"));
+    assert_eq!(root.attr("byte_order"), Some("LittleEndian"));
+    let header = root.attr("header_type").unwrap_or("UInt32");
+    assert_eq!(header, "UInt64", "the decoder reads 8-byte headers");
+    let piece = all.iter().find(|e| e.name == "Piece").expect("a Piece");
+    let n_points: usize = piece.attr("NumberOfPoints").unwrap().parse().unwrap();
+    let n_cells: usize = piece.attr("NumberOfCells").unwrap().parse().unwrap();
+    let mut vtu = Vtu {
+        points: Vec::new(),
+        connectivity: Vec::new(),
+        offsets: Vec::new(),
+        types: Vec::new(),
+        point_ints: HashMap::new(),
+        cell_ints: HashMap::new(),
+        cell_floats: HashMap::new(),
+    };
+    for e in all.iter().filter(|e| e.name == "DataArray") {
+        let section = all[e.parent.expect("inside a section")].name.as_str();
+        let name = e.attr("Name").unwrap_or("").to_string();
+        let values = decode_array(e);
+        match (section, name.as_str(), values) {
+            ("Points", _, Values::Float(v)) => {
+                assert_eq!(e.attr("NumberOfComponents"), Some("3"));
+                vtu.points = v.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+            }
+            ("Cells", "connectivity", Values::Int(v)) => vtu.connectivity = v,
+            ("Cells", "offsets", Values::Int(v)) => vtu.offsets = v,
+            ("Cells", "types", Values::Int(v)) => vtu.types = v,
+            ("PointData", _, Values::Int(v)) => {
+                assert_eq!(v.len(), n_points, "point field {name}");
+                vtu.point_ints.insert(name, v);
+            }
+            ("CellData", _, Values::Int(v)) => {
+                assert_eq!(v.len(), n_cells, "cell field {name}");
+                vtu.cell_ints.insert(name, v);
+            }
+            ("CellData", _, Values::Float(v)) => {
+                let comps: usize = e.attr("NumberOfComponents").unwrap_or("1").parse().unwrap();
+                assert_eq!(v.len(), n_cells * comps, "cell field {name}");
+                vtu.cell_floats.insert(name, v);
+            }
+            (section, name, _) => panic!("unexpected array {name} in {section}"),
+        }
+    }
+    assert_eq!(vtu.points.len(), n_points);
+    assert_eq!(vtu.types.len(), n_cells);
+    assert_eq!(vtu.offsets.len(), n_cells);
+    vtu
+}
+
+fn certificate(d: &Diagram) -> Certificate {
+    certify(d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap()
+}
+
+/// Every raster cell's owner and tie flag agree with `nearest_sites` at the cell's
+/// `point`, which is the pixel centre and lies inside the quad.
+fn check_raster_cells(d: &Diagram, raster: &Raster, vtu: &Vtu) -> usize {
+    let (w, h) = (raster.width(), raster.height());
+    let (kind, owner, tied) = (vtu.cell_int("kind"), vtu.cell_int("owner"), vtu.cell_int("tied"));
+    let mut ties = 0;
+    for k in 0..w * h {
+        assert_eq!((kind[k], vtu.types[k]), (0, VTK_QUAD));
+        let centre = vtu.cell_point(k);
+        assert_eq!(centre, raster.pixel_centre(k % w, k / w), "cell {k}");
+        let quad: Vec<[f64; 3]> = vtu.vertices(k).iter().map(|&i| vtu.points[i as usize]).collect();
+        assert_eq!(quad.len(), 4);
+        for c in 0..2 {
+            let lo = quad.iter().map(|p| p[c]).fold(f64::INFINITY, f64::min);
+            let hi = quad.iter().map(|p| p[c]).fold(f64::NEG_INFINITY, f64::max);
+            assert!(lo <= centre[c] && centre[c] <= hi, "cell {k}: centre outside its quad");
+        }
+        let nearest = d.nearest_sites(centre).unwrap();
+        assert_eq!(owner[k], nearest[0] as i64, "cell {k}");
+        assert_eq!(tied[k], i64::from(nearest.len() > 1), "cell {k}");
+        ties += usize::from(nearest.len() > 1);
+    }
+    ties
+}
+
+fn check_sites(d: &Diagram, raster: &Raster, vtu: &Vtu) {
+    let first = raster.width() * raster.height();
+    let (kind, site) = (vtu.cell_int("kind"), vtu.cell_int("site"));
+    for (v, s) in d.sites().iter().enumerate() {
+        let k = first + v;
+        assert_eq!((kind[k], vtu.types[k], site[k]), (1, VTK_VERTEX, v as i64));
+        let p = vtu.vertices(k)[0] as usize;
+        assert_eq!(vtu.points[p], [s[0], s[1], 0.0]);
+        assert_eq!(vtu.point_ints["site"][p], v as i64);
+    }
+}
+
+#[test]
+fn crossing_vtu_reads_back_with_exact_owners_and_the_evidence() {
+    let d = read_input(&common::example("crossing_ls.json")).unwrap().diagram;
+    let mut c = certificate(&d);
+    assert_eq!(c.verdict, Verdict::Orphans);
+    c.undecided.push([[0.1, 0.2], [0.3, 0.25]]);
+    let raster = Raster::new(&d, 61, 47).unwrap();
+    let vtu = read_vtu(&vtu_bytes(&d, &raster, Some(&c)).unwrap());
+    let n = d.sites().len();
+    assert_eq!(
+        vtu.cells(),
+        61 * 47 + n + c.orphans.len() + c.witnesses.len() + c.undecided.len()
+    );
+    check_raster_cells(&d, &raster, &vtu);
+    check_sites(&d, &raster, &vtu);
+    let kind = vtu.cell_int("kind");
+    let count = |k: i64| kind.iter().filter(|&&x| x == k).count();
+    assert_eq!(count(2), c.orphans.len());
+    assert_eq!(count(3), c.witnesses.len());
+    assert_eq!(count(4), c.undecided.len());
+    let (site, competitor, owner) = (vtu.cell_int("site"), vtu.cell_int("competitor"), vtu.cell_int("owner"));
+    let orphans: Vec<usize> = (0..vtu.cells()).filter(|&k| kind[k] == 2).collect();
+    for (o, &k) in c.orphans.iter().zip(&orphans) {
+        assert_eq!((vtu.types[k], site[k], owner[k]), (VTK_VERTEX, o.site as i64, -1));
+        let p = vtu.vertices(k)[0] as usize;
+        assert_eq!(vtu.points[p], [o.point[0], o.point[1], 0.0]);
+        assert_eq!(vtu.point_ints["site"][p], o.site as i64);
+        assert!(d.nearest_sites(o.point).unwrap().contains(&o.site));
+    }
+    let witnesses: Vec<usize> = (0..vtu.cells()).filter(|&k| kind[k] == 3).collect();
+    for (w, &k) in c.witnesses.iter().zip(&witnesses) {
+        assert_eq!(vtu.types[k], VTK_LINE);
+        assert_eq!((site[k], competitor[k]), (w.site as i64, w.competitor as i64));
+        let ends: Vec<[f64; 3]> = vtu.vertices(k).iter().map(|&i| vtu.points[i as usize]).collect();
+        let s = d.sites()[w.site];
+        assert_eq!(ends, vec![[s[0], s[1], 0.0], [w.point[0], w.point[1], 0.0]]);
+        assert_eq!(vtu.cell_point(k), w.violating_point(s));
+    }
+    let k = (0..vtu.cells()).find(|&k| kind[k] == 4).unwrap();
+    assert_eq!(vtu.types[k], VTK_QUAD);
+    let corners: Vec<[f64; 3]> = vtu.vertices(k).iter().map(|&i| vtu.points[i as usize]).collect();
+    assert_eq!(
+        corners,
+        vec![[0.1, 0.2, 0.0], [0.3, 0.2, 0.0], [0.3, 0.25, 0.0], [0.1, 0.25, 0.0]]
+    );
+}
+
+#[test]
+fn uniform_vtu_owners_match_nearest_sites() {
+    let d = read_input(&common::example("uniform.json")).unwrap().diagram;
+    let raster = Raster::new(&d, 80, 80).unwrap();
+    let vtu = read_vtu(&vtu_bytes(&d, &raster, None).unwrap());
+    assert_eq!(vtu.cells(), 80 * 80 + d.sites().len());
+    check_raster_cells(&d, &raster, &vtu);
+    check_sites(&d, &raster, &vtu);
+    assert!(vtu.cell_int("competitor").iter().all(|&x| x == -1));
+}
+
+#[test]
+fn exact_ties_have_the_smallest_owner_and_the_tied_flag() {
+    let d = Diagram::new(
+        Distance::LabelleShewchuk,
+        Domain::unit(),
+        vec![[0.75, 0.5], [0.25, 0.5]],
+        MetricField::Uniform(Tensor::identity()),
+    )
+    .unwrap();
+    let raster = Raster::new(&d, 7, 4).unwrap();
+    let vtu = read_vtu(&vtu_bytes(&d, &raster, None).unwrap());
+    assert_eq!(check_raster_cells(&d, &raster, &vtu), 4);
+    let (owner, tied) = (vtu.cell_int("owner"), vtu.cell_int("tied"));
+    for row in 0..4 {
+        let k = row * 7 + 3;
+        assert_eq!((owner[k], tied[k]), (0, 1));
+        assert_eq!((owner[k - 1], tied[k - 1]), (1, 0));
+        assert_eq!((owner[k + 1], tied[k + 1]), (0, 0));
+    }
+}
+
+#[test]
+fn write_vtu_writes_the_same_bytes_and_rejects_foreign_certificates() {
+    let d = read_input(&common::example("crossing_ls.json")).unwrap().diagram;
+    let raster = Raster::new(&d, 10, 10).unwrap();
+    let c = certificate(&d);
+    let path = common::temp_dir().join("crossing.vtu");
+    write_vtu(&path, &d, &raster, Some(&c)).unwrap();
+    assert_eq!(std::fs::read(&path).unwrap(), vtu_bytes(&d, &raster, Some(&c)).unwrap());
+    let mut foreign = c.clone();
+    foreign.witnesses[0].site = 5;
+    assert_eq!(
+        vtu_bytes(&d, &raster, Some(&foreign)).unwrap_err(),
+        InputError::NoSuchSite { index: 5, count: 2 }
+    );
+    let e = write_vtu(&common::temp_dir().join("no-such-dir").join("x.vtu"), &d, &raster, None).unwrap_err();
+    assert!(e.to_string().contains("cannot write"), "{e}");
+}

@@ -43,7 +43,7 @@
 
 mod json;
 pub mod medit;
-mod vtk;
+pub mod vtk;
 
 pub use json::{
     format_input, parse_input, parse_parts, parse_samples, read_input, read_parts, read_samples, write_input, Input,

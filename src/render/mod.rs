@@ -254,6 +254,26 @@ impl Picture {
     /// Errors: [`RenderError::Certificate`] when a witness or orphan names a site index
     /// the diagram lacks. Points outside the domain are drawn as far as they are visible;
     /// the cut-off pieces are searched only for orphan points inside it.
+    ///
+    /// ```
+    /// use orphanfree::certify::{certify, CertifyOptions, Verdict};
+    /// use orphanfree::render::{palette, Picture, RenderOptions};
+    /// use orphanfree::{Diagram, Distance, Domain, MetricField, Tensor};
+    /// // the crossing-anisotropy pair diag(1, 50) / diag(50, 1): site 0's region has an orphan
+    /// let d = Diagram::new(
+    ///     Distance::LabelleShewchuk,
+    ///     Domain::unit(),
+    ///     vec![[0.45, 0.5], [0.55, 0.5]],
+    ///     MetricField::PerSite(vec![Tensor::new(1.0, 0.0, 50.0)?, Tensor::new(50.0, 0.0, 1.0)?]),
+    /// )?;
+    /// let c = certify(&d, &CertifyOptions::default().max_depth(8), &|_, _| {})?;
+    /// assert_eq!(c.verdict, Verdict::Orphans);
+    /// let picture = Picture::new(&d, &RenderOptions::default().size_px(200))?.with_certificate(&c)?;
+    /// let svg = picture.to_svg();
+    /// assert_eq!(svg.matches("<path class=\"orphan\"").count(), c.orphans.len());
+    /// assert_eq!(svg.matches("<line class=\"witness\"").count(), c.witnesses.len());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn with_certificate(mut self, certificate: &Certificate) -> Result<Picture, RenderError> {
         let n = self.sites.len();
         let check = |what: &str, k: usize, v: usize| {

@@ -12,7 +12,8 @@ use rayon::prelude::*;
 /// the *top* (image order: row 0 touches `y = ymax`). Its label is the set of nearest
 /// sites of its centre ([`Raster::pixel_centre`]), decided exactly: one site inside a
 /// region, several on an exact tie. The labels are computed in parallel (rayon), one
-/// exact nearest-site query per pixel.
+/// exact nearest-site query per pixel. Methods taking `(col, row)` panic when the pixel
+/// lies outside the raster, like slice indexing.
 ///
 /// ```
 /// use orphanfree::render::Raster;

@@ -6,14 +6,15 @@
 //! orphan. No violation on a set of samples proves nothing about other points.
 
 use super::witness::Witness;
-use crate::arith::{is_exact_only, stage_counts, with_exact_only_if, Interval, Scalar, Sign, StageCounts};
+use crate::arith::{is_exact_only, stage_counts, with_exact_only_if, Interval, Sign, StageCounts};
 use crate::diagram::{Diagram, Distance};
 use crate::error::InputError;
 use crate::metric::MetricField;
 use crate::predicates::{
     clip_to_triangle, compare_param_value, dw_piece, dw_quadratic_approx, dw_quadratic_exact, dw_sign_at,
     ls_quadratic_approx, ls_segment, ls_sign_at, ls_vertex_exact, param_approx, param_exact,
-    point_on_segment_in_triangle, Along, AlongSource, AlongTensor, DipAt, ParamSource, ParamValue,
+    point_on_segment_in_triangle, proven_farther_on_segment, Along, AlongSource, AlongTensor, DipAt, ParamSource,
+    ParamValue, TensorBox,
 };
 use rayon::prelude::*;
 use std::cmp::Ordering;
@@ -200,14 +201,15 @@ fn segment_verdict_counted(diagram: &Diagram, v: usize, q: [f64; 2], tested: &mu
         Distance::DuWang => {
             let pieces = pieces(diagram, vp, q);
             let edge_union = matches!(diagram.metric(), MetricField::PiecewiseConstant(_));
-            // a continuous field: prune competitors that are farther on the whole segment
-            let hull = (!edge_union).then(|| tensor_hull(diagram, &pieces));
-            let competitors: Vec<usize> = match &hull {
-                Some(Some(hull)) => competitors
+            // a piecewise-linear field: prune competitors proven farther on the whole
+            // segment, whose pieces would each cost a quadratic's signs (under a constant
+            // tensor a piece costs one or two signs, less than the filter)
+            let competitors: Vec<usize> = match tensor_hull(diagram, &pieces).and_then(|h| TensorBox::new(&h)) {
+                Some(hull) => competitors
                     .into_iter()
-                    .filter(|&w| !farther_on_segment(hull, vp, q, diagram.sites()[w]))
+                    .filter(|&w| !proven_farther_on_segment(&hull, vp, q, diagram.sites()[w]))
                     .collect(),
-                _ => competitors,
+                None => competitors,
             };
             *tested += competitors.len() as u64;
             for &w in &competitors {
@@ -298,14 +300,12 @@ pub(crate) fn competitors(diagram: &Diagram, v: usize, q: [f64; 2]) -> Vec<usize
     out
 }
 
-/// An entrywise interval enclosure of every tensor the field takes on the segment:
-/// the hull of the corner tensors of the triangles it crosses (each tensor on a
-/// triangle is a convex combination of its corners'), or the uniform tensor.
-/// `None` when a piece carries no tensor source this understands.
+/// An entrywise interval enclosure of every tensor a piecewise-linear field takes on
+/// the segment: the hull of the corner tensors of the triangles it crosses (each tensor
+/// on a triangle is a convex combination of its corners'). `None` for other fields.
 fn tensor_hull(diagram: &Diagram, pieces: &[Piece]) -> Option<[Interval; 3]> {
     let union = |a: [Interval; 3], b: [Interval; 3]| [0, 1, 2].map(|k| a[k].union(&b[k]));
     match diagram.metric() {
-        MetricField::Uniform(t) => Some(t.lift()),
         MetricField::PiecewiseLinear(f) => pieces
             .iter()
             .filter_map(|p| p.triangle)
@@ -314,28 +314,6 @@ fn tensor_hull(diagram: &Diagram, pieces: &[Piece]) -> Option<[Interval; 3]> {
             .reduce(union),
         _ => None,
     }
-}
-
-/// Whether `w` is proven strictly farther than `v` on all of `[v, q]` under a Du/Wang
-/// metric whose tensors on the segment lie in `hull`. With `f = v - w`, `e = q - v` and
-/// the same tensor `Q = Q(p)` for both sites at `p = v + t e`, the `t^2` terms cancel:
-/// `g_vw(p) = f^T Q f + 2 t e^T Q f`, which is at least `C + t B` for every
-/// `Q` in the hull, `C` and `B` the lower ends of the enclosures of `f^T Q f` and
-/// `2 e^T Q f`. That is affine in `t`, so positive at `t = 0` and `t = 1` means positive
-/// on the segment: no point of it is as close to `w` as to `v`.
-fn farther_on_segment(hull: &[Interval; 3], v: [f64; 2], q: [f64; 2], w: [f64; 2]) -> bool {
-    let lift = |a: f64, b: f64| Interval::from_f64(a).sub(&Interval::from_f64(b));
-    let f = [lift(v[0], w[0]), lift(v[1], w[1])];
-    let e = [lift(q[0], v[0]), lift(q[1], v[1])];
-    let form = |a: &[Interval; 2], b: &[Interval; 2]| {
-        hull[0]
-            .mul(&a[0].mul(&b[0]))
-            .add(&hull[1].mul(&a[0].mul(&b[1]).add(&a[1].mul(&b[0]))))
-            .add(&hull[2].mul(&a[1].mul(&b[1])))
-    };
-    let c = form(&f, &f);
-    let b = form(&e, &f).double();
-    c.is_positive() && c.add(&b).is_positive()
 }
 
 /// The pieces of `[v, q]` on which the Du/Wang metric is a single polynomial.
@@ -640,9 +618,10 @@ mod tests {
                 }
                 let pieces = pieces(&d, vp, q);
                 let hull = tensor_hull(&d, &pieces).expect("a piecewise-linear field has a hull");
+                let hull = TensorBox::new(&hull).expect("finite tensors");
                 for w in competitors(&d, v, q) {
                     let wp = d.sites()[w];
-                    if farther_on_segment(&hull, vp, q, wp) {
+                    if proven_farther_on_segment(&hull, vp, q, wp) {
                         pruned += 1;
                         for p in &pieces {
                             assert_eq!(dw_piece(vp, q, wp, &p.tensor, &p.lo, &p.hi), Along::Stays);

@@ -580,3 +580,68 @@ pub fn triangle_meets_box(corners: &[[f64; 2]; 3], lo: [f64; 2], hi: [f64; 2]) -
         !box_corners.iter().all(|&p| orientation(a, b, p) == Sign::Negative)
     })
 }
+
+/// An entrywise box of symmetric tensors, `|Q - mid| <= rad` in each of `a, b, c`.
+#[derive(Clone, Copy, Debug)]
+pub struct TensorBox {
+    mid: [f64; 3],
+    rad: [f64; 3],
+}
+
+impl TensorBox {
+    /// The box enclosing an interval tensor; `None` when an end is infinite.
+    pub fn new(entries: &[crate::arith::Interval; 3]) -> Option<TensorBox> {
+        use crate::arith::Interval;
+        let mid = entries.map(|e| e.mid());
+        // the radius rounded up: the larger distance from the midpoint to an end
+        let rad = [0, 1, 2].map(|k| {
+            let (m, e) = (Interval::from_f64(mid[k]), entries[k]);
+            let up = Interval::from_f64(e.hi()).sub(&m).hi();
+            let down = m.sub(&Interval::from_f64(e.lo())).hi();
+            up.max(down).max(0.0)
+        });
+        (mid.iter().chain(&rad).all(|x| x.is_finite())).then_some(TensorBox { mid, rad })
+    }
+}
+
+/// A one-sided filter for the Du/Wang segment walk: `true` only when it is proven that
+/// `w` is strictly farther than `v` at every point of `[v, q]` under every metric whose
+/// tensors on the segment lie in `tensors` (`false` means "not proven", not the
+/// opposite). With `f = v - w`, `e = q - v` and one tensor `Q = Q(p)` for both sites at
+/// `p = v + t e`, the `t^2` terms cancel: `g_vw(p) = f^T Q f + t · 2 e^T Q f`, affine in
+/// `t` for a fixed `Q`, so `g_vw > 0` on the segment if `f^T Q f > 0` and
+/// `f^T Q (f + 2 e) > 0` for every `Q` of the box. Each is at least its value at `mid`
+/// minus `sum_k rad_k |coefficient_k|`, with the coefficients bounded through `|f_k|`
+/// and `|e_k|` (their signs are exact: a rounded difference of `f64`s has the sign of the
+/// exact one). Both lower bounds are evaluated with the rigorous `f64` filter
+/// ([`Approx`]); an uncertain sign proves nothing.
+pub fn proven_farther_on_segment(tensors: &TensorBox, v: [f64; 2], q: [f64; 2], w: [f64; 2]) -> bool {
+    let a = Approx::from_f64;
+    let diff = |x: f64, y: f64| (a(x).sub(&a(y)), x >= y);
+    let [(fx, fxp), (fy, fyp)] = [diff(v[0], w[0]), diff(v[1], w[1])];
+    let [(ex, exp), (ey, eyp)] = [diff(q[0], v[0]), diff(q[1], v[1])];
+    let abs = |x: &Approx, nonnegative: bool| if nonnegative { *x } else { x.neg() };
+    let (fa, ea) = ([abs(&fx, fxp), abs(&fy, fyp)], [abs(&ex, exp), abs(&ey, eyp)]);
+    let [q0, q1, q2] = tensors.mid.map(a);
+    let [r0, r1, r2] = tensors.rad.map(a);
+    // x^T Q y at the midpoint, and sum_k rad_k |coefficient_k| from upper bounds xa, ya
+    let at_mid = |x: &[Approx; 2], y: &[Approx; 2]| {
+        q0.mul(&x[0].mul(&y[0]))
+            .add(&q1.mul(&x[0].mul(&y[1]).add(&x[1].mul(&y[0]))))
+            .add(&q2.mul(&x[1].mul(&y[1])))
+    };
+    let spread = |xa: &[Approx; 2], ya: &[Approx; 2]| {
+        r0.mul(&xa[0].mul(&ya[0]))
+            .add(&r1.mul(&xa[0].mul(&ya[1]).add(&xa[1].mul(&ya[0]))))
+            .add(&r2.mul(&xa[1].mul(&ya[1])))
+    };
+    let f = [fx, fy];
+    let c = at_mid(&f, &f).sub(&spread(&fa, &fa));
+    if c.certain_sign() != Some(Sign::Positive) {
+        return false;
+    }
+    // m = f + 2 e, and |m_k| <= |f_k| + 2 |e_k|
+    let m = [fx.add(&ex.double()), fy.add(&ey.double())];
+    let ma = [fa[0].add(&ea[0].double()), fa[1].add(&ea[1].double())];
+    at_mid(&f, &m).sub(&spread(&fa, &ma)).certain_sign() == Some(Sign::Positive)
+}

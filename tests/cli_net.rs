@@ -113,7 +113,7 @@ fn certificate(diagram: &Diagram) -> orphanfree::certify::Certificate {
 fn net_count_gives_that_many_sites_with_the_packing_verified_by_the_library() {
     for (text, n) in [(UNIFORM_LS, 12), (ANISOTROPIC_DW, 20)] {
         let input = temp_file("metric.json", text);
-        let (_, out) = net(&input, &["--count", &n.to_string(), "--candidates", "600"]);
+        let (_, out) = net(&input, &["--count", &n.to_string(), "--candidates", "600", "--bound"]);
         let sites = out.diagram.sites();
         let net = info(&out);
         // more than n only past exact ties of the farthest distance (NetBuilder's docs)
@@ -121,11 +121,30 @@ fn net_count_gives_that_many_sites_with_the_packing_verified_by_the_library() {
         assert_eq!(net.count, sites.len());
         assert_eq!(check_packing(&out.diagram, net.eps).unwrap(), Packing::Holds);
         // eps_bound is the certificate's rigorous whole-domain bound for these sites
-        assert_eq!(net.eps_bound, certificate(&out.diagram).stats.eps_upper);
+        let bound = net.eps_bound.expect("--bound writes eps_bound");
+        assert_eq!(bound, certificate(&out.diagram).stats.eps_upper);
         // the whole domain holds the candidates: its bound cannot be below their radius
         // (up to the enclosures' last-bit rounding)
-        assert!(net.eps_bound >= net.eps * (1.0 - 1e-12), "{net:?}");
+        assert!(bound >= net.eps * (1.0 - 1e-12), "{net:?}");
     }
+}
+
+#[test]
+fn without_bound_the_net_is_written_without_a_certificate() {
+    let input = temp_file("metric.json", ANISOTROPIC_DW);
+    let (text, out) = net(&input, &["--count", "9", "--candidates", "400"]);
+    let net = info(&out);
+    assert_eq!(net.eps_bound, None, "no certificate without --bound");
+    assert!(!text.contains("eps_bound"), "{text}");
+    // the same sites and eps as with --bound: the certificate only adds its bound
+    let (_, bounded) = net_with_bound(&input);
+    assert_eq!(bounded.diagram.sites(), out.diagram.sites());
+    assert_eq!(info(&bounded).eps, net.eps);
+    assert!(info(&bounded).eps_bound.is_some());
+}
+
+fn net_with_bound(input: &Path) -> (String, Input) {
+    net(input, &["--count", "9", "--candidates", "400", "--bound"])
 }
 
 #[test]
@@ -139,6 +158,7 @@ fn out_json_keeps_the_input_reads_back_exactly_and_every_command_accepts_it() {
         "9",
         "--candidates",
         "400",
+        "--bound",
         "-o",
         s(&out_path),
     ]);
@@ -146,7 +166,7 @@ fn out_json_keeps_the_input_reads_back_exactly_and_every_command_accepts_it() {
     assert!(r.stdout.is_empty() && r.stderr.is_empty(), "-o writes only the file");
     let text = std::fs::read_to_string(&out_path).unwrap();
     // the same result as on stdout, bit for bit
-    let (stdout_text, _) = net(&input, &["--count", "9", "--candidates", "400"]);
+    let (stdout_text, _) = net(&input, &["--count", "9", "--candidates", "400", "--bound"]);
     assert_eq!(text, stdout_text);
     let keys: Vec<usize> = ["\"distance\"", "\"domain\"", "\"sites\"", "\"metric\"", "\"net\""]
         .iter()
@@ -165,7 +185,7 @@ fn out_json_keeps_the_input_reads_back_exactly_and_every_command_accepts_it() {
     assert_eq!(r.code, 0, "{}", r.stderr);
     let v: Value = serde_json::from_str(&r.stdout).unwrap();
     assert_eq!(v["verdict"], "certified");
-    assert_eq!(v["stats"]["eps_upper"].as_f64().unwrap(), net.eps_bound);
+    assert_eq!(Some(v["stats"]["eps_upper"].as_f64().unwrap()), net.eps_bound);
     assert_eq!(v["stats"]["sites"].as_u64().unwrap() as usize, net.count);
     // the other commands accept the net object too
     assert_eq!(run(&["walk", s(&out_path), "--grid", "8"]).code, 0);
@@ -252,7 +272,11 @@ fn until_certified_finds_a_bracketed_smallest_count() {
     );
     let c = certificate(&out.diagram);
     assert_eq!(c.verdict, Verdict::Certified);
-    assert_eq!(info(&out).eps_bound, c.stats.eps_upper);
+    assert_eq!(
+        info(&out).eps_bound,
+        Some(c.stats.eps_upper),
+        "--until-certified always writes the bound"
+    );
     let (_, below) = net(
         Path::new(PL_LS),
         &["--count", &(n - 1).to_string(), "--candidates", "4096"],
@@ -285,18 +309,18 @@ fn check_net_proves_the_cover_at_a_greedy_nets_own_bound() {
     // five sites (a central one and the four corners): the fifth insertion drops the
     // cover radius from about 0.70 to about 0.49, so the packing still holds at the
     // certificate's bound and the sites are a net at eps_bound
-    let (text, out) = net(&input, &["--count", "5", "--candidates", "2000"]);
+    let (text, out) = net(&input, &["--count", "5", "--candidates", "2000", "--bound"]);
     let five = temp_file("five.json", &text);
-    let bound = info(&out).eps_bound;
+    let bound = info(&out).eps_bound.expect("--bound");
     let (_, v) = check_net(&five, bound, &[]);
     assert_eq!(v["is_net"], true, "{v}");
     assert_eq!(v["cover"]["bound"].as_f64().unwrap(), bound);
     assert!(v["cover"]["counterexample"].is_null() && v["packing"]["pair"].is_null());
     // in general the cover half always holds at a net's own bound (the same certificate);
     // the packing at that larger radius is what the library decides
-    let (text, out) = net(&input, &["--count", "30", "--candidates", "2000"]);
+    let (text, out) = net(&input, &["--count", "30", "--candidates", "2000", "--bound"]);
     let thirty = temp_file("thirty.json", &text);
-    let bound = info(&out).eps_bound;
+    let bound = info(&out).eps_bound.expect("--bound");
     let (_, v) = check_net(&thirty, bound, &[]);
     assert_eq!(v["cover"]["holds"], true);
     let packing = check_packing(&out.diagram, bound).unwrap();
@@ -365,11 +389,11 @@ fn check_net_says_when_the_cover_is_neither_proven_nor_refuted() {
 fn theorem_json_and_an_applying_theorem_agrees_with_the_certificate() {
     // uniform metric (sigma = 0) and a net at its own bound: Theorem 2 applies
     let input = temp_file("metric.json", UNIFORM_LS);
-    let (text, out) = net(&input, &["--count", "5", "--candidates", "2000"]);
+    let (text, out) = net(&input, &["--count", "5", "--candidates", "2000", "--bound"]);
     let five = temp_file("five.json", &text);
     let v = theorem(&five);
     assert_eq!(v["theorem_applies"], true, "{v}");
-    assert_eq!(v["eps"].as_f64().unwrap(), info(&out).eps_bound);
+    assert_eq!(v["eps"].as_f64(), info(&out).eps_bound);
     assert_eq!(v["sigma_lower"].as_f64(), Some(0.0));
     assert_eq!(v["sigma_upper"].as_f64(), Some(0.0));
     assert_eq!(v["product"].as_f64(), Some(0.0));

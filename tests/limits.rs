@@ -128,13 +128,13 @@ fn theorem_reports_an_overflowing_cover_bound_as_unbounded() {
 #[test]
 fn net_writes_an_overflowing_bound_as_null_and_reads_it_back() {
     let input = data("huge_coords_dw_uniform.json");
-    let r = run(&["net", s(&input), "--count", "20"]);
+    let r = run(&["net", s(&input), "--count", "20", "--bound"]);
     assert_eq!(r.code, 1, "not a proven net at an unbounded eps: {}", r.stderr);
     assert!(r.stderr.contains("eps_bound is null"), "{}", r.stderr);
     assert!(!r.stderr.contains("error:"), "{}", r.stderr);
     let out = parse_parts(&r.stdout).expect("OUT.json re-reads");
     let net = out.net.expect("a net object");
-    assert_eq!(net.eps_bound, f64::INFINITY);
+    assert_eq!(net.eps_bound, Some(f64::INFINITY));
     assert_eq!(net.count, 20);
     assert!(r.stdout.contains("\"eps_bound\": null"), "{}", r.stdout);
     // and every command accepts the written file

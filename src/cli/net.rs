@@ -1,11 +1,12 @@
 //! `orphanfree net (INPUT.json | --mesh M --sol S --distance D [--sites F] [--domain B])
-//! (--count N | --eps E | --until-certified) [-o OUT.json] [--medit OUT]`.
+//! (--count N | --eps E | --until-certified) [--bound] [-o OUT.json] [--medit OUT]`.
 //!
 //! Builds a greedy asymmetric eps-net ([`NetBuilder`]) over the input's domain and metric,
 //! seeded with the input's sites, and writes a complete `INPUT.json` with the net as
-//! `sites` and `"net": {"eps", "eps_bound", "count"}`: `eps` is the builder's rigorous
-//! cover radius over the candidate points, `eps_bound` the certificate's rigorous cover
-//! radius over the whole domain ([`orphanfree::certify::CertifyStats::eps_upper`]).
+//! `sites` and `"net": {"eps", "count"}`: `eps` is the builder's rigorous cover radius
+//! over the candidate points. With `--bound` (and always with `--until-certified`) the
+//! object also has `eps_bound`, the certificate's rigorous cover radius over the whole
+//! domain ([`orphanfree::certify::CertifyStats::eps_upper`]).
 //!
 //! `--until-certified` is the paper's practical algorithm (insert until the diagram is
 //! orphan-free), with the certificate deciding "orphan-free". The search is documented
@@ -68,6 +69,12 @@ pub struct NetArgs {
     /// this many sites is certified. Memory and time grow linearly with it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=MAX_SITES))]
     pub max_count: Option<u64>,
+    /// Also run the whole-domain certificate on the net and write its rigorous cover
+    /// bound as `eps_bound` (implied by --until-certified, which certifies anyway).
+    /// Without it only `eps`, rigorous over the candidate points, is computed: the net
+    /// itself takes seconds for 100,000 sites, the certificate longer.
+    #[arg(long)]
+    pub bound: bool,
     /// Depth limit of the certificate runs (as `certify --max-depth`).
     #[arg(long, value_name = "D", default_value_t = 10, value_parser = clap::value_parser!(u32).range(0..=30))]
     pub max_depth: u32,
@@ -132,7 +139,7 @@ pub fn run(args: &NetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
         max_sites: max_count as usize,
     };
     match build_and_certify(&setting, args) {
-        Ok(Some((net, certificate))) => write_net(&parts, net, &certificate, args),
+        Ok(Some((net, certificate))) => write_net(&parts, net, certificate.as_ref(), args),
         Ok(None) => Ok(ExitCode::from(1)),
         Err(e) => match e.downcast_ref::<NetError>() {
             // a limit of the request, not bad input: say why, write nothing
@@ -159,7 +166,7 @@ pub fn run(args: &NetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
 fn build_and_certify(
     setting: &Setting,
     args: &NetArgs,
-) -> Result<Option<(Net, Certificate)>, Box<dyn std::error::Error>> {
+) -> Result<Option<(Net, Option<Certificate>)>, Box<dyn std::error::Error>> {
     let max_count = setting.max_sites;
     Ok(Some(if args.until_certified {
         match until_certified(setting, args.candidates, max_count)? {
@@ -172,7 +179,7 @@ fn build_and_certify(
                     runs(found.runs)
                 );
                 let found = *found;
-                (found.net, found.certificate)
+                (found.net, Some(found.certificate))
             }
             Search::GaveUp(reason) => {
                 eprintln!("net: {reason}");
@@ -190,19 +197,25 @@ fn build_and_certify(
             None => Candidates::Auto,
         };
         let net = setting.build(candidates, stop)?;
-        let certificate = setting.certify(&net)?;
+        let certificate = if args.bound { Some(setting.certify(&net)?) } else { None };
         (net, certificate)
     }))
 }
 
 /// Writes OUT.json and says on stderr what it does not prove: exit 0, or 1 when the
 /// sites are not an asymmetric net at `eps`.
-fn write_net(parts: &InputParts, net: Net, certificate: &Certificate, args: &NetArgs) -> Result<ExitCode, Failure> {
+fn write_net(
+    parts: &InputParts,
+    net: Net,
+    certificate: Option<&Certificate>,
+    args: &NetArgs,
+) -> Result<ExitCode, Failure> {
+    let eps_bound = certificate.map(|c| c.stats.eps_upper);
     let out = InputParts {
         sites: Some(net.sites.clone()),
         net: Some(NetInfo {
             eps: net.eps,
-            eps_bound: certificate.stats.eps_upper,
+            eps_bound,
             count: net.count,
         }),
         ..parts.clone()
@@ -216,7 +229,7 @@ fn write_net(parts: &InputParts, net: Net, certificate: &Certificate, args: &Net
     if let Some((base, (mesh, sol))) = medit {
         write_medit(base, &mesh, &sol)?;
     }
-    if !certificate.stats.eps_upper.is_finite() {
+    if eps_bound.is_some_and(|b| !b.is_finite()) {
         eprintln!(
             "net: eps_bound is null: the certificate's whole-domain cover bound overflows f64 (coordinates or \
              tensors too large for a finite bound)"

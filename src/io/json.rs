@@ -58,16 +58,19 @@ impl InputParts {
 ///
 /// `eps` and `eps_bound` are upper bounds. A bound that overflows the `f64` range (a
 /// net over coordinates or tensors so large that the distances overflow) has no finite
-/// value: it is `f64::INFINITY` here and `null` in the file, both ways.
+/// value: it is `f64::INFINITY` here and `null` in the file, both ways. `eps_bound` (the
+/// certificate's whole-domain bound) is optional: `orphanfree net` computes it only with
+/// `--bound`, and a file without it reads as `None`.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NetInfo {
     /// The net spacing `eps` (`f64::INFINITY` for `null`: unbounded).
     #[serde(deserialize_with = "bound_or_null")]
     pub eps: f64,
-    /// The `eps_bound` value, as given (`f64::INFINITY` for `null`: unbounded).
-    #[serde(deserialize_with = "bound_or_null")]
-    pub eps_bound: f64,
+    /// The `eps_bound` value, as given (`Some(f64::INFINITY)` for `null`: unbounded;
+    /// `None` when the field is absent: not computed).
+    #[serde(default, deserialize_with = "optional_bound")]
+    pub eps_bound: Option<f64>,
     /// The number of net points.
     pub count: usize,
 }
@@ -235,8 +238,17 @@ fn bound_or_null<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     Option::<f64>::deserialize(d).map(|x| x.unwrap_or(f64::INFINITY))
 }
 
+/// An optional upper bound: present as a number or `null` (unbounded).
+fn optional_bound<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    bound_or_null(d).map(Some)
+}
+
 fn net_object<'de, D: Deserializer<'de>>(d: D) -> Result<Option<NetInfo>, D::Error> {
-    object(d, r#"a net object {"eps": ..., "eps_bound": ..., "count": ...}"#).map(Some)
+    object(
+        d,
+        r#"a net object {"eps": ..., "count": ...} with an optional "eps_bound""#,
+    )
+    .map(Some)
 }
 
 /// Advice for the JSON mistakes serde_json reports without saying what to do.
@@ -325,7 +337,7 @@ impl MetricSpec {
 ///     r#"{"distance": "ls", "domain": [[0, 0], [1, 1]], "metric": {"type": "uniform", "tensor": [4, 1, 1]}}"#,
 /// )?;
 /// parts.sites = Some(vec![[0.1, 0.30000000000000004]]);
-/// parts.net = Some(NetInfo { eps: 0.7, eps_bound: 0.75, count: 1 });
+/// parts.net = Some(NetInfo { eps: 0.7, eps_bound: Some(0.75), count: 1 });
 /// let text = format_input(&parts)?;
 /// let back = parse_parts(&text)?;
 /// assert_eq!(back.sites, parts.sites);
@@ -340,7 +352,9 @@ pub fn format_input(parts: &InputParts) -> Result<String, InputError> {
     }
     if let Some(net) = &parts.net {
         check_bound(|| "net.eps".into(), net.eps)?;
-        check_bound(|| "net.eps_bound".into(), net.eps_bound)?;
+        if let Some(b) = net.eps_bound {
+            check_bound(|| "net.eps_bound".into(), b)?;
+        }
     }
     let distance = match parts.distance {
         Distance::LabelleShewchuk => "ls",
@@ -355,10 +369,13 @@ pub fn format_input(parts: &InputParts) -> Result<String, InputError> {
     }
     out += &format!("  \"metric\": {}", metric(&parts.metric));
     if let Some(net) = &parts.net {
+        let eps_bound = match net.eps_bound {
+            Some(b) => format!(", \"eps_bound\": {}", bound(b)),
+            None => String::new(),
+        };
         out += &format!(
-            ",\n  \"net\": {{\"eps\": {}, \"eps_bound\": {}, \"count\": {}}}",
+            ",\n  \"net\": {{\"eps\": {}{eps_bound}, \"count\": {}}}",
             bound(net.eps),
-            bound(net.eps_bound),
             net.count
         );
     }
@@ -506,7 +523,7 @@ mod tests {
             parsed.net,
             Some(NetInfo {
                 eps: 0.125,
-                eps_bound: 0.25,
+                eps_bound: Some(0.25),
                 count: 40
             })
         );
@@ -657,7 +674,7 @@ mod tests {
             if k == 0 {
                 parts.net = Some(NetInfo {
                     eps: odd[0],
-                    eps_bound: odd[1],
+                    eps_bound: Some(odd[1]),
                     count: 2,
                 });
             }
@@ -713,13 +730,13 @@ mod tests {
         parts.sites = None;
         parts.net = Some(NetInfo {
             eps: 0.1,
-            eps_bound: f64::NAN,
+            eps_bound: Some(f64::NAN),
             count: 1,
         });
         assert!(matches!(format_input(&parts), Err(InputError::NonFinite { item }) if item == "net.eps_bound"));
         parts.net = Some(NetInfo {
             eps: f64::NEG_INFINITY,
-            eps_bound: 1.0,
+            eps_bound: Some(1.0),
             count: 1,
         });
         assert!(matches!(format_input(&parts), Err(InputError::NonFinite { item }) if item == "net.eps"));
@@ -734,7 +751,7 @@ mod tests {
         .unwrap();
         parts.net = Some(NetInfo {
             eps: f64::INFINITY,
-            eps_bound: f64::INFINITY,
+            eps_bound: Some(f64::INFINITY),
             count: 3,
         });
         let text = format_input(&parts).unwrap();

@@ -161,12 +161,15 @@ pub fn run(args: &NetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
     }
 }
 
+/// A net and, when one was run, its certificate.
+type NetAndBound = (Net, Option<Certificate>);
+
 /// The net of the stop rule and its certificate, or `None` when `--until-certified`
 /// gave up (said on stderr).
 fn build_and_certify(
     setting: &Setting,
     args: &NetArgs,
-) -> Result<Option<(Net, Option<Certificate>)>, Box<dyn std::error::Error>> {
+) -> Result<Option<NetAndBound>, Box<dyn std::error::Error>> {
     let max_count = setting.max_sites;
     Ok(Some(if args.until_certified {
         match until_certified(setting, args.candidates, max_count)? {

@@ -105,8 +105,8 @@ fn theorem(input: &Path) -> Value {
 }
 
 fn certificate(diagram: &Diagram) -> orphanfree::certify::Certificate {
-    // the CLI refines final cells twice more for the cover bound
-    certify(diagram, &CertifyOptions::default().cover_depth(2), &|_, _| {}).unwrap()
+    // the CLI refines final cells up to six more times for the cover bound
+    certify(diagram, &CertifyOptions::default().cover_depth(6), &|_, _| {}).unwrap()
 }
 
 #[test]

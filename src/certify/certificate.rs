@@ -152,9 +152,11 @@ impl CertifyOptions {
         self
     }
 
-    /// How many extra times each final cell is split in four only to tighten the cover
-    /// radius bound `eps_upper` (default 0; each level costs about 4x the enclosures of
-    /// the final cells, and typically halves the bound's excess).
+    /// How many extra times a final cell may be split in four only to tighten the cover
+    /// radius bound `eps_upper` (default 0). The result is the bound that splitting every
+    /// final cell that many times would give, but only the cells that hold the maximum
+    /// are split (branch and bound), so each level costs little; it typically halves the
+    /// bound's excess.
     pub fn cover_depth(mut self, depth: u32) -> Self {
         self.cover_depth = depth;
         self
@@ -291,6 +293,18 @@ struct Partial {
     recorded: Vec<Leaf>,
     /// The budget ran out before this root cell was finished.
     stopped: bool,
+    /// Final cells with their candidates and cover bound, for the cover refinement
+    /// (first pass, with a positive cover depth).
+    cover: Vec<CoverCell>,
+}
+
+/// A final cell for the cover bound's refinement: an upper bound of `min_s d_s` on it,
+/// its candidates, and how many times it was split for the cover alone.
+struct CoverCell {
+    bound: f64,
+    cell: Cell,
+    kept: std::sync::Arc<[usize]>,
+    extra: u32,
 }
 
 impl Partial {
@@ -677,12 +691,15 @@ impl Run<'_> {
     /// Records a final cell: the cover bound, and its candidates in the second pass.
     fn leaf(&self, cell: &Cell, kept: Vec<usize>, u: f64, out: &mut Partial) {
         out.leaves += 1;
-        let u = if self.cover_depth > 0 {
-            self.cover_bound(cell, &kept, self.cover_depth)
-        } else {
-            u
-        };
         out.eps2 = out.eps2.max(u);
+        if self.record.is_none() && self.cover_depth > 0 {
+            out.cover.push(CoverCell {
+                bound: u,
+                cell: *cell,
+                kept: kept.iter().copied().collect(),
+                extra: 0,
+            });
+        }
         if let Some(record) = self.record {
             if kept.iter().any(|s| record.contains(s)) {
                 out.recorded.push(Leaf {
@@ -694,21 +711,50 @@ impl Run<'_> {
         }
     }
 
-    /// An upper bound of `min_s d_s` over `cell`, from its quarters refined `depth` times
-    /// (every site that can be nearest in the cell is in `kept`).
-    fn cover_bound(&self, cell: &Cell, kept: &[usize], depth: u32) -> f64 {
+    /// An upper bound of `min_s d_s` over `cell` (every site that can be nearest in the
+    /// cell is in `kept`, and any one of them bounds the minimum).
+    fn cover_bound(&self, cell: &Cell, kept: &[usize]) -> f64 {
         let (c, h) = cell.centre();
-        if depth == 0 {
-            let local = self.local(cell, c, h);
-            return kept
-                .iter()
-                .map(|&s| self.distance_range(s, c, h, &local).hi())
-                .fold(f64::INFINITY, f64::min);
+        let local = self.local(cell, c, h);
+        kept.iter()
+            .map(|&s| self.distance_range(s, c, h, &local).hi())
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The largest upper bound of `min_s d_s` over the final cells, each refined up to
+    /// `cover_depth` more times, by branch and bound: the cell with the largest bound is
+    /// split (its quarters' bounds capped by its own, so bounds never grow) until the
+    /// largest belongs to a cell split `cover_depth` times. Every other cell's bound is
+    /// at most that one, and so is every bound its refinement would give: the result is
+    /// the maximum over the fully refined cells, for the work of refining only the top.
+    fn refine_cover(&self, cells: Vec<CoverCell>) -> f64 {
+        use std::collections::BinaryHeap;
+        // bounds are non-negative or +inf, whose bit patterns order like their values
+        let key = |c: &CoverCell| c.bound.max(0.0).to_bits();
+        let mut heap: BinaryHeap<(u64, usize)> = BinaryHeap::new();
+        let mut store: Vec<CoverCell> = Vec::with_capacity(cells.len());
+        for c in cells {
+            heap.push((key(&c), store.len()));
+            store.push(c);
         }
-        cell.split()
-            .iter()
-            .map(|child| self.cover_bound(child, kept, depth - 1))
-            .fold(0.0, f64::max)
+        while let Some((_, i)) = heap.pop() {
+            let top = &store[i];
+            if top.extra >= self.cover_depth || !top.bound.is_finite() {
+                return top.bound;
+            }
+            let (kept, extra, bound) = (top.kept.clone(), top.extra + 1, top.bound);
+            for cell in top.cell.split() {
+                let child = CoverCell {
+                    bound: self.cover_bound(&cell, &kept).min(bound),
+                    cell,
+                    kept: kept.clone(),
+                    extra,
+                };
+                heap.push((key(&child), store.len()));
+                store.push(child);
+            }
+        }
+        0.0
     }
 
     /// Drops candidates proven strictly farther than another candidate on the whole box,
@@ -918,7 +964,11 @@ fn certify_work(probe: Probe<'_>, options: &CertifyOptions, progress: &(dyn Fn(u
         }
     }
     let suspects: HashSet<usize> = partials.iter().flat_map(|p| p.suspects.iter().copied()).collect();
+    let cover: Vec<CoverCell> = partials.iter_mut().flat_map(|p| std::mem::take(&mut p.cover)).collect();
     let mut certificate = assemble(partials, diagram.sites().len(), options.max_depth);
+    if run.cover_depth > 0 && run.budget.exhausted().is_none() && !cover.is_empty() {
+        certificate.stats.eps_upper = run.refine_cover(cover).sqrt().next_up();
+    }
     if !suspects.is_empty() && run.budget.exhausted().is_none() {
         // second pass: keep the leaves of the suspect sites and look for cut-off pieces
         run.record = Some(&suspects);

@@ -15,7 +15,7 @@ use std::io::{IsTerminal, Write};
 /// Extra refinement of the certificate's final cells for the cover bound `eps_upper`
 /// that every command reports (see `CertifyOptions::cover_depth`); `certify --cover-depth`
 /// overrides it.
-pub const COVER_DEPTH: u32 = 2;
+pub const COVER_DEPTH: u32 = 6;
 
 /// The certificate without a progress bar (the commands built on it print their own
 /// result only).

@@ -166,10 +166,7 @@ type NetAndBound = (Net, Option<Certificate>);
 
 /// The net of the stop rule and its certificate, or `None` when `--until-certified`
 /// gave up (said on stderr).
-fn build_and_certify(
-    setting: &Setting,
-    args: &NetArgs,
-) -> Result<Option<NetAndBound>, Box<dyn std::error::Error>> {
+fn build_and_certify(setting: &Setting, args: &NetArgs) -> Result<Option<NetAndBound>, Box<dyn std::error::Error>> {
     let max_count = setting.max_sites;
     Ok(Some(if args.until_certified {
         match until_certified(setting, args.candidates, max_count)? {

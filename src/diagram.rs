@@ -437,20 +437,27 @@ impl Diagram {
         }
         let (_, best) = first.expect("a diagram has at least one site: this is a bug in orphanfree");
         // every site s with lambda_lo |p - s|^2 > U = upper(d_best(p)) is strictly
-        // farther than `best`; the margins absorb the few roundings below
-        let radius = match self.distance_upper(view, p, best) {
-            Some(u) if lambda_lo > 0.0 => ((u / lambda_lo).next_up().sqrt().next_up()) * (1.0 + 1e-9),
-            _ => f64::INFINITY,
-        };
+        // farther than `best`
+        let radius = self
+            .distance_upper(view, p, best)
+            .map_or(f64::INFINITY, |u| crate::index::pruning_radius(u, lambda_lo));
         let mut out = Vec::new();
         if radius.is_finite() {
             let lo = [p[0] - radius, p[1] - radius];
             let hi = [p[0] + radius, p[1] + radius];
-            let r2 = radius * radius * (1.0 + 1e-9);
+            // the disc test drops a site only when its squared distance, rounded down,
+            // exceeds R^2 rounded up: `dx`, `dy`, their squares and the sum each round
+            // once, so the computed sum is at most (1 + u)^4 times the exact one, and
+            // multiplying by `1 - 8u` (one more rounding) gives at most
+            // (1 + u)^5 (1 - 8u) < 1 times it, a lower bound. Below 2^-969 an
+            // underflowed square could err by more, so such tiny values are kept
+            let r2 = (radius * radius).next_up();
+            let shrink = 1.0 - 8.0 * crate::arith::UNIT_ROUNDOFF;
             self.grid.for_each_in_box(lo, hi, |s| {
                 let dx = p[0] - self.sites[s][0];
                 let dy = p[1] - self.sites[s][1];
-                if dx * dx + dy * dy <= r2 {
+                let e2 = dx * dx + dy * dy;
+                if e2 * shrink <= r2 || e2 < crate::arith::MIN_PRODUCT_PERMANENT {
                     out.push(s);
                 }
             });

@@ -69,15 +69,16 @@ impl SiteGrid {
     }
 
     /// Calls `f` for every point in cells that meet the box `[lo, hi]` (a superset of
-    /// the points inside it; cells are widened by a relative margin so rounding in the
-    /// cell computation never drops a point).
+    /// the points inside it). No margin is needed: points are bucketed with the same
+    /// cell function, which is monotone in each coordinate (a rounded subtraction, a
+    /// division by a positive constant, `floor` and clamping all are), so a point `p`
+    /// with `lo <= p <= hi` has `cell(lo) <= cell(p) <= cell(hi)`.
     pub fn for_each_in_box(&self, lo: [f64; 2], hi: [f64; 2], mut f: impl FnMut(usize)) {
         let mut a = [0usize; 2];
         let mut b = [0usize; 2];
         for k in 0..2 {
-            let slack = self.cell[k] * 1e-6;
-            a[k] = self.cell_of_coord(k, lo[k] - slack);
-            b[k] = self.cell_of_coord(k, hi[k] + slack);
+            a[k] = self.cell_of_coord(k, lo[k]);
+            b[k] = self.cell_of_coord(k, hi[k]);
         }
         for y in a[1]..=b[1] {
             for x in a[0]..=b[0] {
@@ -125,5 +126,57 @@ impl SiteGrid {
             }
         }
         true
+    }
+}
+
+/// The pruning radius: `R >= sqrt(u / lambda_lo)`, every step rounded up (`f64::sqrt`
+/// and the division are correctly rounded, so one step up each is enough). A point `x`
+/// with `lambda_lo |x - c|^2 <= u` lies within `R` of `c`, so when `lambda_lo` bounds the
+/// smallest eigenvalue of every tensor from below and `u` bounds some site's distance
+/// from above, every site farther than `R` is strictly farther in the metric. Infinite
+/// (no pruning) when `lambda_lo` is not positive or `u` is not finite.
+///
+/// A box `[c - R, c + R]` computed in `f64` needs no margin either: when `c - R` rounds
+/// up to `y`, no `f64` lies in `[c - R, y)` (`y` is the nearest one), so every `f64`
+/// coordinate at least `c - R` is at least `y`.
+pub(crate) fn pruning_radius(u: f64, lambda_lo: f64) -> f64 {
+    if lambda_lo > 0.0 && u.is_finite() && u >= 0.0 {
+        (u / lambda_lo).next_up().sqrt().next_up()
+    } else {
+        f64::INFINITY
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_pruning_radius_is_rounded_up() {
+        use rug::Rational;
+        for (u, l) in [(2.0, 3.0), (1e-300, 7.0), (0.1, 1e-5), (5.0, 5.0)] {
+            let r = pruning_radius(u, l);
+            let exact = Rational::from_f64(r).unwrap().square() * Rational::from_f64(l).unwrap();
+            assert!(exact >= Rational::from_f64(u).unwrap(), "{u} {l} {r}");
+        }
+        assert_eq!(pruning_radius(1.0, 0.0), f64::INFINITY);
+        assert_eq!(pruning_radius(f64::INFINITY, 1.0), f64::INFINITY);
+    }
+
+    #[test]
+    fn box_queries_find_points_on_the_box_edges() {
+        let pts: Vec<[f64; 2]> = (0..900)
+            .map(|i| [(i % 30) as f64 / 29.0, (i / 30) as f64 / 29.0])
+            .collect();
+        let g = SiteGrid::new([0.0, 0.0], [1.0, 1.0], &pts);
+        for (lo, hi) in [([0.2, 0.3], [0.5, 0.9]), ([1.0 / 29.0, 0.0], [2.0 / 29.0, 1.0 / 29.0])] {
+            let mut found = Vec::new();
+            g.for_each_in_box(lo, hi, |i| found.push(i));
+            for (i, p) in pts.iter().enumerate() {
+                if (0..2).all(|k| lo[k] <= p[k] && p[k] <= hi[k]) {
+                    assert!(found.contains(&i), "{p:?} in [{lo:?}, {hi:?}]");
+                }
+            }
+        }
     }
 }

@@ -519,7 +519,7 @@ impl Run<'_> {
             return (0..n).collect();
         }
         // outside this margin, d_s >= lambda_lo |p - s|^2 > u >= d_first on the whole cell
-        let r = (u / self.lambda_lo).next_up().sqrt().next_up() * (1.0 + 1e-9);
+        let r = crate::index::pruning_radius(u, self.lambda_lo);
         let mut out = Vec::new();
         self.diagram.grid().for_each_in_box(
             [cell.lo[0] - r, cell.lo[1] - r],

@@ -6,7 +6,7 @@
 //! orphan. No violation on a set of samples proves nothing about other points.
 
 use super::witness::Witness;
-use crate::arith::{is_exact_only, stage_counts, with_exact_only_if, Interval, Sign, StageCounts};
+use crate::arith::{is_exact_only, stage_counts, with_exact_only_if, Interval, Scalar, Sign, StageCounts};
 use crate::diagram::{Diagram, Distance};
 use crate::error::InputError;
 use crate::metric::MetricField;
@@ -267,23 +267,20 @@ pub(crate) fn competitors(diagram: &Diagram, v: usize, q: [f64; 2]) -> Vec<usize
         Distance::LabelleShewchuk => {
             // d_v(p(t)) = t^2 d_v(q) <= d_v(q) <= U, and d_w(p) >= lambda_lo |p - w|^2
             let view = crate::diagram::View::PerSite;
-            match diagram.distance_upper(&view, q, v) {
-                Some(u) if diagram.site_lambda_lo() > 0.0 => (u / diagram.site_lambda_lo()).next_up().sqrt().next_up(),
-                _ => f64::INFINITY,
-            }
+            diagram.distance_upper(&view, q, v).map_or(f64::INFINITY, |u| {
+                crate::index::pruning_radius(u, diagram.site_lambda_lo())
+            })
         }
         Distance::DuWang => {
-            // d_v(p(t)) <= lambda_hi |e|^2 and d_w(p) >= lambda_lo |p - w|^2
+            // d_v(p(t)) <= lambda_hi |e|^2 and d_w(p) >= lambda_lo |p - w|^2, with |e|^2
+            // and its product with lambda_hi enclosed from above
             let (lo, hi) = diagram.field_eigenvalue_bounds();
-            let (ex, ey) = (q[0] - vp[0], q[1] - vp[1]);
-            let e2 = (ex * ex + ey * ey) * (1.0 + 1e-9);
-            if lo > 0.0 {
-                (e2 * hi / lo).next_up().sqrt().next_up()
-            } else {
-                f64::INFINITY
-            }
+            let d = |a: f64, b: f64| Interval::from_f64(a).sub(&Interval::from_f64(b));
+            let (ex, ey) = (d(q[0], vp[0]), d(q[1], vp[1]));
+            let u = ex.square().add(&ey.square()).mul(&Interval::from_f64(hi)).hi();
+            crate::index::pruning_radius(u, lo)
         }
-    } * (1.0 + 1e-9);
+    };
     let mut out = Vec::new();
     if radius.is_finite() {
         let lo = [vp[0].min(q[0]) - radius, vp[1].min(q[1]) - radius];

@@ -99,16 +99,8 @@ pub(crate) fn box_around(p: [f64; 2], r: f64) -> ([f64; 2], [f64; 2]) {
     )
 }
 
-/// A radius `R` with `R^2 >= r2 / lambda_lo`, rounded up at each step: every point
-/// `q` with `lambda_lo |q - p|^2 <= r2` lies within `R` of `p`. Infinite when
-/// `lambda_lo` is 0 (an underflowed bound: no pruning).
-pub(crate) fn pruning_radius(r2: f64, lambda_lo: f64) -> f64 {
-    if lambda_lo > 0.0 && r2.is_finite() {
-        super::sqrt_up((r2 / lambda_lo).next_up())
-    } else {
-        f64::INFINITY
-    }
-}
+// the one pruning radius of the crate, with its proof, lives beside the site grid
+pub(crate) use crate::index::pruning_radius;
 
 #[cfg(test)]
 mod tests {
@@ -129,13 +121,6 @@ mod tests {
             }
         }
         assert!(found.len() < pts.len());
-    }
-
-    #[test]
-    fn radius_is_rounded_up() {
-        let r = pruning_radius(2.0, 3.0);
-        assert!(r * r * 3.0 >= 2.0);
-        assert_eq!(pruning_radius(1.0, 0.0), f64::INFINITY);
     }
 }
 

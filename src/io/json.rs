@@ -193,7 +193,11 @@ pub(super) fn parse_sites_from(text: &str, path: Option<&Path>) -> Result<Vec<[f
 }
 
 /// Reads one JSON object (see [`object`]) and nothing after it.
-fn from_json<T: for<'de> Deserialize<'de>>(text: &str, path: Option<&Path>, what: &'static str) -> Result<T, IoError> {
+pub(super) fn from_json<T: for<'de> Deserialize<'de>>(
+    text: &str,
+    path: Option<&Path>,
+    what: &'static str,
+) -> Result<T, IoError> {
     let mut de = serde_json::Deserializer::from_str(text);
     object(&mut de, what)
         .and_then(|value| de.end().map(|()| value))

@@ -1,6 +1,8 @@
 //! File formats: reading diagrams and sample sets from JSON, and writing diagrams back;
 //! reading and writing Medit meshes and solutions ([`medit`]); writing a raster of owner
-//! labels with a certificate's evidence as a VTK `.vtu` file ([`write_vtu`]).
+//! labels with a certificate's evidence as a VTK `.vtu` file ([`write_vtu`]); the
+//! certificate's JSON both ways, and its re-verification against a diagram
+//! ([`certificate`]).
 //!
 //! This layer only translates text into the library's types. Every geometric check
 //! (positive definite tensors, a conforming mesh that covers the domain, distinct sites
@@ -41,6 +43,7 @@
 //! # Ok::<(), orphanfree::io::IoError>(())
 //! ```
 
+pub mod certificate;
 mod json;
 pub mod medit;
 mod read;

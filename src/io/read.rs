@@ -17,6 +17,7 @@
 //! names the line and column itself. Memory: the text read (at most the limit) plus
 //! what is parsed from it.
 
+use super::certificate::parse_certificate_from;
 use super::json::{parse_parts_from, parse_samples_from, parse_sites_from};
 use super::{Input, InputParts, IoError};
 use std::io::Read;
@@ -90,6 +91,13 @@ impl Reader {
     /// valid sites is decided by [`crate::Diagram::new`]); errors name the file.
     pub fn sites(&self, path: &Path) -> Result<Vec<[f64; 2]>, IoError> {
         parse_sites_from(&self.text(path)?, Some(path))
+    }
+
+    /// Reads a certificate as `orphanfree certify --json` prints it
+    /// ([`super::certificate::parse_certificate`]); errors name the file. Nothing is
+    /// checked against a diagram yet ([`super::certificate::CertificateFile::check`]).
+    pub fn certificate(&self, path: &Path) -> Result<super::certificate::CertificateFile, IoError> {
+        parse_certificate_from(&self.text(path)?, Some(path))
     }
 
     /// The file's text: at most `max_bytes` bytes, checked byte by byte as they arrive.

@@ -73,6 +73,15 @@ enum Command {
     /// 1 does not, 2 bad input. A theorem that does not apply proves nothing against the
     /// diagram.
     Theorem(cli::theorem::TheoremArgs),
+    /// Draw the diagram as PNG or SVG, with a certificate's evidence; optionally VTK.
+    ///
+    /// Each region in its own colour, decided exactly per pixel (ties drawn as
+    /// boundary), the sites, optionally the metric ellipses, and with --certificate
+    /// (re-verified against the diagram first) or --certify the evidence: orphans,
+    /// witness segments, undecided cells. The format follows the extension of -o. Exit
+    /// 0 written, 2 bad input (a certificate that does not hold for the diagram names
+    /// the item).
+    Render(cli::render::RenderArgs),
 }
 
 #[derive(Args)]
@@ -116,6 +125,7 @@ fn main() -> ExitCode {
         Command::Net(args) => cli::net::run(args, &reader),
         Command::CheckNet(args) => cli::check_net::run(args, &reader),
         Command::Theorem(args) => cli::theorem::run(args, &reader),
+        Command::Render(args) => cli::render::run(args, &reader),
     };
     match outcome {
         Ok(code) => code,
@@ -158,8 +168,12 @@ fn run_walk(args: &WalkArgs, reader: &Reader) -> Result<ExitCode, Failure> {
 }
 
 fn run_certify(args: &cli::certify::CertifyArgs, reader: &Reader) -> Result<ExitCode, Failure> {
+    if let Some(path) = &args.vtk {
+        cli::render::check_vtu_name(path)?;
+    }
     let diagram = args.source.diagram(reader)?;
     let (certificate, seconds) = cli::certify::run(&diagram, args).map_err(|e| args.source.named(&e))?;
+    cli::certify::write_vtk(&diagram, &certificate, args)?;
     match cli::certify::write(&certificate, seconds, args.json) {
         Ok(()) => {}
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}

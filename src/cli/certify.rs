@@ -1,4 +1,5 @@
-//! `orphanfree certify SOURCE [--json] [--max-depth D] [--max-cells N] [--time-limit SECONDS]`.
+//! `orphanfree certify SOURCE [--json] [--max-depth D] [--max-cells N] [--time-limit SECONDS]
+//! [--vtk OUT.vtu [--vtk-size PX]]`.
 //!
 //! SOURCE is `INPUT.json` or `--mesh M --sol S --distance ls|dw --sites F [--domain B]`
 //! ([`super::source::Source`]).
@@ -6,7 +7,6 @@
 use clap::Args;
 use orphanfree::certify::{certify, Certificate, CertifyOptions, Verdict};
 use orphanfree::Diagram;
-use serde::Serialize;
 use std::io::{IsTerminal, Write};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -21,7 +21,7 @@ pub struct CertifyArgs {
     #[arg(long)]
     pub json: bool,
     /// How many times a root cell may be split in four.
-    #[arg(long, value_name = "D", default_value_t = 10, value_parser = clap::value_parser!(u32).range(0..=30))]
+    #[arg(long, value_name = "D", default_value_t = DEFAULT_MAX_DEPTH, value_parser = clap::value_parser!(u32).range(0..=30))]
     pub max_depth: u32,
     /// Extra refinement of the final cells, only to tighten the cover-radius bound
     /// `eps_upper` (each level costs about 4x their enclosures).
@@ -35,6 +35,26 @@ pub struct CertifyArgs {
     /// no limit).
     #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
     pub time_limit: Option<std::time::Duration>,
+    /// Also write the certificate's evidence over a raster of owner labels, with the
+    /// sites, as a VTK .vtu file for ParaView (see `render --vtk`).
+    #[arg(long, value_name = "OUT.vtu")]
+    pub vtk: Option<std::path::PathBuf>,
+    /// The --vtk raster's longer side in pixels (the shorter follows the domain).
+    #[arg(long, value_name = "PX", default_value_t = 400, requires = "vtk", value_parser = super::render::size_px)]
+    pub vtk_size: usize,
+}
+
+/// The default `--max-depth`, also used by `render --certify`.
+pub const DEFAULT_MAX_DEPTH: u32 = 10;
+
+/// Writes `--vtk OUT.vtu` when asked: the raster of `--vtk-size`, the sites and the
+/// certificate's evidence.
+pub fn write_vtk(diagram: &Diagram, certificate: &Certificate, args: &CertifyArgs) -> Result<(), crate::Failure> {
+    let Some(path) = &args.vtk else {
+        return Ok(());
+    };
+    let raster = super::render::raster_for(diagram, args.vtk_size)?;
+    super::render::write_vtk(path, diagram, &raster, Some(certificate))
 }
 
 /// A non-negative, finite number of seconds.
@@ -43,46 +63,6 @@ fn parse_seconds(text: &str) -> Result<std::time::Duration, String> {
         .parse()
         .map_err(|_| format!("{text:?} is not a number of seconds"))?;
     std::time::Duration::try_from_secs_f64(secs).map_err(|_| format!("{text:?}: seconds must be finite and >= 0"))
-}
-
-#[derive(Serialize)]
-struct WitnessJson {
-    site: usize,
-    point: [f64; 2],
-    t: f64,
-    competitor: usize,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    t_exact: Option<String>,
-}
-
-#[derive(Serialize)]
-struct OrphanJson {
-    site: usize,
-    point: [f64; 2],
-    area: f64,
-}
-
-#[derive(Serialize)]
-struct StatsJson {
-    sites: usize,
-    cells: u64,
-    cells_per_site: f64,
-    leaves: u64,
-    eps_upper: f64,
-    deepest: u32,
-    max_depth: u32,
-    /// `"cells"` or `"time"` when the budget stopped the run, `null` otherwise.
-    exhausted: Option<&'static str>,
-    seconds: f64,
-}
-
-#[derive(Serialize)]
-struct CertificateJson {
-    verdict: &'static str,
-    witnesses: Vec<WitnessJson>,
-    orphans: Vec<OrphanJson>,
-    undecided: Vec<[[f64; 2]; 2]>,
-    stats: StatsJson,
 }
 
 /// Exit status of a verdict: 0 certified, 1 orphans or not star-shaped, 3 undecided.
@@ -123,51 +103,11 @@ pub fn run(diagram: &Diagram, args: &CertifyArgs) -> Result<(Certificate, f64), 
     result.map(|c| (c, start.elapsed().as_secs_f64()))
 }
 
-fn to_json(c: &Certificate, seconds: f64) -> CertificateJson {
-    CertificateJson {
-        verdict: c.verdict.as_str(),
-        witnesses: c
-            .witnesses
-            .iter()
-            .map(|w| WitnessJson {
-                site: w.site,
-                point: w.point,
-                t: w.t,
-                competitor: w.competitor,
-                t_exact: w.t_exact.as_ref().map(|r| format!("{}/{}", r.numer(), r.denom())),
-            })
-            .collect(),
-        orphans: c
-            .orphans
-            .iter()
-            .map(|o| OrphanJson {
-                site: o.site,
-                point: o.point,
-                area: o.area,
-            })
-            .collect(),
-        undecided: c.undecided.clone(),
-        stats: StatsJson {
-            sites: (c.stats.cells as f64 / c.stats.cells_per_site).round() as usize,
-            cells: c.stats.cells,
-            cells_per_site: c.stats.cells_per_site,
-            leaves: c.stats.leaves,
-            eps_upper: c.stats.eps_upper,
-            deepest: c.stats.deepest,
-            max_depth: c.stats.max_depth,
-            exhausted: c.stats.exhausted.map(|e| e.as_str()),
-            seconds,
-        },
-    }
-}
-
 /// Writes the certificate as one JSON object or as a summary.
 pub fn write(c: &Certificate, seconds: f64, json: bool) -> std::io::Result<()> {
     let mut out = std::io::stdout().lock();
     if json {
-        let text =
-            serde_json::to_string(&to_json(c, seconds)).expect("plain structs serialize: this is a bug in orphanfree");
-        writeln!(out, "{text}")?;
+        writeln!(out, "{}", orphanfree::io::certificate::format_certificate(c, seconds))?;
         return out.flush();
     }
     let meaning = match c.verdict {

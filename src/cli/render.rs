@@ -6,11 +6,12 @@
 //! for byte: the CLI adds only the reading, the checks and the writing.
 //!
 //! The format follows the extension of `-o` (`.png` or `.svg`, any case). Evidence comes
-//! from `--certificate CERT.json` (what `certify --json` prints), which is re-verified
-//! against the diagram first
-//! ([`orphanfree::io::certificate::CertificateFile::check`]: the site count, every witness exactly, every orphan
-//! point's owner) and refused when any item fails, or from `--certify`, which runs the
-//! certificate with `certify`'s defaults. `--vtk OUT.vtu` also writes the picture's
+//! from `--certificate CERT.json` (what `certify --json` prints), or from `--certify`,
+//! which runs the certificate with `certify`'s defaults. A read certificate is
+//! re-verified against the diagram first
+//! ([`orphanfree::io::certificate::CertificateFile::check`]: the site count, every
+//! witness exactly, every orphan point's owner, the verdict against its evidence) and
+//! refused when any item fails; nothing is written then. `--vtk OUT.vtu` also writes the picture's
 //! raster, the sites and the evidence for ParaView ([`orphanfree::io::vtk`]).
 //!
 //! Exit status: 0 written (whatever the verdict); 2 bad input or usage: an unknown

@@ -276,3 +276,22 @@ proptest::proptest! {
         assert_evidence_verifies(&scaled, &c);
     }
 }
+
+#[test]
+fn at_two_to_the_minus_1000_every_witness_has_an_f64_parameter() {
+    // the walk once printed `t_exact` for most violations of the crossing example at this
+    // scale although an f64 parameter verified: the estimate of the dip's vertex
+    // underflowed, and the f64s next to the exact vertex were never tried. The dips are
+    // as wide in `t` as at scale 1, where every witness has an f64 parameter.
+    let base = load("scaled_crossing_ls_1.json");
+    let tiny = with_coordinates_scaled(&base, -1000);
+    let samples = jittered_grid(tiny.domain(), 60, 3);
+    let report = walk(&tiny, &samples, |_| {}).unwrap();
+    assert!(report.violations.len() > 50, "{}", report.violations.len());
+    for v in &report.violations {
+        assert_eq!(v.witness.t_exact, None, "{v:?}");
+        assert!(verify_witness(&tiny, &v.witness));
+    }
+    let at_one = walk(&base, &jittered_grid(base.domain(), 60, 3), |_| {}).unwrap();
+    assert_eq!(at_one.violations.len(), report.violations.len());
+}

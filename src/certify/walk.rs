@@ -383,41 +383,28 @@ pub(crate) fn candidates(t0: f64, toward: f64) -> Vec<f64> {
 fn ls_witness(diagram: &Diagram, v: usize, q: [f64; 2], w: usize) -> Witness {
     let (vp, wp) = (diagram.sites()[v], diagram.sites()[w]);
     let (tv, tw) = (diagram.site_tensor(v), diagram.site_tensor(w));
+    let witness = |t: f64, t_exact: Option<rug::Rational>| Witness {
+        site: v,
+        point: q,
+        t,
+        t_exact,
+        competitor: w,
+    };
+    let dips =
+        |t: &f64| (0.0..=1.0).contains(t) && ls_sign_at(vp, q, tv, wp, tw, &ParamValue::Float(*t)) == Sign::Negative;
     let [a, b, _] = ls_quadratic_approx(vp, q, tv, wp, tw);
     let t0 = (-b / (2.0 * a)).clamp(0.0, 1.0);
     let t0 = if t0.is_finite() { t0 } else { 0.5 };
-    for t in candidates(t0, 0.5) {
-        if (0.0..=1.0).contains(&t) && ls_sign_at(vp, q, tv, wp, tw, &ParamValue::Float(t)) == Sign::Negative {
-            return Witness {
-                site: v,
-                point: q,
-                t,
-                t_exact: None,
-                competitor: w,
-            };
-        }
+    if let Some(t) = candidates(t0, 0.5).into_iter().find(dips) {
+        return witness(t, None);
     }
     // the f64 estimate of the vertex missed (it can underflow or lose precision); the
     // exact vertex lies in the dip, and so may the f64s next to it
     let exact = ls_vertex_exact(vp, q, tv, wp, tw);
-    for t in candidates(exact.to_f64(), 0.5) {
-        if (0.0..=1.0).contains(&t) && ls_sign_at(vp, q, tv, wp, tw, &ParamValue::Float(t)) == Sign::Negative {
-            return Witness {
-                site: v,
-                point: q,
-                t,
-                t_exact: None,
-                competitor: w,
-            };
-        }
-    }
-    // the dip is narrower than the f64 spacing
-    Witness {
-        site: v,
-        point: q,
-        t: exact.to_f64(),
-        t_exact: Some(exact),
-        competitor: w,
+    match candidates(exact.to_f64(), 0.5).into_iter().find(dips) {
+        Some(t) => witness(t, None),
+        // the dip is narrower than the f64 spacing
+        None => witness(exact.to_f64(), Some(exact)),
     }
 }
 

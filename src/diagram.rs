@@ -3,10 +3,10 @@
 
 use crate::arith::{round_down, round_up, Approx, Exact, Sign};
 use crate::error::{check_finite, InputError};
-use crate::index::SiteGrid;
 use crate::metric::{check_mesh_range, lift2, Location, MetricField, Tensor, TensorAt, TensorSource};
 use crate::predicates::forms::{diff, quad};
 use crate::predicates::{distance_sign, gap_sign, gap_sign_shared, radius_sign, Lift};
+use crate::site_grid::SiteGrid;
 use std::cmp::Ordering;
 
 /// How the distance from a site to a point is measured (squared, site first).
@@ -440,7 +440,7 @@ impl Diagram {
         // farther than `best`
         let radius = self
             .distance_upper(view, p, best)
-            .map_or(f64::INFINITY, |u| crate::index::pruning_radius(u, lambda_lo));
+            .map_or(f64::INFINITY, |u| crate::site_grid::pruning_radius(u, lambda_lo));
         let mut out = Vec::new();
         if radius.is_finite() {
             let lo = [p[0] - radius, p[1] - radius];

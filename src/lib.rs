@@ -1,12 +1,78 @@
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
-#![doc = include_str!("../README.md")]
+//! Anisotropic Voronoi diagrams, decided exactly, and proofs of whether they are
+//! orphan-free.
+//!
+//! A [`Diagram`] is a set of sites in a box [`Domain`] with a [`MetricField`] and a
+//! [`Distance`]: Labelle/Shewchuk (the metric at the site) or Du/Wang (the metric at the
+//! point). Its regions are closed; a point tied between sites belongs to all of them.
+//! Every geometric decision is a sign computed exactly: a floating-point filter with a
+//! rigorous error bound, then exact rational arithmetic when the filter cannot decide
+//! (module [`arith`], predicates in [`predicates`]).
+//!
+//! # A tour
+//!
+//! Nearest sites, exactly (ties are reported):
+//!
+//! ```
+//! use orphanfree::{Diagram, Distance, Domain, MetricField, Tensor};
+//! let d = Diagram::new(
+//!     Distance::LabelleShewchuk,
+//!     Domain::unit(),
+//!     vec![[0.25, 0.5], [0.75, 0.5]],
+//!     MetricField::Uniform(Tensor::new(1.0, 0.0, 4.0)?),
+//! )?;
+//! assert_eq!(d.nearest_sites([0.5, 0.2])?, vec![0, 1]);
+//! # Ok::<(), orphanfree::InputError>(())
+//! ```
+//!
+//! The segment walk: from each sample to each of its nearest sites, an exact witness
+//! when the segment leaves the site's region ([`walk`], [`Witness`]):
+//!
+//! ```
+//! use orphanfree::{jittered_grid, verify_witness, walk, Diagram, Distance, Domain, MetricField, Tensor};
+//! let metric = MetricField::PerSite(vec![Tensor::new(1.0, 0.0, 50.0)?, Tensor::new(50.0, 0.0, 1.0)?]);
+//! let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), vec![[0.45, 0.5], [0.55, 0.5]], metric)?;
+//! let report = walk(&d, &jittered_grid(d.domain(), 30, 1), |_| {})?;
+//! assert!(report.violations.iter().all(|v| verify_witness(&d, &v.witness)));
+//! assert!(!report.no_violation());
+//! # Ok::<(), orphanfree::InputError>(())
+//! ```
+//!
+//! The whole-domain certificate: a proof that every region is star-shaped (hence has no
+//! orphan), or witnesses and proven orphans ([`certify()`], [`Certificate`], [`Verdict`];
+//! the mathematics is in `docs/certificate.md`):
+//!
+//! ```
+//! use orphanfree::{certify, CertifyOptions, Diagram, Distance, Domain, MetricField, Tensor, Verdict};
+//! let metric = MetricField::PerSite(vec![Tensor::new(1.0, 0.0, 50.0)?, Tensor::new(50.0, 0.0, 1.0)?]);
+//! let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), vec![[0.45, 0.5], [0.55, 0.5]], metric)?;
+//! let c = certify(&d, &CertifyOptions::default(), &|_, _| {})?;
+//! assert_eq!(c.verdict, Verdict::Orphans);
+//! # Ok::<(), orphanfree::InputError>(())
+//! ```
+//!
+//! Greedy asymmetric epsilon-nets, whose diagrams the paper's theorems (and, in
+//! practice, the certificate) prove orphan-free ([`NetBuilder`], module [`net`]):
+//!
+//! ```
+//! use orphanfree::net::StopAt;
+//! use orphanfree::{certify, CertifyOptions, Diagram, Distance, Domain, MetricField, NetBuilder, Tensor, Verdict};
+//! let metric = MetricField::Uniform(Tensor::new(4.0, 1.0, 1.0)?);
+//! let net = NetBuilder::new(Distance::DuWang, Domain::unit(), &metric).stop(StopAt::Count(50)).build()?;
+//! let d = Diagram::new(Distance::DuWang, Domain::unit(), net.sites, metric)?;
+//! assert_eq!(certify(&d, &CertifyOptions::default(), &|_, _| {})?.verdict, Verdict::Certified);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! File formats (JSON, Medit `.mesh`/`.sol`, VTK) are in `io` and pictures in `render`,
+//! behind the default features `cli` and `render`. The README describes the command-line
+//! tool and the measured performance.
 
 pub mod arith;
 pub mod certify;
 mod diagram;
 mod error;
-mod index;
 #[cfg(feature = "cli")]
 pub mod io;
 pub mod metric;
@@ -16,10 +82,14 @@ pub mod predicates;
 pub mod render;
 mod samples;
 mod scaling;
+mod site_grid;
 
 pub use arith::Sign;
-pub use certify::{verify_witness, walk, SegmentVerdict, Violation, WalkReport, Witness};
+pub use certify::{
+    certify, verify_witness, walk, Certificate, CertifyOptions, SegmentVerdict, Verdict, Violation, WalkReport, Witness,
+};
 pub use diagram::{Diagram, Distance, Domain};
 pub use error::InputError;
 pub use metric::{Mesh, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor};
+pub use net::NetBuilder;
 pub use samples::{jittered_grid, jittered_grid_for};

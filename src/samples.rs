@@ -26,16 +26,8 @@ use crate::{Domain, MetricField};
 /// # Ok::<(), orphanfree::InputError>(())
 /// ```
 pub fn jittered_grid(domain: &Domain, n: usize, seed: u64) -> Vec<[f64; 2]> {
-    let mut state = seed;
-    let mut next = move || {
-        // SplitMix64
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = SplitMix64(seed);
+    let mut next = move || rng.next_unit();
     let (lo, hi) = (domain.min(), domain.max());
     let mut out = Vec::with_capacity(n * n);
     for j in 0..n {
@@ -89,4 +81,21 @@ pub fn jittered_grid_for(domain: &Domain, metric: &MetricField, n: usize, seed: 
         }
     }
     points
+}
+
+/// The SplitMix64 generator (Steele, Lea and Flood), for reproducible jitter and
+/// sampling: uniform numbers in `[0, 1)` with 53 random bits.
+#[derive(Clone, Debug)]
+pub(crate) struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    /// The next number in `[0, 1)`.
+    pub fn next_unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
 }

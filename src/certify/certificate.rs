@@ -203,9 +203,13 @@ enum Model {
     PerSite(Vec<[Interval; 3]>),
     /// One tensor for every site and point (uniform Du/Wang).
     Shared([Interval; 3]),
-    /// The metric at the point, piecewise linear (Du/Wang); `continuous` is false for a
-    /// piecewise-constant field, whose boundaries [`super::jumps`] checks instead.
-    Linear(LinearModel, bool),
+    /// The metric at the point, piecewise linear (Du/Wang): the radial criterion is
+    /// checked in every cell.
+    Linear(LinearModel),
+    /// The metric at the point, piecewise constant (Du/Wang), as a linear model with
+    /// constant elements: inside elements nothing is to prove, and [`super::jumps`]
+    /// checks the element boundaries.
+    Constant(LinearModel),
 }
 
 impl Model {
@@ -213,7 +217,9 @@ impl Model {
         match self {
             Model::PerSite(ts) => &ts[s],
             Model::Shared(t) => t,
-            Model::Linear(..) => unreachable!("linear models have no constant tensor: this is a bug in orphanfree"),
+            Model::Linear(_) | Model::Constant(_) => {
+                unreachable!("mesh models have no tensor per site: this is a bug in orphanfree")
+            }
         }
     }
 }
@@ -359,7 +365,7 @@ struct Run<'a> {
     max_depth: u32,
     cover_depth: u32,
     /// Sites with the same class have the same (plain, input) tensor.
-    tensor_class: Vec<u32>,
+    tensor_class: Vec<TensorClass>,
     /// Second pass: record the leaves of these sites.
     record: Option<&'a HashSet<usize>>,
     /// Cells and time left.
@@ -381,13 +387,13 @@ impl Run<'_> {
     /// Whether a cleared cell is still split, only to tighten the cover bound (for the
     /// piecewise-constant Du/Wang model, whose cells are otherwise never refined).
     fn refine_for_cover(&self, cell: &Cell, kept: &[usize]) -> bool {
-        matches!(self.model, Model::Linear(_, false)) && kept.len() > 1 && cell.depth < self.max_depth.min(COVER_DEPTH)
+        matches!(self.model, Model::Constant(_)) && kept.len() > 1 && cell.depth < self.max_depth.min(COVER_DEPTH)
     }
 
     /// The metric under each triangle meeting the cell (piecewise-linear models only).
     fn local(&self, cell: &Cell, c: [f64; 2], h: [f64; 2]) -> Vec<LocalMetric> {
         match &self.model {
-            Model::Linear(m, _) => m.local(cell.lo, cell.hi, c, h),
+            Model::Linear(m) | Model::Constant(m) => m.local(cell.lo, cell.hi, c, h),
             _ => Vec::new(),
         }
     }
@@ -403,7 +409,7 @@ impl Run<'_> {
     fn candidate(&self, s: usize, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> (Candidate, Interval) {
         let b = offset(c, self.site(s));
         match &self.model {
-            Model::Linear(..) => {
+            Model::Linear(_) | Model::Constant(_) => {
                 // every point of the cell lies in a triangle meeting it, whose tensor
                 // enclosure covers the metric there: the union of those encloses the
                 // metric on the whole cell, and one centred form uses it
@@ -469,8 +475,10 @@ impl Run<'_> {
         let (dv, dw) = match (&v.form, &w.form) {
             (Some(dv), Some(dw)) => (dv, dw),
             _ => {
-                let Model::Linear(_, continuous) = self.model else {
-                    unreachable!("per-site and shared models keep centred forms: this is a bug in orphanfree")
+                let continuous = match self.model {
+                    Model::Linear(_) => true,
+                    Model::Constant(_) => false,
+                    _ => unreachable!("per-site and shared models keep centred forms: this is a bug in orphanfree"),
                 };
                 return self.pair_linear(v.site, w.site, c, h, local, continuous);
             }
@@ -484,7 +492,7 @@ impl Run<'_> {
         if g.is_negative() {
             return Pair::Dominated(v);
         }
-        if self.tensor_class[v] == self.tensor_class[w] {
+        if self.tensor_class[v].same(self.tensor_class[w]) {
             // one tensor Q for both: g_vw = 2 (p - v)^T Q f + f^T Q f with f = v - w, so on
             // the bisector the half radial derivative (p - v)^T Q f is -f^T Q f / 2 < 0,
             // and likewise for w: the criterion holds identically
@@ -519,7 +527,7 @@ impl Run<'_> {
             return (0..n).collect();
         }
         // outside this margin, d_s >= lambda_lo |p - s|^2 > u >= d_first on the whole cell
-        let r = crate::index::pruning_radius(u, self.lambda_lo);
+        let r = crate::site_grid::pruning_radius(u, self.lambda_lo);
         let mut out = Vec::new();
         self.diagram.grid().for_each_in_box(
             [cell.lo[0] - r, cell.lo[1] - r],
@@ -809,12 +817,28 @@ fn radial_criterion(g: &Centered, a: &[Interval; 2], b: &[Interval; 2], h: [f64;
     g.radial(b).range_where_zero(g, h).is_negative() && g.radial(a).range_where_zero(g, h).is_positive()
 }
 
+/// Which sites share one tensor (for the shortcut of [`Run::pair`]).
+#[derive(Clone, Copy, Debug)]
+enum TensorClass {
+    /// A plain input tensor, numbered by its value: equal numbers, identical tensors.
+    Plain(u32),
+    /// An interpolated tensor, never treated as shared.
+    Interpolated,
+}
+
+impl TensorClass {
+    /// Whether both sites are known to have the same tensor.
+    fn same(self, other: TensorClass) -> bool {
+        matches!((self, other), (TensorClass::Plain(a), TensorClass::Plain(b)) if a == b)
+    }
+}
+
 /// Equal classes mean identical plain tensors (Labelle/Shewchuk site tensors, or the one
 /// tensor of a uniform Du/Wang metric); interpolated tensors get classes of their own.
-fn tensor_classes(diagram: &Diagram) -> Vec<u32> {
+fn tensor_classes(diagram: &Diagram) -> Vec<TensorClass> {
     let n = diagram.sites().len();
     if diagram.distance() == Distance::DuWang {
-        return vec![0; n];
+        return vec![TensorClass::Plain(0); n];
     }
     let mut seen: std::collections::HashMap<[u64; 3], u32> = std::collections::HashMap::new();
     (0..n)
@@ -822,9 +846,9 @@ fn tensor_classes(diagram: &Diagram) -> Vec<u32> {
             crate::metric::TensorSource::Plain(t) => {
                 let key = t.entries().map(|x| (x + 0.0).to_bits());
                 let next = seen.len() as u32;
-                *seen.entry(key).or_insert(next)
+                TensorClass::Plain(*seen.entry(key).or_insert(next))
             }
-            crate::metric::TensorSource::Interpolated { .. } => u32::MAX - s as u32,
+            crate::metric::TensorSource::Interpolated { .. } => TensorClass::Interpolated,
         })
         .collect()
 }
@@ -917,14 +941,12 @@ fn model(diagram: &Diagram) -> Model {
                 .collect(),
         ),
         (Distance::DuWang, MetricField::Uniform(t)) => Model::Shared(t.lift()),
-        (Distance::DuWang, MetricField::PiecewiseLinear(f)) => Model::Linear(
-            LinearModel::new(f, diagram.domain().min(), diagram.domain().max()),
-            true,
-        ),
-        (Distance::DuWang, MetricField::PiecewiseConstant(f)) => Model::Linear(
-            LinearModel::constant(f, diagram.domain().min(), diagram.domain().max()),
-            false,
-        ),
+        (Distance::DuWang, MetricField::PiecewiseLinear(f)) => {
+            Model::Linear(LinearModel::new(f, diagram.domain().min(), diagram.domain().max()))
+        }
+        (Distance::DuWang, MetricField::PiecewiseConstant(f)) => {
+            Model::Constant(LinearModel::constant(f, diagram.domain().min(), diagram.domain().max()))
+        }
         (Distance::DuWang, MetricField::PerSite(_)) => {
             unreachable!("per-site metrics are rejected for Du/Wang: this is a bug in orphanfree")
         }

@@ -100,7 +100,7 @@ impl Checker<'_> {
         let u = range(first).hi();
         let mut pool = Vec::new();
         if self.lambda_lo > 0.0 && u.is_finite() {
-            let r = crate::index::pruning_radius(u, self.lambda_lo);
+            let r = crate::site_grid::pruning_radius(u, self.lambda_lo);
             self.diagram
                 .grid()
                 .for_each_in_box([lo[0] - r, lo[1] - r], [hi[0] + r, hi[1] + r], |s| pool.push(s));

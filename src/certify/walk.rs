@@ -268,7 +268,7 @@ pub(crate) fn competitors(diagram: &Diagram, v: usize, q: [f64; 2]) -> Vec<usize
             // d_v(p(t)) = t^2 d_v(q) <= d_v(q) <= U, and d_w(p) >= lambda_lo |p - w|^2
             let view = crate::diagram::View::PerSite;
             diagram.distance_upper(&view, q, v).map_or(f64::INFINITY, |u| {
-                crate::index::pruning_radius(u, diagram.site_lambda_lo())
+                crate::site_grid::pruning_radius(u, diagram.site_lambda_lo())
             })
         }
         Distance::DuWang => {
@@ -278,7 +278,7 @@ pub(crate) fn competitors(diagram: &Diagram, v: usize, q: [f64; 2]) -> Vec<usize
             let d = |a: f64, b: f64| Interval::from_f64(a).sub(&Interval::from_f64(b));
             let (ex, ey) = (d(q[0], vp[0]), d(q[1], vp[1]));
             let u = ex.square().add(&ey.square()).mul(&Interval::from_f64(hi)).hi();
-            crate::index::pruning_radius(u, lo)
+            crate::site_grid::pruning_radius(u, lo)
         }
     };
     let mut out = Vec::new();

@@ -100,7 +100,7 @@ pub(crate) fn box_around(p: [f64; 2], r: f64) -> ([f64; 2], [f64; 2]) {
 }
 
 // the one pruning radius of the crate, with its proof, lives beside the site grid
-pub(crate) use crate::index::pruning_radius;
+pub(crate) use crate::site_grid::pruning_radius;
 
 #[cfg(test)]
 mod tests {

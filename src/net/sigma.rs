@@ -269,17 +269,12 @@ fn spectral_norm(x: [f64; 4]) -> f64 {
     ((f + (f * f - 4.0 * det * det).max(0.0).sqrt()) / 2.0).sqrt()
 }
 
-/// SplitMix64 uniform numbers in `[0, 1)`.
-struct Rng(u64);
+/// Uniform points for the sampled sigma estimate.
+struct Rng(crate::samples::SplitMix64);
 
 impl Rng {
     fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
+        self.0.next_unit()
     }
 
     fn in_domain(&mut self, d: &Domain) -> [f64; 2] {
@@ -311,7 +306,7 @@ fn diameter(c: &[[f64; 2]; 3]) -> f64 {
 
 /// Calls `f(a, b)` for the sampled pairs of [`SigmaSamples`] (both in the domain).
 fn for_each_pair(mesh: Option<&Mesh>, domain: &Domain, samples: &SigmaSamples, mut f: impl FnMut([f64; 2], [f64; 2])) {
-    let mut rng = Rng(samples.seed);
+    let mut rng = Rng(crate::samples::SplitMix64(samples.seed));
     for _ in 0..samples.pairs {
         let (a, b) = (rng.in_domain(domain), rng.in_domain(domain));
         f(a, b);

@@ -18,7 +18,7 @@ mod samples;
 mod scaling;
 
 pub use arith::Sign;
-pub use certify::{verify_witness, walk, SegmentVerdict, Violation, WalkReport, Witness};
+pub use certify::{verify_witness, walk, walk_stream, SegmentVerdict, Violation, WalkReport, WalkSummary, Witness};
 pub use diagram::{Diagram, Distance, Domain};
 pub use error::InputError;
 pub use metric::{Mesh, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor};

@@ -9,7 +9,7 @@ mod cli;
 
 use clap::{Args, Parser, Subcommand};
 use orphanfree::io::{IoError, Reader, MAX_INPUT_BYTES};
-use orphanfree::{Diagram, InputError, WalkReport};
+use orphanfree::WalkReport;
 use serde::Serialize;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -139,20 +139,26 @@ fn main() -> ExitCode {
 
 fn run_walk(args: &WalkArgs, reader: &Reader) -> Result<ExitCode, Failure> {
     let diagram = args.source.diagram(reader)?;
-    let samples = match &args.samples {
-        Some(path) => reader.samples(path).map_err(|e| io_failure(path, e))?,
+    let show = !args.json && std::io::stderr().is_terminal();
+    let report = match &args.samples {
+        // read in batches: the samples are never all in memory, the violations are
+        Some(path) => {
+            let stream = reader.sample_stream(path).map_err(|e| io_failure(path, e))?;
+            let mut violations = Vec::new();
+            let summary = orphanfree::walk_stream(&diagram, stream, |v| violations.push(v), progress(show, None))
+                .map_err(|e| io_failure(path, e));
+            end_progress(show);
+            summary?.with_violations(violations)
+        }
         None => {
             let n = args.grid.unwrap_or(DEFAULT_GRID) as usize;
-            orphanfree::jittered_grid_for(diagram.domain(), diagram.metric(), n, args.seed)
+            let samples = orphanfree::jittered_grid_for(diagram.domain(), diagram.metric(), n, args.seed);
+            let report = orphanfree::walk(&diagram, &samples, progress(show, Some(samples.len())));
+            end_progress(show);
+            // the grid is valid by construction (`jittered_grid_for`): never the user's input
+            report.unwrap_or_else(|e| panic!("the generated grid was rejected ({e}): this is a bug in orphanfree"))
         }
     };
-    let report = walk_with_progress(&diagram, &samples, !args.json && std::io::stderr().is_terminal()).map_err(
-        |e| match &args.samples {
-            Some(path) => Failure(format!("{}: {e}", path.display())),
-            // the grid is valid by construction (`jittered_grid_for`): never the user's input
-            None => panic!("the generated grid was rejected ({e}): this is a bug in orphanfree"),
-        },
-    )?;
     let written = if args.json {
         write_json(&report)
     } else {
@@ -190,31 +196,32 @@ fn io_failure(path: &Path, e: IoError) -> Failure {
     }
 }
 
-/// Runs the walk, showing `\r`-updated progress on stderr when `show` is set.
-fn walk_with_progress(diagram: &Diagram, samples: &[[f64; 2]], show: bool) -> Result<WalkReport, InputError> {
-    let total = samples.len();
+/// A progress callback showing `\r`-updated progress on stderr when `show` is set (out
+/// of `total` samples when known).
+fn progress(show: bool, total: Option<usize>) -> impl FnMut(usize) {
     let mut stderr = std::io::stderr();
-    let report = orphanfree::walk(diagram, samples, |done| {
+    move |done| {
         if show {
-            let percent = (done * 100).checked_div(total).unwrap_or(100);
             // progress is a courtesy: a failed write must not stop the walk
-            let _ = write!(stderr, "\rwalking: {done}/{total} samples ({percent}%)");
+            let _ = match total {
+                Some(total) => {
+                    let percent = (done * 100).checked_div(total).unwrap_or(100);
+                    write!(stderr, "\rwalking: {done}/{total} samples ({percent}%)")
+                }
+                None => write!(stderr, "\rwalking: {done} samples"),
+            };
             let _ = stderr.flush();
         }
-    });
+    }
+}
+
+/// Clears the progress line.
+fn end_progress(show: bool) {
     if show {
+        let mut stderr = std::io::stderr();
         let _ = write!(stderr, "\r{:60}\r", "");
         let _ = stderr.flush();
     }
-    report
-}
-
-/// The `--json` output; field order is the key order.
-#[derive(Serialize)]
-struct WalkJson {
-    verdict: &'static str,
-    samples: usize,
-    violations: Vec<ViolationJson>,
 }
 
 #[derive(Serialize)]
@@ -237,31 +244,40 @@ fn verdict(report: &WalkReport) -> &'static str {
     }
 }
 
+/// The `--json` output, `{"verdict": ..., "samples": n, "violations": [...]}` on one line
+/// (these keys in this order), written element by element.
 fn write_json(report: &WalkReport) -> std::io::Result<()> {
-    let out = WalkJson {
-        verdict: verdict(report),
-        samples: report.samples,
-        violations: report
-            .violations
-            .iter()
-            .map(|v| ViolationJson {
-                sample: v.sample,
-                point: v.witness.point,
-                site: v.witness.site,
-                competitor: v.witness.competitor,
-                t: v.witness.t,
-                t_exact: v
-                    .witness
-                    .t_exact
-                    .as_ref()
-                    .map(|r| format!("{}/{}", r.numer(), r.denom())),
-            })
-            .collect(),
-    };
-    let text = serde_json::to_string(&out).expect("plain structs serialize: this is a bug in orphanfree");
-    let mut stdout = std::io::stdout().lock();
-    writeln!(stdout, "{text}")?;
-    stdout.flush()
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    out.write_all(b"{\"verdict\":")?;
+    json_value(&mut out, &verdict(report))?;
+    out.write_all(b",\"samples\":")?;
+    json_value(&mut out, &report.samples)?;
+    out.write_all(b",\"violations\":[")?;
+    for (k, v) in report.violations.iter().enumerate() {
+        if k > 0 {
+            out.write_all(b",")?;
+        }
+        let element = ViolationJson {
+            sample: v.sample,
+            point: v.witness.point,
+            site: v.witness.site,
+            competitor: v.witness.competitor,
+            t: v.witness.t,
+            t_exact: v
+                .witness
+                .t_exact
+                .as_ref()
+                .map(|r| format!("{}/{}", r.numer(), r.denom())),
+        };
+        json_value(&mut out, &element)?;
+    }
+    out.write_all(b"]}\n")?;
+    out.flush()
+}
+
+/// Writes `value` as compact JSON, as serde_json writes it inside a larger value.
+fn json_value<T: Serialize>(out: &mut impl Write, value: &T) -> std::io::Result<()> {
+    serde_json::to_writer(out, value).map_err(std::io::Error::from)
 }
 
 fn write_summary(report: &WalkReport) -> std::io::Result<()> {

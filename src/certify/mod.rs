@@ -13,5 +13,5 @@ mod witness;
 
 pub use budget::Exhausted;
 pub use certificate::{certify, Certificate, CertifyOptions, CertifyStats, Orphan, Verdict};
-pub use walk::{verify_witness, walk, SegmentVerdict, Violation, WalkReport};
+pub use walk::{verify_witness, walk, walk_stream, SegmentVerdict, Violation, WalkReport, WalkSummary};
 pub use witness::Witness;

@@ -109,7 +109,9 @@ fn walk_chunk(diagram: &Diagram, chunk: &[[f64; 2]], first: usize) -> ChunkRepor
 /// assembled in sample order, so it is the same for every number of threads.
 /// `progress(done)` is called on the calling thread every 65,536 samples and at the end.
 /// The stage counters of the report add up every thread's decisions; a walk inside
-/// [`crate::arith::with_exact_only`] is exact-only on every thread.
+/// [`crate::arith::with_exact_only`] is exact-only on every thread. An invalid sample
+/// is an error naming the first one ([`Diagram::check_point`]); the samples before its
+/// batch of 65,536 have been walked by then (the result is the same, only the time).
 ///
 /// ```
 /// use orphanfree::{walk, Diagram, Distance, Domain, MetricField, Tensor};
@@ -125,40 +127,140 @@ fn walk_chunk(diagram: &Diagram, chunk: &[[f64; 2]], first: usize) -> ChunkRepor
 /// }
 /// # Ok::<(), orphanfree::InputError>(())
 /// ```
-pub fn walk(
-    diagram: &Diagram,
-    samples: &[[f64; 2]],
-    mut progress: impl FnMut(usize),
-) -> Result<WalkReport, InputError> {
-    for (k, &q) in samples.iter().enumerate() {
-        diagram.check_point(|| format!("sample {k}"), q)?;
+pub fn walk(diagram: &Diagram, samples: &[[f64; 2]], progress: impl FnMut(usize)) -> Result<WalkReport, InputError> {
+    let mut violations = Vec::new();
+    let summary = walk_batches(
+        diagram,
+        samples.chunks(BATCH).map(Ok::<_, InputError>),
+        |v| violations.push(v),
+        progress,
+    )?;
+    Ok(summary.with_violations(violations))
+}
+
+/// What [`walk_stream`] returns: a [`WalkReport`] without the violations, which went to
+/// the caller one by one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WalkSummary {
+    /// How many samples were walked.
+    pub samples: usize,
+    /// How many segments `[v, q]` were decided (as [`WalkReport::segments`]).
+    pub segments: u64,
+    /// How many violations were delivered.
+    pub violations: usize,
+    /// How many signs the filter and the exact stage decided.
+    pub stages: StageCounts,
+    /// How many (segment, competitor) pairs were decided by the predicates.
+    pub competitors: u64,
+}
+
+impl WalkSummary {
+    /// The report with the violations delivered (in sample order).
+    pub fn with_violations(self, violations: Vec<Violation>) -> WalkReport {
+        debug_assert_eq!(violations.len(), self.violations);
+        WalkReport {
+            samples: self.samples,
+            segments: self.segments,
+            violations,
+            stages: self.stages,
+            competitors: self.competitors,
+        }
     }
+}
+
+/// Walks samples that arrive in batches (for example from
+/// `orphanfree::io::SampleStream`), holding one batch at a time: the same walk as [`walk`]
+/// on their concatenation, with sample indices counted across batches.
+///
+/// `on_violation` receives every violation in sample order, as soon as its batch is
+/// walked; `progress(done)` is called after each batch and at the end. A batch may have
+/// any length (each is walked in parallel in chunks of 1024 samples).
+///
+/// Errors: the first `Err` batch, or an invalid sample ([`Diagram::check_point`], named
+/// by its index in the whole stream). In the second case the rest of the stream is read
+/// first (and not walked), so that an error in the stream itself takes precedence, as it
+/// does when a whole file is parsed before the walk. Memory: one batch and its
+/// violations.
+///
+/// ```
+/// use orphanfree::{walk, walk_stream, Diagram, Distance, Domain, MetricField, Tensor};
+/// let sites = vec![[0.45, 0.5], [0.55, 0.5]];
+/// let metric = MetricField::PerSite(vec![Tensor::new(1.0, 0.0, 50.0)?, Tensor::new(50.0, 0.0, 1.0)?]);
+/// let diagram = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, metric)?;
+/// let samples = orphanfree::jittered_grid(diagram.domain(), 20, 1);
+/// let batches = samples.chunks(7).map(|c| Ok::<_, orphanfree::InputError>(c.to_vec()));
+/// let mut found = Vec::new();
+/// let summary = walk_stream(&diagram, batches, |v| found.push(v), |_| {})?;
+/// assert_eq!(summary.with_violations(found), walk(&diagram, &samples, |_| {})?);
+/// # Ok::<(), orphanfree::InputError>(())
+/// ```
+pub fn walk_stream<B, E>(
+    diagram: &Diagram,
+    batches: impl IntoIterator<Item = Result<B, E>>,
+    on_violation: impl FnMut(Violation),
+    progress: impl FnMut(usize),
+) -> Result<WalkSummary, E>
+where
+    B: AsRef<[[f64; 2]]>,
+    E: From<InputError>,
+{
+    walk_batches(diagram, batches, on_violation, progress)
+}
+
+/// The loop of [`walk`] and [`walk_stream`].
+fn walk_batches<B, E>(
+    diagram: &Diagram,
+    batches: impl IntoIterator<Item = Result<B, E>>,
+    mut on_violation: impl FnMut(Violation),
+    mut progress: impl FnMut(usize),
+) -> Result<WalkSummary, E>
+where
+    B: AsRef<[[f64; 2]]>,
+    E: From<InputError>,
+{
     let exact_only = is_exact_only();
-    let mut report = WalkReport {
-        samples: samples.len(),
+    let mut summary = WalkSummary {
+        samples: 0,
         segments: 0,
-        violations: Vec::new(),
+        violations: 0,
         stages: StageCounts::default(),
         competitors: 0,
     };
-    for (b, batch) in samples.chunks(BATCH).enumerate() {
+    let mut batches = batches.into_iter();
+    while let Some(batch) = batches.next() {
+        let batch = batch?;
+        let batch = batch.as_ref();
+        let first = summary.samples;
+        if let Some(e) = batch
+            .iter()
+            .enumerate()
+            .find_map(|(k, &q)| diagram.check_point(|| format!("sample {}", first + k), q).err())
+        {
+            // an error in the rest of the stream comes first
+            for rest in batches {
+                rest?;
+            }
+            return Err(e.into());
+        }
         let parts: Vec<ChunkReport> = batch
             .par_chunks(CHUNK)
             .enumerate()
-            .map(|(c, chunk)| with_exact_only_if(exact_only, || walk_chunk(diagram, chunk, b * BATCH + c * CHUNK)))
+            .map(|(c, chunk)| with_exact_only_if(exact_only, || walk_chunk(diagram, chunk, first + c * CHUNK)))
             .collect();
         for part in parts {
-            report.segments += part.segments;
-            report.competitors += part.competitors;
-            report.violations.extend(part.violations);
-            report.stages = report.stages.plus(&part.stages);
+            summary.segments += part.segments;
+            summary.competitors += part.competitors;
+            summary.violations += part.violations.len();
+            summary.stages = summary.stages.plus(&part.stages);
+            part.violations.into_iter().for_each(&mut on_violation);
         }
-        progress((b * BATCH + batch.len()).min(samples.len()));
+        summary.samples += batch.len();
+        progress(summary.samples);
     }
-    if samples.is_empty() {
+    if summary.samples == 0 {
         progress(0);
     }
-    Ok(report)
+    Ok(summary)
 }
 
 /// Whether a segment from a site stays in its closed region.

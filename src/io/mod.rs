@@ -28,7 +28,8 @@
 //!
 //! `net` is optional, and so is `sites` for readers that need no diagram
 //! ([`parse_parts`]); [`format_input`] writes the format back, every number exactly. The
-//! sample format (`SAMPLES.json`) is `{"samples": [[x, y], ...]}`. Unknown fields are
+//! sample format (`SAMPLES.json`) is `{"samples": [[x, y], ...]}`, read whole
+//! ([`Reader::samples`]) or in batches in bounded memory ([`SampleStream`]). Unknown fields are
 //! rejected everywhere, so a misspelt key is an error rather than a silently ignored
 //! setting. Numbers are read with correct rounding (each decimal becomes
 //! the nearest `f64`), so a value printed by `orphanfree` reads back exactly.
@@ -47,6 +48,7 @@ pub mod certificate;
 mod json;
 pub mod medit;
 mod read;
+mod samples_stream;
 pub mod vtk;
 
 pub use json::{
@@ -54,6 +56,7 @@ pub use json::{
     InputParts, NetInfo,
 };
 pub use read::{Reader, MAX_INPUT_BYTES};
+pub use samples_stream::{SampleStream, SamplesSyntax};
 pub use vtk::{vtu_bytes, vtu_model, write_vtu, VtkCellKind};
 
 use crate::InputError;
@@ -111,6 +114,18 @@ pub enum IoError {
         /// What is wrong with it.
         reason: &'static str,
     },
+    /// A samples file read as a stream ([`SampleStream`]) is not
+    /// `{"samples": [[x, y], ...]}` at this line and column.
+    Samples {
+        /// The file.
+        path: PathBuf,
+        /// The line, from 1.
+        line: usize,
+        /// The column in bytes, from 1.
+        column: usize,
+        /// What is wrong, and what was expected.
+        syntax: SamplesSyntax,
+    },
     /// The content has the right shape but the library rejected it; the error names the
     /// item (a site, a tensor, a triangle, ...).
     Input(InputError),
@@ -154,6 +169,16 @@ impl fmt::Display for IoError {
                 "{}: invalid JSON at line {line} column {column} (byte {byte:#04x}): {reason}",
                 path.display()
             ),
+            IoError::Samples {
+                path,
+                line,
+                column,
+                syntax,
+            } => write!(
+                f,
+                "{}: invalid samples file at line {line} column {column}: {syntax}",
+                path.display()
+            ),
             IoError::Input(e) => write!(f, "{e}"),
             IoError::Medit(e) => write!(f, "{e}"),
         }
@@ -167,7 +192,7 @@ impl std::error::Error for IoError {
             IoError::Json { source, .. } => Some(source),
             IoError::Input(e) => Some(e),
             IoError::Medit(e) => Some(e),
-            IoError::TooLarge { .. } | IoError::NotJson { .. } => None,
+            IoError::TooLarge { .. } | IoError::NotJson { .. } | IoError::Samples { .. } => None,
         }
     }
 }

@@ -19,9 +19,12 @@
 
 use super::certificate::parse_certificate_from;
 use super::json::{parse_parts_from, parse_samples_from, parse_sites_from};
-use super::{Input, InputParts, IoError};
+use super::{Input, InputParts, IoError, SampleStream};
 use std::io::Read;
 use std::path::Path;
+
+/// The message of an invalid UTF-8 sequence.
+pub(super) const NOT_UTF8: &str = "invalid UTF-8 (the text must be UTF-8)";
 
 /// The default limit of [`Reader::max_bytes`]: 1 GiB.
 pub const MAX_INPUT_BYTES: u64 = 1 << 30;
@@ -87,6 +90,23 @@ impl Reader {
         parse_samples_from(&self.text(path)?, Some(path))
     }
 
+    /// Opens a `SAMPLES.json` for reading in batches ([`SampleStream`]): the same
+    /// samples and the same errors as [`Reader::samples`], in bounded memory. A regular
+    /// file larger than the limit is refused here, before anything is read.
+    pub fn sample_stream(&self, path: &Path) -> Result<SampleStream<std::fs::File>, IoError> {
+        let file = std::fs::File::open(path).map_err(|source| IoError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        if file.metadata().is_ok_and(|m| m.is_file() && m.len() > self.max_bytes) {
+            return Err(IoError::TooLarge {
+                path: path.to_path_buf(),
+                limit: self.max_bytes,
+            });
+        }
+        Ok(SampleStream::new(file, path, self.max_bytes))
+    }
+
     /// Reads a sites file, `{"sites": [[x, y], ...]}` (the points only: whether they are
     /// valid sites is decided by [`crate::Diagram::new`]); errors name the file.
     pub fn sites(&self, path: &Path) -> Result<Vec<[f64; 2]>, IoError> {
@@ -112,7 +132,7 @@ impl Reader {
                 line: at.line,
                 column: at.column,
                 byte: rest.first().copied().unwrap_or_default(),
-                reason: "invalid UTF-8 (the text must be UTF-8)",
+                reason: NOT_UTF8,
             }
             .error(path)
         })
@@ -159,9 +179,10 @@ impl Reader {
 
 /// The position of the bytes scanned so far, and whether the first non-whitespace byte
 /// has been seen.
-struct Scan {
-    line: usize,
-    column: usize,
+#[derive(Clone, Copy)]
+pub(super) struct Scan {
+    pub(super) line: usize,
+    pub(super) column: usize,
     started: bool,
 }
 
@@ -176,15 +197,15 @@ impl Default for Scan {
 }
 
 /// Where and why reading stopped.
-struct Stop {
-    line: usize,
-    column: usize,
-    byte: u8,
-    reason: &'static str,
+pub(super) struct Stop {
+    pub(super) line: usize,
+    pub(super) column: usize,
+    pub(super) byte: u8,
+    pub(super) reason: &'static str,
 }
 
 impl Stop {
-    fn error(self, path: &Path) -> IoError {
+    pub(super) fn error(self, path: &Path) -> IoError {
         IoError::NotJson {
             path: path.to_path_buf(),
             line: self.line,
@@ -197,7 +218,7 @@ impl Stop {
 
 impl Scan {
     /// Checks `bytes`, which follow those already scanned.
-    fn check(&mut self, bytes: &[u8]) -> Result<(), Stop> {
+    pub(super) fn check(&mut self, bytes: &[u8]) -> Result<(), Stop> {
         for &b in bytes {
             let whitespace = matches!(b, b' ' | b'\t' | b'\n' | b'\r');
             let reason = if !self.started && !whitespace && b != b'{' {
@@ -222,7 +243,7 @@ impl Scan {
     }
 
     /// Moves past `bytes` without checking them.
-    fn advance(&mut self, bytes: &[u8]) {
+    pub(super) fn advance(&mut self, bytes: &[u8]) {
         for &b in bytes {
             self.step(b);
         }

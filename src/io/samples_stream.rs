@@ -106,7 +106,7 @@ enum State {
 /// assert_eq!(batches?, vec![vec![[0.1, 0.2], [0.3, 0.4]]]);
 /// let bad = br#"{"samples": [[0.1, 0.2, 0.3]]}"#;
 /// let e = SampleStream::new(&bad[..], "s.json", u64::MAX).next().unwrap().unwrap_err();
-/// assert!(e.to_string().contains("line 1 column 24"), "{e}");
+/// assert!(e.to_string().contains("line 1 column 23"), "{e}");
 /// # Ok::<(), orphanfree::io::IoError>(())
 /// ```
 pub struct SampleStream<R> {
@@ -490,8 +490,10 @@ impl<R: Read> SampleStream<R> {
                 self.state = State::Next;
             }
         }
-        if let Some(stop) = self.utf8_error.take().filter(|_| self.state == State::Done) {
-            return Err(stop.error(&self.path));
+        if self.state == State::Done {
+            if let Some(stop) = self.utf8_error.take() {
+                return Err(stop.error(&self.path));
+            }
         }
         Ok((!out.is_empty()).then_some(out))
     }

@@ -86,7 +86,8 @@ mod site_grid;
 
 pub use arith::Sign;
 pub use certify::{
-    certify, verify_witness, walk, Certificate, CertifyOptions, SegmentVerdict, Verdict, Violation, WalkReport, Witness,
+    certify, verify_witness, walk, walk_stream, Certificate, CertifyOptions, SegmentVerdict, Verdict, Violation,
+    WalkReport, WalkSummary, Witness,
 };
 pub use diagram::{Diagram, Distance, Domain};
 pub use error::InputError;

@@ -82,7 +82,9 @@ proptest! {
         queries in proptest::collection::vec(site(), 1..30),
     ) {
         // invalid combinations (per-site with DW, LS site on a tensor jump) are errors
-        let Ok(d) = build(&kind, distance, sites, &tensors) else { return Ok(()) };
+        let built = build(&kind, distance, sites, &tensors);
+        prop_assume!(built.is_ok());
+        let d = built.unwrap();
         for q in queries {
             let fast = d.nearest_sites(q).unwrap();
             prop_assert_eq!(&fast, &d.nearest_sites_brute(q).unwrap());
@@ -96,7 +98,9 @@ proptest! {
         kind in kind(), distance in distance(), sites in sites(12),
         tensors in proptest::collection::vec(tensor(), 1..6), seed in 0u64..1000,
     ) {
-        let Ok(d) = build(&kind, distance, sites, &tensors) else { return Ok(()) };
+        let built = build(&kind, distance, sites, &tensors);
+        prop_assume!(built.is_ok());
+        let d = built.unwrap();
         let samples = jittered_grid(d.domain(), 9, seed);
         let report = walk(&d, &samples, |_| {}).unwrap();
         for v in &report.violations {

@@ -113,3 +113,34 @@ fn walk_json_is_byte_identical_for_any_thread_count() {
     assert_eq!(one, run("2"));
     assert_eq!(one, run("5"));
 }
+
+#[test]
+fn a_streamed_samples_file_gives_the_same_json_as_the_same_points_in_memory() {
+    // `--grid` walks points held in memory; `--samples` streams a file in batches. The
+    // same points in the same order must give the same report, byte for byte, across
+    // more than one batch (65,536 points) and with violations in both batches.
+    let input = common::example("crossing_ls.json");
+    let parsed = orphanfree::io::read_input(&input).unwrap();
+    let n = 300;
+    let points = orphanfree::jittered_grid_for(parsed.diagram.domain(), parsed.diagram.metric(), n, 9);
+    let text = format!(
+        "{{\"samples\": [{}]}}",
+        points
+            .iter()
+            .map(|p| format!("[{:?}, {:?}]", p[0], p[1]))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let file = common::temp_file("samples.json", &text);
+    let run = |extra: &[&str]| {
+        let mut args = vec!["walk", input.to_str().unwrap(), "--json"];
+        args.extend_from_slice(extra);
+        let r = common::run(&args);
+        assert_eq!(r.code, 1, "{}", r.stderr);
+        r.stdout
+    };
+    let grid = run(&["--grid", &n.to_string(), "--seed", "9"]);
+    let streamed = run(&["--samples", file.to_str().unwrap()]);
+    assert!(grid.matches("\"sample\"").count() > 100);
+    assert_eq!(grid, streamed);
+}

@@ -335,6 +335,8 @@ pub(crate) struct Leaf {
 struct Candidate {
     site: usize,
     form: Option<Centered>,
+    /// Encloses `d_s` over the cell.
+    range: Interval,
 }
 
 /// What happens to a cell after its candidates are sifted.
@@ -418,7 +420,14 @@ impl Run<'_> {
                     .map(|l| l.q)
                     .reduce(|x, y| [0, 1, 2].map(|k| x[k].union(&y[k])));
                 let range = q.map_or(Interval::ENTIRE, |q| Centered::quadratic(&q, &b).range(h));
-                (Candidate { site: s, form: None }, range)
+                (
+                    Candidate {
+                        site: s,
+                        form: None,
+                        range,
+                    },
+                    range,
+                )
             }
             _ => {
                 let form = Centered::quadratic(self.model.tensor(s), &b);
@@ -427,6 +436,7 @@ impl Run<'_> {
                     Candidate {
                         site: s,
                         form: Some(form),
+                        range,
                     },
                     range,
                 )
@@ -472,6 +482,14 @@ impl Run<'_> {
 
     /// What the pair `(v, w)` does inside the box `c ± h`.
     fn pair(&self, v: &Candidate, w: &Candidate, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> Pair {
+        // disjoint distance enclosures settle the pair without a gap form: d_v <= hi_v <
+        // lo_w <= d_w on the whole cell
+        if v.range.hi() < w.range.lo() {
+            return Pair::Dominated(w.site);
+        }
+        if w.range.hi() < v.range.lo() {
+            return Pair::Dominated(v.site);
+        }
         let (dv, dw) = match (&v.form, &w.form) {
             (Some(dv), Some(dw)) => (dv, dw),
             _ => {
@@ -625,9 +643,11 @@ impl Run<'_> {
             return 0.0;
         }
         let p = self.site(s);
+        // a rounded difference is within half an ulp of the exact one, so one step down
+        // bounds it from below (an overflowed +inf steps down to f64::MAX, still below)
         let gap = |k: usize| {
-            let below = Interval::from_f64(cell.lo[k]).sub(&Interval::from_f64(p[k])).lo();
-            let above = Interval::from_f64(p[k]).sub(&Interval::from_f64(cell.hi[k])).lo();
+            let below = (cell.lo[k] - p[k]).next_down();
+            let above = (p[k] - cell.hi[k]).next_down();
             below.max(above).max(0.0)
         };
         let (gx, gy) = (gap(0), gap(1));

@@ -35,7 +35,7 @@ use super::budget::{Budget, Exhausted};
 use super::centered::Centered;
 use super::jumps::check_boundaries;
 use super::linear::{self, LinearModel, LocalMetric};
-use super::orphans::orphans_of;
+use super::orphans::{orphans_of, Leaf, Orphan};
 use super::probe::Probe;
 use super::witness::Witness;
 use crate::arith::{Interval, Scalar};
@@ -72,17 +72,6 @@ impl Verdict {
             Verdict::Undecided => "undecided",
         }
     }
-}
-
-/// A proven orphan: a piece of `R_site` cut off from `site`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Orphan {
-    /// The site whose region is disconnected.
-    pub site: usize,
-    /// A point exactly verified to lie in `R_site`, in the cut-off piece.
-    pub point: [f64; 2],
-    /// The approximate area of the piece.
-    pub area: f64,
 }
 
 /// Counters of a certificate run.
@@ -320,14 +309,6 @@ impl Partial {
         self.undecided.push([cell.lo, cell.hi]);
         self.eps2 = f64::INFINITY;
     }
-}
-
-/// A leaf cell and the sites that can be nearest in it.
-#[derive(Clone, Debug)]
-pub(crate) struct Leaf {
-    pub lo: [f64; 2],
-    pub hi: [f64; 2],
-    pub kept: Vec<usize>,
 }
 
 /// A site that can be nearest in a cell, with `d_s` over the cell as a centred form

@@ -8,8 +8,7 @@
 //! `g_vw` is affine in `t`, so each `G_T` is a closed interval with rational ends.
 //! This is a rare, degenerate configuration: it is decided in exact arithmetic only.
 
-use super::walk::{candidates, verify_witness};
-use super::witness::Witness;
+use super::witness::{candidates, verify_witness, Witness};
 use crate::arith::Sign;
 use crate::diagram::Diagram;
 use crate::metric::MetricField;

@@ -12,6 +12,7 @@ mod walk;
 mod witness;
 
 pub use budget::Exhausted;
-pub use certificate::{certify, Certificate, CertifyOptions, CertifyStats, Orphan, Verdict};
-pub use walk::{verify_witness, walk, walk_stream, SegmentVerdict, Violation, WalkReport, WalkSummary};
-pub use witness::Witness;
+pub use certificate::{certify, Certificate, CertifyOptions, CertifyStats, Verdict};
+pub use orphans::Orphan;
+pub use walk::{walk, walk_stream, SegmentVerdict, Violation, WalkReport, WalkSummary};
+pub use witness::{verify_witness, Witness};

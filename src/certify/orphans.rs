@@ -7,8 +7,26 @@
 //! point exactly verified to lie in `R_v`: then that point cannot be joined to `v` inside
 //! `R_v`, and `R_v` is disconnected. That is an orphan.
 
-use super::certificate::{Leaf, Orphan};
 use super::probe::Probe;
+
+/// A proven orphan: a piece of `R_site` cut off from `site`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Orphan {
+    /// The site whose region is disconnected.
+    pub site: usize,
+    /// A point exactly verified to lie in `R_site`, in the cut-off piece.
+    pub point: [f64; 2],
+    /// The approximate area of the piece.
+    pub area: f64,
+}
+
+/// A leaf cell and the sites that can be nearest in it.
+#[derive(Clone, Debug)]
+pub(crate) struct Leaf {
+    pub lo: [f64; 2],
+    pub hi: [f64; 2],
+    pub kept: Vec<usize>,
+}
 
 fn find(parent: &mut [usize], mut i: usize) -> usize {
     while parent[i] != i {

@@ -1,7 +1,7 @@
 //! Probing for witnesses on a rescaled diagram, reported in the input's coordinates.
 
-use super::walk::{segment_verdict, verify_witness, SegmentVerdict};
-use super::witness::Witness;
+use super::walk::{segment_verdict, SegmentVerdict};
+use super::witness::{verify_witness, Witness};
 use crate::diagram::Diagram;
 use crate::scaling::Scale;
 

@@ -229,7 +229,7 @@ impl TensorAt {
     /// Prepares a source.
     pub fn new(source: TensorSource) -> Self {
         let static_magnitude = match &source {
-            TensorSource::Plain(t) => crate::predicates::fixed::static_magnitude(t),
+            TensorSource::Plain(t) => super::tensor::static_magnitude(t),
             TensorSource::Interpolated { .. } => None,
         };
         TensorAt {

@@ -9,4 +9,4 @@ pub use field::{
 };
 pub(crate) use mesh::{check_mesh_range, flush_to_mesh_range};
 pub use mesh::{Location, Mesh};
-pub use tensor::Tensor;
+pub use tensor::{static_magnitude, Tensor, MAX_STATIC_ENTRY};

@@ -29,20 +29,13 @@ use super::forms;
 use crate::arith::{Sign, UNIT_ROUNDOFF};
 use crate::metric::{ScaledTensor, Tensor};
 
-/// Tensors whose entries are at most this large in magnitude admit the static filter.
-pub const MAX_STATIC_ENTRY: f64 = f64::from_bits((1023 + 240) << 52);
+pub use crate::metric::{static_magnitude, MAX_STATIC_ENTRY};
 
 /// The relative coefficient `8u = 2^-50`.
 pub const RELATIVE_COEFFICIENT: f64 = 8.0 * UNIT_ROUNDOFF;
 
 /// The absolute term covering underflow, `2^-820`.
 pub const ABSOLUTE_SLACK: f64 = f64::from_bits((1023 - 820) << 52);
-
-/// `max(a, c) + |b|`, rounded up, when the entries admit the static filter.
-pub fn static_magnitude(t: &Tensor) -> Option<f64> {
-    let [a, b, c] = t.entries();
-    (a.abs().max(b.abs()).max(c.abs()) <= MAX_STATIC_ENTRY).then(|| (a.max(c) + b.abs()).next_up())
-}
 
 #[inline(always)]
 fn norm2(p: [f64; 2], s: [f64; 2]) -> f64 {

@@ -83,6 +83,18 @@ impl Tensor {
     }
 }
 
+/// Tensors whose entries are at most this large in magnitude admit the static filter of
+/// the distance predicates (`predicates::fixed` derives the bound; the tensor layer
+/// only caches it, so that a prepared tensor carries it).
+pub const MAX_STATIC_ENTRY: f64 = f64::from_bits((1023 + 240) << 52);
+
+/// `max(a, c) + |b|`, rounded up, when the entries admit the static filter (see
+/// [`MAX_STATIC_ENTRY`]).
+pub fn static_magnitude(t: &Tensor) -> Option<f64> {
+    let [a, b, c] = t.entries();
+    (a.abs().max(b.abs()).max(c.abs()) <= MAX_STATIC_ENTRY).then(|| (a.max(c) + b.abs()).next_up())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -106,16 +118,4 @@ mod tests {
         assert!(lo <= mean - rad && mean - rad <= 1.0);
         assert!(hi >= mean + rad);
     }
-}
-
-/// Tensors whose entries are at most this large in magnitude admit the static filter of
-/// the distance predicates (`predicates::fixed` derives the bound; the tensor layer
-/// only caches it, so that a prepared tensor carries it).
-pub const MAX_STATIC_ENTRY: f64 = f64::from_bits((1023 + 240) << 52);
-
-/// `max(a, c) + |b|`, rounded up, when the entries admit the static filter (see
-/// [`MAX_STATIC_ENTRY`]).
-pub fn static_magnitude(t: &Tensor) -> Option<f64> {
-    let [a, b, c] = t.entries();
-    (a.abs().max(b.abs()).max(c.abs()) <= MAX_STATIC_ENTRY).then(|| (a.max(c) + b.abs()).next_up())
 }

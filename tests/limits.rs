@@ -334,3 +334,34 @@ fn text_summaries_print_extreme_numbers_in_shortest_form() {
         assert!(x.parse::<f64>().expect("a number").is_finite());
     }
 }
+
+/// The certificate's budget from the command line: JSON names the limit, text says there
+/// is no cover bound, and a time limit of zero examines nothing.
+#[test]
+fn certify_budget_flags_stop_the_run_and_say_so() {
+    let input = data("random_dw_pl_1.json");
+    let r = run(&["certify", s(&input), "--max-cells", "200", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&r.stdout).unwrap_or_else(|e| panic!("{e}: {}", r.stdout));
+    assert_eq!(v["stats"]["exhausted"], "cells", "{}", r.stdout);
+    assert!(v["stats"]["cells"].as_u64().unwrap() <= 200);
+    assert!(v["stats"]["eps_upper"].is_null(), "{}", r.stdout);
+    assert!(v["orphans"].as_array().unwrap().is_empty());
+    assert_eq!(
+        r.code,
+        if v["witnesses"].as_array().unwrap().is_empty() {
+            3
+        } else {
+            1
+        }
+    );
+    let r = run(&["certify", s(&input), "--time-limit", "0"]);
+    assert_eq!(r.code, 3, "{}", r.stdout);
+    assert!(
+        r.stdout.contains("stopped: the time limit (--time-limit) was reached"),
+        "{}",
+        r.stdout
+    );
+    assert!(r.stdout.contains("cover radius: no bound"), "{}", r.stdout);
+    let r = run(&["certify", s(&input), "--time-limit", "-1"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+}

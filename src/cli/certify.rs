@@ -80,9 +80,15 @@ pub fn run(diagram: &Diagram, args: &CertifyArgs) -> Result<(Certificate, f64), 
     let bar = indicatif::ProgressBar::hidden();
     if show {
         bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+        // the bar counts root cells; the budget, when it runs out, ends the remaining
+        // ones at once, so the bar also shows the time spent against a time limit
+        let budget = match args.time_limit {
+            Some(t) => format!(", {{elapsed}} of the {:.0} s limit", t.as_secs_f64().ceil()),
+            None => String::new(),
+        };
+        let template = format!("certifying {{bar:40}} {{pos}}/{{len}} root cells ({{eta}}{budget})");
         bar.set_style(
-            indicatif::ProgressStyle::with_template("certifying {bar:40} {pos}/{len} root cells ({eta})")
-                .expect("a valid template: this is a bug in orphanfree"),
+            indicatif::ProgressStyle::with_template(&template).expect("a valid template: this is a bug in orphanfree"),
         );
     }
     let start = Instant::now();
@@ -100,6 +106,7 @@ pub fn run(diagram: &Diagram, args: &CertifyArgs) -> Result<(Certificate, f64), 
         bar.set_position(done as u64);
     });
     bar.finish_and_clear();
+
     result.map(|c| (c, start.elapsed().as_secs_f64()))
 }
 
@@ -154,7 +161,11 @@ pub fn write(c: &Certificate, seconds: f64, json: bool) -> std::io::Result<()> {
             "stopped: the {limit} was reached; cells not examined are undecided"
         )?;
     }
-    writeln!(out, "cover radius: eps <= {} (rigorous)", super::bound(s.eps_upper))?;
+    if s.exhausted.is_some() {
+        writeln!(out, "cover radius: no bound (cells were not examined)")?;
+    } else {
+        writeln!(out, "cover radius: eps <= {} (rigorous)", super::bound(s.eps_upper))?;
+    }
     writeln!(out, "time: {seconds:.3} s")?;
     out.flush()
 }

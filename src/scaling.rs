@@ -147,6 +147,17 @@ fn exact_scaling_split(x: f64, k: i32) -> bool {
     }
 }
 
+/// `x * 2^k`, stepped once by `outward` unless the product is exact (scaling back
+/// returns `x`): a bound scaled this way stays on its side of the exact value.
+fn scaled_outward(x: f64, k: i32, outward: fn(f64) -> f64) -> f64 {
+    let y = mul_pow2(x, k);
+    if y.is_finite() && mul_pow2(y, -k) == x {
+        y
+    } else {
+        outward(y)
+    }
+}
+
 impl Scale {
     /// No rescaling.
     pub const IDENTITY: Scale = Scale { coords: 0, tensors: 0 };
@@ -228,35 +239,17 @@ impl Scale {
 
     /// `[lo, hi]` of the rescaled diagram mapped back, rounded outward.
     pub fn box_to_input(self, b: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
-        let down = |x: f64| {
-            let y = mul_pow2(x, -self.coords);
-            if mul_pow2(y, self.coords) == x {
-                y
-            } else {
-                y.next_down()
-            }
-        };
-        let up = |x: f64| {
-            let y = mul_pow2(x, -self.coords);
-            if mul_pow2(y, self.coords) == x {
-                y
-            } else {
-                y.next_up()
-            }
-        };
-        [b[0].map(down), b[1].map(up)]
+        let k = -self.coords;
+        [
+            b[0].map(|x| scaled_outward(x, k, f64::next_down)),
+            b[1].map(|x| scaled_outward(x, k, f64::next_up)),
+        ]
     }
 
     /// A distance `D = sqrt(d)` of the rescaled diagram mapped back, rounded up (an
     /// upper bound stays an upper bound; `inf` means unbounded).
     pub fn distance_to_input_up(self, x: f64) -> f64 {
-        let k = -(self.coords + self.tensors / 2);
-        let y = mul_pow2(x, k);
-        if y.is_finite() && mul_pow2(y, -k) == x {
-            y
-        } else {
-            y.next_up()
-        }
+        scaled_outward(x, -(self.coords + self.tensors / 2), f64::next_up)
     }
 
     /// An area of the rescaled diagram mapped back (approximate: for display).

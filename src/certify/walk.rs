@@ -128,7 +128,7 @@ fn walk_chunk(diagram: &Diagram, chunk: &[[f64; 2]], first: usize) -> ChunkRepor
 /// ```
 pub fn walk(diagram: &Diagram, samples: &[[f64; 2]], progress: impl FnMut(usize)) -> Result<WalkReport, InputError> {
     let mut violations = Vec::new();
-    let summary = walk_batches(
+    let summary = walk_stream(
         diagram,
         samples.chunks(BATCH).map(Ok::<_, InputError>),
         |v| violations.push(v),
@@ -194,20 +194,6 @@ impl WalkSummary {
 /// # Ok::<(), orphanfree::InputError>(())
 /// ```
 pub fn walk_stream<B, E>(
-    diagram: &Diagram,
-    batches: impl IntoIterator<Item = Result<B, E>>,
-    on_violation: impl FnMut(Violation),
-    progress: impl FnMut(usize),
-) -> Result<WalkSummary, E>
-where
-    B: AsRef<[[f64; 2]]>,
-    E: From<InputError>,
-{
-    walk_batches(diagram, batches, on_violation, progress)
-}
-
-/// The loop of [`walk`] and [`walk_stream`].
-fn walk_batches<B, E>(
     diagram: &Diagram,
     batches: impl IntoIterator<Item = Result<B, E>>,
     mut on_violation: impl FnMut(Violation),

@@ -147,6 +147,41 @@ pub(crate) fn pruning_radius(u: f64, lambda_lo: f64) -> f64 {
     }
 }
 
+/// Every site that can be nearest somewhere in the box `[lo, hi]` (a superset, sorted):
+/// the sites of the first nonempty ring of grid cells around the centre `c` bound the
+/// nearest distance over the box from above (`upper(s)` bounds `d_s` there), and every
+/// site farther than the [`pruning_radius`] of the best bound from the box is strictly
+/// farther than that site on the whole box. All sites when no bound prunes.
+pub(crate) fn sites_near_box(
+    grid: &SiteGrid,
+    sites: usize,
+    lo: [f64; 2],
+    hi: [f64; 2],
+    c: [f64; 2],
+    lambda_lo: f64,
+    upper: impl Fn(usize) -> f64,
+) -> Vec<usize> {
+    let mut near = Vec::new();
+    let mut ring = 0;
+    while near.is_empty() && grid.for_each_in_ring(c, ring, |s| near.push(s)) {
+        ring += 1;
+    }
+    let Some((u, first)) = near.iter().map(|&s| (upper(s), s)).min_by(|a, b| a.0.total_cmp(&b.0)) else {
+        return (0..sites).collect();
+    };
+    let r = pruning_radius(u, lambda_lo);
+    if !r.is_finite() {
+        return (0..sites).collect();
+    }
+    let mut out = Vec::new();
+    grid.for_each_in_box([lo[0] - r, lo[1] - r], [hi[0] + r, hi[1] + r], |s| out.push(s));
+    if !out.contains(&first) {
+        out.push(first);
+    }
+    out.sort_unstable();
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

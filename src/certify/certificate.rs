@@ -508,36 +508,16 @@ impl Run<'_> {
     /// Every site that can be nearest somewhere in `cell`.
     fn root_candidates(&self, cell: &Cell) -> Vec<usize> {
         let (c, h) = cell.centre();
-        // any site bounds the nearest distance from above; the sites of the first
-        // nonempty ring of grid cells around the centre bound it well and cheaply
-        let mut near = Vec::new();
-        let mut ring = 0;
-        while near.is_empty() && self.diagram.grid().for_each_in_ring(c, ring, |s| near.push(s)) {
-            ring += 1;
-        }
         let local = self.local(cell, c, h);
-        let (u, first) = near
-            .iter()
-            .map(|&s| (self.distance_range(s, c, h, &local).hi(), s))
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .unwrap_or((f64::INFINITY, 0));
-        let n = self.diagram.sites().len();
-        if self.lambda_lo.is_nan() || self.lambda_lo <= 0.0 || !u.is_finite() {
-            return (0..n).collect();
-        }
-        // outside this margin, d_s >= lambda_lo |p - s|^2 > u >= d_first on the whole cell
-        let r = crate::site_grid::pruning_radius(u, self.lambda_lo);
-        let mut out = Vec::new();
-        self.diagram.grid().for_each_in_box(
-            [cell.lo[0] - r, cell.lo[1] - r],
-            [cell.hi[0] + r, cell.hi[1] + r],
-            |s| out.push(s),
-        );
-        if !out.contains(&first) {
-            out.push(first);
-        }
-        out.sort_unstable();
-        out
+        crate::site_grid::sites_near_box(
+            self.diagram.grid(),
+            self.diagram.sites().len(),
+            cell.lo,
+            cell.hi,
+            c,
+            self.lambda_lo,
+            |s| self.distance_range(s, c, h, &local).hi(),
+        )
     }
 
     fn witness_in(&self, cell: &Cell, pair: (usize, usize)) -> Option<Witness> {

@@ -86,30 +86,9 @@ impl Checker<'_> {
             ];
             Centered::quadratic(&qi, &b).range(h)
         };
-        let mut first = None;
-        let mut ring = 0;
-        while first.is_none()
-            && self
-                .diagram
-                .grid()
-                .for_each_in_ring(c, ring, |s| first = first.or(Some(s)))
-        {
-            ring += 1;
-        }
-        let first = first.unwrap_or(0);
-        let u = range(first).hi();
-        let mut pool = Vec::new();
-        if self.lambda_lo > 0.0 && u.is_finite() {
-            let r = crate::site_grid::pruning_radius(u, self.lambda_lo);
-            self.diagram
-                .grid()
-                .for_each_in_box([lo[0] - r, lo[1] - r], [hi[0] + r, hi[1] + r], |s| pool.push(s));
-            pool.push(first);
-        } else {
-            pool.extend(0..self.diagram.sites().len());
-        }
-        pool.sort_unstable();
-        pool.dedup();
+        let n = self.diagram.sites().len();
+        let pool =
+            crate::site_grid::sites_near_box(self.diagram.grid(), n, lo, hi, c, self.lambda_lo, |s| range(s).hi());
         let ranges: Vec<Interval> = pool.iter().map(|&s| range(s)).collect();
         let u = ranges.iter().map(Interval::hi).fold(f64::INFINITY, f64::min);
         pool.into_iter()

@@ -66,6 +66,15 @@ impl Domain {
     }
 }
 
+/// Reusable buffers of a nearest-site search ([`Diagram::nearest_with`]).
+#[derive(Debug, Default)]
+pub(crate) struct NearScratch {
+    /// Sites met in the grid rings, with their squared Euclidean distance to the query.
+    seen: Vec<(usize, f64)>,
+    /// The candidates that survive the pruning, best estimate first.
+    candidates: Vec<usize>,
+}
+
 /// How distances are compared at one point: per-site tensors (Labelle/Shewchuk) or one
 /// tensor shared by every site (Du/Wang; several on a piecewise-constant element
 /// boundary, one view each).
@@ -408,76 +417,115 @@ impl Diagram {
 
     pub(crate) fn nearest_unchecked(&self, p: [f64; 2]) -> Vec<usize> {
         let mut out = Vec::new();
-        for view in self.views_at(p) {
-            out.extend(self.nearest_in_view(&view, p));
-        }
-        out.sort_unstable();
-        out.dedup();
+        self.nearest_with(p, &mut NearScratch::default(), &mut out);
         out
     }
 
-    /// The candidates that can be nearest to `p` in `view`: every site not proven
-    /// strictly farther than some other site.
-    fn candidates(&self, view: &View, p: [f64; 2]) -> Vec<usize> {
+    /// [`Diagram::nearest_sites`] for a checked point, into `out` (cleared first), with
+    /// reusable buffers: the walk's per-sample query, which then allocates nothing.
+    pub(crate) fn nearest_with(&self, p: [f64; 2], scratch: &mut NearScratch, out: &mut Vec<usize>) {
+        out.clear();
+        if self.distance == Distance::LabelleShewchuk {
+            self.nearest_in_view_with(&View::PerSite, p, scratch, out);
+        } else {
+            for view in self.views_at(p) {
+                self.nearest_in_view_with(&view, p, scratch, out);
+            }
+            out.sort_unstable();
+            out.dedup();
+        }
+    }
+
+    /// The candidates that can be nearest to `p` in `view`, into `scratch.candidates`:
+    /// every site not proven strictly farther than some other site, with the one of
+    /// smallest `f64` estimate first (so that the exact comparisons rarely change
+    /// their reference).
+    ///
+    /// Rings of grid cells around `p` are searched outward, each site is kept while it
+    /// lies within the pruning radius of the best site found so far, and the search
+    /// stops once the rings cover the current radius. A site is dropped only when
+    /// `lambda_lo |p - s|^2` exceeds an upper bound of some site's distance, so it is
+    /// strictly farther than that site; a site outside the final rings is farther than
+    /// the final radius.
+    fn candidates(&self, view: &View, p: [f64; 2], scratch: &mut NearScratch) {
         let lambda_lo = self.view_lambda_lo(view);
-        // a first candidate from the nearest non-empty ring
-        let mut first: Option<(f64, usize)> = None;
+        // the disc test drops a site only when its squared distance, rounded down,
+        // exceeds R^2 rounded up: `dx`, `dy`, their squares and the sum each round
+        // once, so the computed sum is at most (1 + u)^4 times the exact one, and
+        // multiplying by `1 - 8u` (one more rounding) gives at most (1 + u)^5 (1 - 8u)
+        // < 1 times it, a lower bound. Below 2^-969 an underflowed square could err by
+        // more, so such tiny values are kept. An infinite `r2` keeps every site.
+        let shrink = 1.0 - 8.0 * crate::arith::UNIT_ROUNDOFF;
+        let inside = |e2: f64, r2: f64| e2 * shrink <= r2 || e2 < crate::arith::MIN_PRODUCT_PERMANENT;
+        let seen = &mut scratch.seen;
+        seen.clear();
+        let mut best: Option<(f64, usize)> = None;
+        let mut r2 = f64::INFINITY;
         let mut ring = 0;
-        while first.is_none() {
+        loop {
             let more = self.grid.for_each_in_ring(p, ring, |s| {
-                let d = self.distance_estimate(view, p, s);
-                if first.is_none_or(|(bd, _)| d < bd) {
-                    first = Some((d, s));
+                let [dx, dy] = [p[0] - self.sites[s][0], p[1] - self.sites[s][1]];
+                let e2 = dx * dx + dy * dy;
+                if inside(e2, r2) {
+                    seen.push((s, e2));
+                    let d = self.distance_estimate(view, p, s);
+                    if best.is_none_or(|(bd, bs)| d < bd || (d == bd && s < bs)) {
+                        best = Some((d, s));
+                    }
                 }
             });
-            if !more {
+            // every site s with lambda_lo |p - s|^2 > U = upper(d_best(p)) is strictly
+            // farther than `best`
+            let radius = best.map_or(f64::INFINITY, |(_, b)| {
+                self.distance_upper(view, p, b)
+                    .map_or(f64::INFINITY, |u| crate::site_grid::pruning_radius(u, lambda_lo))
+            });
+            r2 = (radius * radius).next_up();
+            if !more || self.grid.rings_cover(p, ring, radius) {
                 break;
             }
             ring += 1;
         }
-        let (_, best) = first.expect("a diagram has at least one site: this is a bug in orphanfree");
-        // every site s with lambda_lo |p - s|^2 > U = upper(d_best(p)) is strictly
-        // farther than `best`
-        let radius = self
-            .distance_upper(view, p, best)
-            .map_or(f64::INFINITY, |u| crate::site_grid::pruning_radius(u, lambda_lo));
-        let mut out = Vec::new();
-        if radius.is_finite() {
-            let lo = [p[0] - radius, p[1] - radius];
-            let hi = [p[0] + radius, p[1] + radius];
-            // the disc test drops a site only when its squared distance, rounded down,
-            // exceeds R^2 rounded up: `dx`, `dy`, their squares and the sum each round
-            // once, so the computed sum is at most (1 + u)^4 times the exact one, and
-            // multiplying by `1 - 8u` (one more rounding) gives at most
-            // (1 + u)^5 (1 - 8u) < 1 times it, a lower bound. Below 2^-969 an
-            // underflowed square could err by more, so such tiny values are kept
-            let r2 = (radius * radius).next_up();
-            let shrink = 1.0 - 8.0 * crate::arith::UNIT_ROUNDOFF;
-            self.grid.for_each_in_box(lo, hi, |s| {
-                let dx = p[0] - self.sites[s][0];
-                let dy = p[1] - self.sites[s][1];
-                let e2 = dx * dx + dy * dy;
-                if e2 * shrink <= r2 || e2 < crate::arith::MIN_PRODUCT_PERMANENT {
-                    out.push(s);
-                }
-            });
-            if !out.contains(&best) {
-                out.push(best);
-            }
-        } else {
-            out.extend(0..self.sites.len());
-        }
-        out
+        let (_, best) = best.expect("a diagram has at least one site: this is a bug in orphanfree");
+        let out = &mut scratch.candidates;
+        out.clear();
+        out.push(best);
+        out.extend(
+            seen.iter()
+                .filter(|&&(s, e2)| s != best && inside(e2, r2))
+                .map(|&(s, _)| s),
+        );
     }
 
     pub(crate) fn nearest_in_view(&self, view: &View, p: [f64; 2]) -> Vec<usize> {
-        let mut cands = self.candidates(view, p);
-        cands.sort_by(|&a, &b| {
-            self.distance_estimate(view, p, a)
-                .total_cmp(&self.distance_estimate(view, p, b))
-                .then(a.cmp(&b))
-        });
-        self.argmin(view, p, cands.into_iter())
+        let mut out = Vec::new();
+        self.nearest_in_view_with(view, p, &mut NearScratch::default(), &mut out);
+        out.sort_unstable();
+        out
+    }
+
+    /// Appends the nearest sites of `p` in `view` to `out`, in increasing index order
+    /// when `out` was empty.
+    fn nearest_in_view_with(&self, view: &View, p: [f64; 2], scratch: &mut NearScratch, out: &mut Vec<usize>) {
+        self.candidates(view, p, scratch);
+        let start = out.len();
+        let mut cands = scratch.candidates.iter().copied();
+        out.push(
+            cands
+                .next()
+                .expect("at least one candidate: this is a bug in orphanfree"),
+        );
+        for c in cands {
+            match self.gap_in_view(view, p, out[start], c) {
+                Sign::Positive => {}
+                Sign::Zero => out.push(c),
+                Sign::Negative => {
+                    out.truncate(start);
+                    out.push(c);
+                }
+            }
+        }
+        out[start..].sort_unstable();
     }
 
     fn argmin(&self, view: &View, p: [f64; 2], mut cands: impl Iterator<Item = usize>) -> Vec<usize> {

@@ -47,16 +47,7 @@ impl SiteGrid {
     }
 
     fn cell_of(&self, p: [f64; 2]) -> [usize; 2] {
-        let mut c = [0; 2];
-        for k in 0..2 {
-            let x = ((p[k] - self.min[k]) / self.cell[k]).floor();
-            c[k] = if x.is_nan() || x < 0.0 {
-                0
-            } else {
-                (x as usize).min(self.dims[k] - 1)
-            };
-        }
-        c
+        [self.cell_of_coord(0, p[0]), self.cell_of_coord(1, p[1])]
     }
 
     fn cell_id(&self, c: [usize; 2]) -> usize {
@@ -89,14 +80,16 @@ impl SiteGrid {
         }
     }
 
+    /// The cell index of coordinate `v` along axis `k`: `floor((v - min) / cell)`
+    /// clamped to the grid (NaN to 0). For `x >= 0` the cast truncates, which is
+    /// `floor`; the saturating cast and the clamp keep it monotone in `v`.
+    #[inline]
     fn cell_of_coord(&self, k: usize, v: f64) -> usize {
-        let x = ((v - self.min[k]) / self.cell[k]).floor();
+        let x = (v - self.min[k]) / self.cell[k];
         if x.is_nan() || x < 0.0 {
             0
-        } else if x >= self.dims[k] as f64 {
-            self.dims[k] - 1
         } else {
-            x as usize
+            (x as usize).min(self.dims[k] - 1)
         }
     }
 
@@ -126,6 +119,26 @@ impl SiteGrid {
             }
         }
         true
+    }
+}
+
+impl SiteGrid {
+    /// Whether the rings `0..=ring` around the cell of `p` hold every point within
+    /// `radius` of `p` in each coordinate: the cells of the box `[p - R, p + R]`
+    /// (computed in `f64`, which needs no margin: see [`pruning_radius`]) lie within
+    /// Chebyshev distance `ring` of the cell of `p`, and the cell function is monotone
+    /// (see [`SiteGrid::for_each_in_box`]). Grid edges count as covered, since the
+    /// outermost cells hold every point beyond them. `false` for an infinite radius.
+    pub fn rings_cover(&self, p: [f64; 2], ring: usize, radius: f64) -> bool {
+        if !radius.is_finite() {
+            return false;
+        }
+        let c = self.cell_of(p);
+        (0..2).all(|k| {
+            let lo = self.cell_of_coord(k, p[k] - radius);
+            let hi = self.cell_of_coord(k, p[k] + radius);
+            c[k] - lo <= ring && hi - c[k] <= ring
+        })
     }
 }
 

@@ -122,6 +122,20 @@ pub fn decide_traced(fast: impl FnOnce() -> Approx, exact: impl FnOnce() -> Exac
     (exact().sign(), Stage::Exact)
 }
 
+/// The filter stage alone, for one-sided tests that need only some signs: the sign of
+/// `fast` when its bound certifies it (counted as a filter decision), `None` when it
+/// does not, and always `None` under [`with_exact_only`] (the caller then takes its
+/// exact path).
+#[inline]
+pub fn filter_sign(fast: impl FnOnce() -> Approx) -> Option<Sign> {
+    if EXACT_ONLY.with(|e| e.get()) {
+        return None;
+    }
+    let sign = fast().certain_sign()?;
+    count(Stage::Filter);
+    Some(sign)
+}
+
 /// Bumps one counter.
 #[inline(always)]
 fn count(stage: Stage) {

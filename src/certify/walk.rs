@@ -7,13 +7,13 @@
 
 use super::witness::{candidates, verify_witness, Witness};
 use crate::arith::{is_exact_only, stage_counts, with_exact_only_if, Interval, Scalar, Sign, StageCounts};
-use crate::diagram::{Diagram, Distance};
+use crate::diagram::{Diagram, Distance, NearScratch};
 use crate::error::InputError;
 use crate::metric::MetricField;
 use crate::predicates::{
     clip_to_triangle, compare_param_value, dw_piece, dw_quadratic_approx, dw_quadratic_exact, dw_sign_at,
-    ls_quadratic_approx, ls_segment, ls_sign_at, ls_vertex_exact, param_approx, param_exact, proven_farther_on_segment,
-    Along, AlongSource, AlongTensor, DipAt, ParamSource, ParamValue, TensorBox,
+    ls_quadratic_approx, ls_segment_owned, ls_sign_at, ls_vertex_exact, param_approx, param_exact,
+    proven_farther_on_segment, Along, AlongSource, AlongTensor, DipAt, ParamSource, ParamValue, TensorBox,
 };
 use rayon::prelude::*;
 use std::cmp::Ordering;
@@ -82,10 +82,14 @@ fn walk_chunk(diagram: &Diagram, chunk: &[[f64; 2]], first: usize) -> ChunkRepor
     let mut violations = Vec::new();
     let mut segments = 0;
     let mut competitors = 0;
+    let mut scratch = Scratch::default();
+    let mut owners = Vec::new();
     for (k, &q) in chunk.iter().enumerate() {
-        for v in diagram.nearest_unchecked(q) {
+        diagram.nearest_with(q, &mut scratch.near, &mut owners);
+        for &v in &owners {
             segments += 1;
-            if let SegmentVerdict::Leaves(witness) = segment_verdict_counted(diagram, v, q, &mut competitors) {
+            if let SegmentVerdict::Leaves(witness) = segment_verdict_with(diagram, v, q, &mut scratch, &mut competitors)
+            {
                 violations.push(Violation {
                     sample: first + k,
                     witness,
@@ -262,23 +266,46 @@ pub enum SegmentVerdict {
 ///
 /// Panics if `q` is not owned by `v` (the witness would not verify).
 pub(crate) fn segment_verdict(diagram: &Diagram, v: usize, q: [f64; 2]) -> SegmentVerdict {
-    segment_verdict_counted(diagram, v, q, &mut 0)
+    segment_verdict_with(diagram, v, q, &mut Scratch::default(), &mut 0)
 }
 
-/// [`segment_verdict`], adding to `tested` the competitors decided by the predicates.
-fn segment_verdict_counted(diagram: &Diagram, v: usize, q: [f64; 2], tested: &mut u64) -> SegmentVerdict {
+/// Buffers reused from one segment to the next.
+#[derive(Debug, Default)]
+struct Scratch {
+    near: NearScratch,
+    competitors: Vec<usize>,
+}
+
+/// [`segment_verdict`] with reusable buffers, adding to `tested` the competitors
+/// decided by the predicates.
+fn segment_verdict_with(
+    diagram: &Diagram,
+    v: usize,
+    q: [f64; 2],
+    scratch: &mut Scratch,
+    tested: &mut u64,
+) -> SegmentVerdict {
     let vp = diagram.sites()[v];
     if vp == q {
         return SegmentVerdict::Inside;
     }
-    let competitors = competitors(diagram, v, q);
+    if matches!(diagram.metric(), MetricField::Uniform(_)) && !is_exact_only() {
+        // one tensor everywhere, for both distances: every gap g_vw is affine in p, so
+        // each region is an intersection of closed half-planes, convex, and holds its
+        // site; with q in it, so is [v, q] (the exact-only walk decides every
+        // competitor instead, and tests check that both agree)
+        return SegmentVerdict::Inside;
+    }
+    competitors_into(diagram, v, q, &mut scratch.competitors);
+    let competitors = &scratch.competitors;
     match diagram.distance() {
         Distance::LabelleShewchuk => {
             let tv = diagram.site_tensor(v);
             *tested += competitors.len() as u64;
-            for &w in &competitors {
+            for &w in competitors {
                 let tw = diagram.site_tensor(w);
-                if let Along::Dips(_) = ls_segment(vp, q, tv, diagram.sites()[w], tw) {
+                // v owns q (the walk's precondition), which ls_segment_owned relies on
+                if let Along::Dips(_) = ls_segment_owned(vp, q, tv, diagram.sites()[w], tw) {
                     let witness = ls_witness(diagram, v, q, w);
                     return SegmentVerdict::Leaves(checked(diagram, witness));
                 }
@@ -293,10 +320,11 @@ fn segment_verdict_counted(diagram: &Diagram, v: usize, q: [f64; 2], tested: &mu
             // tensor a piece costs one or two signs, less than the filter)
             let competitors: Vec<usize> = match tensor_hull(diagram, &pieces).and_then(|h| TensorBox::new(&h)) {
                 Some(hull) => competitors
-                    .into_iter()
+                    .iter()
+                    .copied()
                     .filter(|&w| !proven_farther_on_segment(&hull, vp, q, diagram.sites()[w]))
                     .collect(),
-                None => competitors,
+                None => competitors.clone(),
             };
             *tested += competitors.len() as u64;
             for &w in &competitors {
@@ -348,7 +376,15 @@ fn checked(diagram: &Diagram, w: Witness) -> Witness {
 
 /// Sites that can be strictly closer than `v` somewhere on `[v, q]`, in increasing
 /// index order, `v` excluded. Every other site is proven farther by eigenvalue bounds.
-pub(crate) fn competitors(diagram: &Diagram, v: usize, q: [f64; 2]) -> Vec<usize> {
+#[cfg(test)]
+fn competitors(diagram: &Diagram, v: usize, q: [f64; 2]) -> Vec<usize> {
+    let mut out = Vec::new();
+    competitors_into(diagram, v, q, &mut out);
+    out
+}
+
+/// [`competitors`] into `out` (cleared first).
+fn competitors_into(diagram: &Diagram, v: usize, q: [f64; 2], out: &mut Vec<usize>) {
     let vp = diagram.sites()[v];
     let radius = match diagram.distance() {
         Distance::LabelleShewchuk => {
@@ -368,7 +404,7 @@ pub(crate) fn competitors(diagram: &Diagram, v: usize, q: [f64; 2]) -> Vec<usize
             crate::site_grid::pruning_radius(u, lo)
         }
     };
-    let mut out = Vec::new();
+    out.clear();
     if radius.is_finite() {
         let lo = [vp[0].min(q[0]) - radius, vp[1].min(q[1]) - radius];
         let hi = [vp[0].max(q[0]) + radius, vp[1].max(q[1]) + radius];
@@ -381,7 +417,6 @@ pub(crate) fn competitors(diagram: &Diagram, v: usize, q: [f64; 2]) -> Vec<usize
     } else {
         out.extend((0..diagram.sites().len()).filter(|&w| w != v));
     }
-    out
 }
 
 /// An entrywise interval enclosure of every tensor a piecewise-linear field takes on

@@ -10,6 +10,9 @@
 
 pub mod fixed;
 pub mod forms;
+mod owned;
+
+pub(crate) use owned::ls_segment_owned;
 
 use crate::arith::{decide, decide_all, decide_staged, Approx, Exact, Scalar, Sign};
 use crate::metric::{interpolate, lift2, ScaledTensor, Tensor, TensorAt, TensorSource};

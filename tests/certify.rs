@@ -2,21 +2,17 @@
 
 use orphanfree::certify::{certify, CertifyOptions, Verdict};
 use orphanfree::{
-    jittered_grid, verify_witness, walk, Diagram, Distance, Domain, Mesh, MetricField, PiecewiseConstant,
-    PiecewiseLinear, Tensor,
+    jittered_grid, verify_witness, walk, Diagram, Distance, Domain, MetricField, PiecewiseConstant, PiecewiseLinear,
+    Tensor,
 };
 use proptest::prelude::*;
 
-fn t(a: f64, b: f64, c: f64) -> Tensor {
-    Tensor::new(a, b, c).unwrap()
-}
+mod common;
+use common::build::{crossing_pair, grid_mesh, strong_jump, t, unit_diagram};
+use common::strategies::{tensor, unit_point};
 
 fn run(d: &Diagram) -> orphanfree::certify::Certificate {
     certify(d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap()
-}
-
-fn grid_mesh(k: usize) -> Mesh {
-    Mesh::grid([0.0, 0.0], [1.0, 1.0], k, k).unwrap()
 }
 
 /// The largest sampled `min_v D(v, q)`: a lower estimate of the cover radius.
@@ -34,7 +30,7 @@ fn sampled_cover(d: &Diagram, samples: &[[f64; 2]]) -> f64 {
 fn uniform_metrics_are_certified_for_both_distances() {
     for distance in [Distance::LabelleShewchuk, Distance::DuWang] {
         let sites = jittered_grid(&Domain::unit(), 6, 21);
-        let d = Diagram::new(distance, Domain::unit(), sites, MetricField::Uniform(t(5.0, 2.0, 1.0))).unwrap();
+        let d = unit_diagram(distance, sites, MetricField::Uniform(t(5.0, 2.0, 1.0)));
         let c = run(&d);
         assert_eq!(c.verdict, Verdict::Certified, "{distance:?}: {:?}", c.undecided.first());
         assert!(c.witnesses.is_empty() && c.undecided.is_empty());
@@ -48,18 +44,10 @@ fn uniform_metrics_are_certified_for_both_distances() {
     }
 }
 
-/// `g_vw = 50 (x - .55)^2 - (x - .45)^2 - 49 (y - .5)^2`: `R_w` is a band between the
-/// branches of a hyperbola, and the part of `R_v` right of the band is cut off from `v`.
+/// `g_vw = 50 (x - .55)^2 - (x - .45)^2 - 49 (y - .5)^2` (see [`crossing_pair`]).
 #[test]
 fn crossing_anisotropy_has_an_orphan_and_the_witnesses_verify() {
-    let metric = MetricField::PerSite(vec![t(1.0, 0.0, 50.0), t(50.0, 0.0, 1.0)]);
-    let d = Diagram::new(
-        Distance::LabelleShewchuk,
-        Domain::unit(),
-        vec![[0.45, 0.5], [0.55, 0.5]],
-        metric,
-    )
-    .unwrap();
+    let d = crossing_pair();
     let c = run(&d);
     assert_eq!(c.verdict, Verdict::Orphans);
     assert_eq!(c.orphans.iter().map(|o| o.site).collect::<Vec<_>>(), vec![0]);
@@ -86,13 +74,7 @@ fn a_fine_sample_of_a_smooth_metric_is_certified() {
         .collect();
     let field = PiecewiseLinear::new(mesh, tensors).unwrap();
     let sites = jittered_grid(&Domain::unit(), 12, 5);
-    let d = Diagram::new(
-        Distance::LabelleShewchuk,
-        Domain::unit(),
-        sites,
-        MetricField::PiecewiseLinear(field),
-    )
-    .unwrap();
+    let d = unit_diagram(Distance::LabelleShewchuk, sites, MetricField::PiecewiseLinear(field));
     let c = run(&d);
     assert_eq!(c.verdict, Verdict::Certified, "{:?}", c.undecided.first());
     assert!(c.stats.cells_per_site < 50.0, "{}", c.stats.cells_per_site);
@@ -104,13 +86,7 @@ fn du_wang_piecewise_constant_with_one_tensor_is_certified() {
     let n = mesh.num_triangles();
     let field = PiecewiseConstant::new(mesh, vec![t(2.0, 0.7, 1.0); n]).unwrap();
     let sites = jittered_grid(&Domain::unit(), 5, 8);
-    let d = Diagram::new(
-        Distance::DuWang,
-        Domain::unit(),
-        sites,
-        MetricField::PiecewiseConstant(field),
-    )
-    .unwrap();
+    let d = unit_diagram(Distance::DuWang, sites, MetricField::PiecewiseConstant(field));
     let c = run(&d);
     assert_eq!(
         c.verdict,
@@ -125,24 +101,7 @@ fn du_wang_piecewise_constant_with_one_tensor_is_certified() {
 /// Right of x = 1/2 horizontal offsets cost 400 times more: sites on the right own thin
 /// strips just left of the jump (isotropic there) that are cut off from them.
 fn du_wang_piecewise_constant_with_a_strong_jump_has_orphans() {
-    let vertices = vec![[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [0.0, 1.0], [0.5, 1.0], [1.0, 1.0]];
-    let triangles = vec![[0, 1, 4], [0, 4, 3], [1, 2, 5], [1, 5, 4]];
-    let mesh = Mesh::new(vertices, triangles).unwrap();
-    let tensors = vec![
-        t(1.0, 0.0, 1.0),
-        t(1.0, 0.0, 1.0),
-        t(400.0, 0.0, 1.0),
-        t(400.0, 0.0, 1.0),
-    ];
-    let field = PiecewiseConstant::new(mesh, tensors).unwrap();
-    let sites = vec![[0.45, 0.5], [0.75, 0.2], [0.75, 0.8], [0.2, 0.5]];
-    let d = Diagram::new(
-        Distance::DuWang,
-        Domain::unit(),
-        sites,
-        MetricField::PiecewiseConstant(field),
-    )
-    .unwrap();
+    let d = strong_jump();
     let c = run(&d);
     assert_eq!(c.verdict, Verdict::Orphans);
     for o in &c.orphans {
@@ -161,21 +120,10 @@ fn du_wang_piecewise_constant_with_a_strong_jump_has_orphans() {
 fn a_depth_limit_of_zero_leaves_undecided_cells_but_never_a_false_certificate() {
     // the crossing pair again, with no refinement allowed: either a witness is found at a
     // root cell or the cells are undecided; never certified
-    let metric = MetricField::PerSite(vec![t(1.0, 0.0, 50.0), t(50.0, 0.0, 1.0)]);
-    let d = Diagram::new(
-        Distance::LabelleShewchuk,
-        Domain::unit(),
-        vec![[0.45, 0.5], [0.55, 0.5]],
-        metric,
-    )
-    .unwrap();
+    let d = crossing_pair();
     let c = certify(&d, &CertifyOptions::default().max_depth(0), &|_, _| {}).unwrap();
     assert_ne!(c.verdict, Verdict::Certified);
     assert_eq!(c.stats.deepest, 0);
-}
-
-fn tensor() -> impl Strategy<Value = Tensor> {
-    (0.2f64..5.0, -1.0f64..1.0, 0.2f64..5.0).prop_map(|(a, r, c)| t(a, r * (a * c).sqrt() * 0.9, c))
 }
 
 proptest! {
@@ -183,8 +131,8 @@ proptest! {
 
     #[test]
     fn certified_diagrams_never_have_walk_violations(
-        sites in proptest::collection::vec((0.0f64..1.0, 0.0f64..1.0).prop_map(|(x, y)| [x, y]), 2..10),
-        tensors in proptest::collection::vec(tensor(), 10),
+        sites in proptest::collection::vec(unit_point(), 2..10),
+        tensors in proptest::collection::vec(tensor(0.2, 5.0, 0.9), 10),
         seed in 0u64..100,
         kind in 0u8..3,
     ) {
@@ -206,7 +154,7 @@ proptest! {
                 (Distance::DuWang, MetricField::PiecewiseConstant(field))
             }
         };
-        let d = Diagram::new(distance, Domain::unit(), sites, metric).unwrap();
+        let d = unit_diagram(distance, sites, metric);
         let c = certify(&d, &CertifyOptions::default().max_depth(5), &|_, _| {}).unwrap();
         for w in &c.witnesses {
             prop_assert!(verify_witness(&d, w));
@@ -272,13 +220,7 @@ fn smooth_field(k: usize, tensor: impl Fn([f64; 2]) -> Tensor) -> MetricField {
 #[test]
 fn du_wang_piecewise_linear_with_one_tensor_is_certified() {
     let metric = smooth_field(3, |_| t(3.0, 1.0, 2.0));
-    let d = Diagram::new(
-        Distance::DuWang,
-        Domain::unit(),
-        jittered_grid(&Domain::unit(), 5, 2),
-        metric,
-    )
-    .unwrap();
+    let d = unit_diagram(Distance::DuWang, jittered_grid(&Domain::unit(), 5, 2), metric);
     let c = run(&d);
     assert_eq!(c.verdict, Verdict::Certified, "{:?}", c.undecided.first());
 }
@@ -286,13 +228,7 @@ fn du_wang_piecewise_linear_with_one_tensor_is_certified() {
 #[test]
 fn du_wang_on_a_fine_sample_of_a_smooth_field_is_certified() {
     let metric = smooth_field(4, |p| t(1.0 + 2.0 * p[0], 0.3 * p[1], 1.0 + p[1]));
-    let d = Diagram::new(
-        Distance::DuWang,
-        Domain::unit(),
-        jittered_grid(&Domain::unit(), 12, 5),
-        metric,
-    )
-    .unwrap();
+    let d = unit_diagram(Distance::DuWang, jittered_grid(&Domain::unit(), 12, 5), metric);
     let c = run(&d);
     assert_eq!(c.verdict, Verdict::Certified, "{:?}", c.undecided.first());
     let sampled = sampled_cover(&d, &jittered_grid(d.domain(), 60, 4));
@@ -304,7 +240,7 @@ fn du_wang_with_a_steep_field_is_not_certified_when_the_walk_finds_violations() 
     // tensors swing from diag(1, 60) to diag(60, 1) across the square
     let metric = smooth_field(2, |p| t(1.0 + 59.0 * p[0], 0.0, 60.0 - 59.0 * p[0]));
     let sites = vec![[0.2, 0.5], [0.8, 0.5], [0.5, 0.1], [0.5, 0.9]];
-    let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
+    let d = unit_diagram(Distance::DuWang, sites, metric);
     let report = walk(&d, &jittered_grid(d.domain(), 40, 14), |_| {}).unwrap();
     let c = run(&d);
     for w in &c.witnesses {
@@ -324,13 +260,7 @@ fn du_wang_with_a_steep_field_is_not_certified_when_the_walk_finds_violations() 
 #[test]
 fn cover_refinement_tightens_the_bound_and_keeps_it_above_samples() {
     let sites = jittered_grid(&Domain::unit(), 8, 3);
-    let d = Diagram::new(
-        Distance::DuWang,
-        Domain::unit(),
-        sites,
-        MetricField::Uniform(t(3.0, 1.0, 1.0)),
-    )
-    .unwrap();
+    let d = unit_diagram(Distance::DuWang, sites, MetricField::Uniform(t(3.0, 1.0, 1.0)));
     let coarse = certify(&d, &CertifyOptions::default(), &|_, _| {})
         .unwrap()
         .stats
@@ -359,13 +289,7 @@ fn near_coincident_sites_with_one_tensor_are_certified_without_refinement() {
     sites.push([0.5 + 1e-9, 0.5]);
     sites.push([0.5, 0.5f64.next_up()]);
     for distance in [Distance::LabelleShewchuk, Distance::DuWang] {
-        let d = Diagram::new(
-            distance,
-            Domain::unit(),
-            sites.clone(),
-            MetricField::Uniform(t(4.0, 1.0, 1.0)),
-        )
-        .unwrap();
+        let d = unit_diagram(distance, sites.clone(), MetricField::Uniform(t(4.0, 1.0, 1.0)));
         let c = run(&d);
         assert_eq!(
             c.verdict,
@@ -377,6 +301,6 @@ fn near_coincident_sites_with_one_tensor_are_certified_without_refinement() {
     }
     // per-site tensors that happen to be equal count as one tensor too
     let metric = MetricField::PerSite(vec![t(2.0, 0.3, 1.0); sites.len()]);
-    let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, metric).unwrap();
+    let d = unit_diagram(Distance::LabelleShewchuk, sites, metric);
     assert_eq!(run(&d).verdict, Verdict::Certified);
 }

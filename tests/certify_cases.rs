@@ -8,6 +8,9 @@ use orphanfree::{jittered_grid, verify_witness, walk, Diagram, Distance, Domain,
 use std::path::Path;
 use std::time::Duration;
 
+mod common;
+use common::build::{grid_mesh, rotated, unit_diagram};
+
 fn load(name: &str) -> Diagram {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name);
     orphanfree::io::read_input(&path).expect("a valid test input").diagram
@@ -203,9 +206,7 @@ impl Rng {
     /// A tensor with eigenvalues in `[1, ratio]` and a random axis.
     fn tensor(&mut self, ratio: f64) -> Tensor {
         let (l1, l2) = (1.0 + (ratio - 1.0) * self.next(), 1.0 + (ratio - 1.0) * self.next());
-        let th = std::f64::consts::PI * self.next();
-        let (c, s) = (th.cos(), th.sin());
-        Tensor::new(l1 * c * c + l2 * s * s, (l1 - l2) * c * s, l1 * s * s + l2 * c * c).unwrap()
+        rotated(l1, l2, std::f64::consts::PI * self.next())
     }
 
     fn sites(&mut self, n: usize) -> Vec<[f64; 2]> {
@@ -220,7 +221,7 @@ fn random_du_wang_diagrams_on_coarse_meshes_are_certified_only_when_a_dense_walk
     let mut refuted = 0;
     for case in 0..24 {
         let k = 2 + case % 2;
-        let mesh = orphanfree::Mesh::grid([0.0, 0.0], [1.0, 1.0], k, k).unwrap();
+        let mesh = grid_mesh(k);
         // mild fields are mostly orphan-free, strong ones mostly not
         let ratio = if case % 3 == 0 { 30.0 } else { 3.0 };
         let metric = if case % 4 < 2 {
@@ -231,7 +232,7 @@ fn random_du_wang_diagrams_on_coarse_meshes_are_certified_only_when_a_dense_walk
             MetricField::PiecewiseConstant(orphanfree::PiecewiseConstant::new(mesh, ts).unwrap())
         };
         let sites = rng.sites(4 + case % 5);
-        let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
+        let d = unit_diagram(Distance::DuWang, sites, metric);
         let c = certify(&d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap();
         assert_evidence_verifies(&d, &c);
         match c.verdict {
@@ -264,7 +265,7 @@ proptest::proptest! {
         let mut rng = Rng(seed);
         let n = 3 + (seed % 3) as usize;
         let metric = MetricField::PerSite((0..n).map(|_| rng.tensor(40.0)).collect());
-        let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), rng.sites(n), metric).unwrap();
+        let d = unit_diagram(Distance::LabelleShewchuk, rng.sites(n), metric);
         let options = CertifyOptions::default().max_depth(6);
         let c0 = certify(&d, &options, &|_, _| {}).unwrap();
         let scaled = with_tensors_scaled(&with_coordinates_scaled(&d, coords), tensors);

@@ -254,23 +254,15 @@ fn help_and_version_exit_zero_and_usage_errors_exit_two() {
     assert!(both.stderr.starts_with("error:") && both.stderr.contains("cannot be used with"));
 }
 
-/// Runs `walk` on `args` and checks the bad-input contract: exit 2, nothing on stdout,
-/// one line on stderr starting `error: ` that contains every `needle`.
+/// Runs `args` with and without `--json` and checks the bad-input contract each time
+/// ([`common::assert_rejected`]).
 fn assert_rejected(args: &[&str], needles: &[&str]) {
     for json in [false, true] {
         let mut all = args.to_vec();
         if json {
             all.push("--json");
         }
-        let r = run(&all);
-        assert_eq!(r.code, 2, "{all:?}: {}", r.stderr);
-        assert!(r.stdout.is_empty(), "stdout: {}", r.stdout);
-        assert_eq!(r.stderr.lines().count(), 1, "one line: {}", r.stderr);
-        assert!(r.stderr.starts_with("error: "), "{}", r.stderr);
-        for needle in needles {
-            assert!(r.stderr.contains(needle), "{needle:?} not in {}", r.stderr);
-        }
-        assert!(!r.stderr.contains("panicked"), "{}", r.stderr);
+        common::assert_rejected(&all, needles);
     }
 }
 

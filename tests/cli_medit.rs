@@ -5,15 +5,11 @@
 
 mod common;
 
-use common::{example, run, temp_dir, temp_file, Run};
+use common::{example, run, s, temp_dir, temp_file, Run};
 use orphanfree::io::medit::{read_mesh, read_metric, read_sol, sol_at_points, write_mesh, MeditMesh, SolLocation};
 use orphanfree::io::{format_input, read_parts, InputParts};
 use orphanfree::{Distance, Domain};
 use std::path::{Path, PathBuf};
-
-fn s(path: &Path) -> &str {
-    path.to_str().expect("temporary paths are UTF-8")
-}
 
 /// Sites inside the unit square of `square.mesh`, one on a mesh edge, one at a vertex.
 const SITES: [[f64; 2]; 4] = [[0.2, 0.3], [0.7, 0.6], [0.4, 0.8], [1.0 / 3.0, 1.0 / 3.0]];
@@ -377,6 +373,7 @@ fn usage_errors_exit_two() {
         assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
         assert!(r.stderr.contains(needle), "{args:?}: {needle:?} not in {}", r.stderr);
     };
+    let medit_ls = ["--mesh", s(&mesh), "--sol", s(&sol), "--distance", "ls"];
     for command in ["walk", "certify", "net", "check-net", "theorem"] {
         // neither
         usage(&[command], "INPUT.json|--mesh");
@@ -385,19 +382,7 @@ fn usage_errors_exit_two() {
         // --mesh without --distance
         usage(&[command, "--mesh", s(&mesh), "--sol", s(&sol)], "--distance");
         // both
-        usage(
-            &[
-                command,
-                s(&json),
-                "--mesh",
-                s(&mesh),
-                "--sol",
-                s(&sol),
-                "--distance",
-                "ls",
-            ],
-            "cannot be used with",
-        );
+        usage(&[&[command, s(&json)][..], &medit_ls].concat(), "cannot be used with");
         // Medit companions without --mesh
         usage(&[command, s(&json), "--sites", s(&sites)], "--mesh");
         usage(&[command, s(&json), "--distance", "dw"], "--mesh");
@@ -405,24 +390,12 @@ fn usage_errors_exit_two() {
     // the diagram commands need sites; net does not
     for command in ["walk", "certify", "theorem"] {
         usage(
-            &[command, "--mesh", s(&mesh), "--sol", s(&sol), "--distance", "ls"],
+            &[&[command][..], &medit_ls].concat(),
             "--sites FILE is required with --mesh",
         );
     }
     usage(
-        &[
-            "walk",
-            "--mesh",
-            s(&mesh),
-            "--sol",
-            s(&sol),
-            "--distance",
-            "ls",
-            "--sites",
-            s(&sites),
-            "--domain",
-            "0,0,1",
-        ],
+        &[&["walk"][..], &medit_ls, &["--sites", s(&sites), "--domain", "0,0,1"]].concat(),
         "four numbers",
     );
     usage(

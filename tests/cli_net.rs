@@ -16,11 +16,7 @@ use std::cmp::Ordering;
 use std::path::Path;
 
 mod common;
-use common::{run, temp_dir, temp_file, Run};
-
-fn s(path: &Path) -> &str {
-    path.to_str().unwrap()
-}
+use common::{assert_rejected, run, s, temp_dir, temp_file, Run};
 
 const UNIFORM_LS: &str =
     r#"{"distance": "ls", "domain": [[0, 0], [1, 1]], "metric": {"type": "uniform", "tensor": [1, 0, 1]}}"#;
@@ -249,15 +245,8 @@ fn until_certified_finds_a_bracketed_smallest_count() {
     // the anisotropic piecewise-linear example needs more; the result is certified and
     // the count below it (in the same greedy sequence) is not
     let out_path = temp_dir().join("certified.json");
-    let r = run(&[
-        "net",
-        PL_LS,
-        "--until-certified",
-        "--candidates",
-        "4096",
-        "-o",
-        s(&out_path),
-    ]);
+    let until_certified = ["net", PL_LS, "--until-certified", "--candidates", "4096"];
+    let r = run(&[&until_certified[..], &["-o", s(&out_path)]].concat());
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(r.stdout.is_empty());
     assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
@@ -284,15 +273,7 @@ fn until_certified_finds_a_bracketed_smallest_count() {
     assert_eq!(below.diagram.sites().len(), n - 1);
     assert_ne!(certificate(&below.diagram).verdict, Verdict::Certified);
     // a cap below that count: exit 1, nothing written, one line saying so
-    let r = run(&[
-        "net",
-        PL_LS,
-        "--until-certified",
-        "--candidates",
-        "4096",
-        "--max-count",
-        "17",
-    ]);
+    let r = run(&[&until_certified[..], &["--max-count", "17"]].concat());
     assert_eq!(r.code, 1, "{}", r.stderr);
     assert!(r.stdout.is_empty(), "{}", r.stdout);
     assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
@@ -430,20 +411,6 @@ fn theorem_json_and_an_applying_theorem_agrees_with_the_certificate() {
         "{}",
         r.stdout
     );
-}
-
-/// Checks the bad-input contract: exit 2, nothing on stdout, one line on stderr
-/// starting `error: ` that contains every `needle`.
-fn assert_rejected(args: &[&str], needles: &[&str]) {
-    let r = run(args);
-    assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
-    assert!(r.stdout.is_empty(), "stdout: {}", r.stdout);
-    assert_eq!(r.stderr.lines().count(), 1, "one line: {}", r.stderr);
-    assert!(r.stderr.starts_with("error: "), "{}", r.stderr);
-    for needle in needles {
-        assert!(r.stderr.contains(needle), "{needle:?} not in {}", r.stderr);
-    }
-    assert!(!r.stderr.contains("panicked"), "{}", r.stderr);
 }
 
 #[test]

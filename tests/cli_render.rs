@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{example, run, temp_dir};
+use common::{example, run, s, temp_dir};
 use orphanfree::certify::{certify, Certificate, CertifyOptions};
 use orphanfree::io::read_input;
 use orphanfree::render::{Picture, RenderOptions, Rgb};
@@ -16,10 +16,6 @@ use std::path::{Path, PathBuf};
 
 /// Small enough for the debug binary, large enough for every mark.
 const SIZE: usize = 120;
-
-fn s(path: &Path) -> &str {
-    path.to_str().unwrap()
-}
 
 fn crossing() -> (PathBuf, Diagram) {
     let path = example("crossing_ls.json");

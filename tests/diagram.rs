@@ -4,73 +4,13 @@
 use orphanfree::arith::with_exact_only;
 use orphanfree::{
     jittered_grid, verify_witness, walk, Diagram, Distance, Domain, InputError, Mesh, MetricField, PiecewiseConstant,
-    PiecewiseLinear, Tensor,
+    Tensor,
 };
 use proptest::prelude::*;
 
-fn grid_mesh(k: usize) -> Mesh {
-    Mesh::grid([0.0, 0.0], [1.0, 1.0], k, k).unwrap()
-}
-
-fn tensor() -> impl Strategy<Value = Tensor> {
-    (0.05f64..20.0, -1.0f64..1.0, 0.05f64..20.0)
-        .prop_map(|(a, r, c)| Tensor::new(a, r * (a * c).sqrt() * 0.99, c).unwrap())
-}
-
-/// Sites on a 1/16 lattice (ties and mesh-edge coincidences are frequent) or anywhere.
-fn site() -> impl Strategy<Value = [f64; 2]> {
-    prop_oneof![
-        ((0u32..=16), (0u32..=16)).prop_map(|(i, j)| [i as f64 / 16.0, j as f64 / 16.0]),
-        (0.0f64..=1.0, 0.0f64..=1.0).prop_map(|(x, y)| [x, y]),
-    ]
-}
-
-fn sites(n: usize) -> impl Strategy<Value = Vec<[f64; 2]>> {
-    proptest::collection::vec(site(), 1..n).prop_map(|mut s| {
-        let mut seen = std::collections::HashSet::new();
-        s.retain(|p| seen.insert((p[0].to_bits(), p[1].to_bits())));
-        s
-    })
-}
-
-#[derive(Debug, Clone)]
-enum Kind {
-    Uniform,
-    PerSite,
-    Constant,
-    Linear,
-}
-
-fn build(kind: &Kind, distance: Distance, sites: Vec<[f64; 2]>, tensors: &[Tensor]) -> Result<Diagram, InputError> {
-    let pick = |i: usize| tensors[i % tensors.len()];
-    let mesh = grid_mesh(2);
-    let metric = match kind {
-        Kind::Uniform => MetricField::Uniform(pick(0)),
-        Kind::PerSite => MetricField::PerSite((0..sites.len()).map(pick).collect()),
-        Kind::Constant => {
-            let n = mesh.num_triangles();
-            MetricField::PiecewiseConstant(PiecewiseConstant::new(mesh, (0..n).map(pick).collect())?)
-        }
-        Kind::Linear => {
-            let n = mesh.vertices().len();
-            MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, (0..n).map(pick).collect())?)
-        }
-    };
-    Diagram::new(distance, Domain::unit(), sites, metric)
-}
-
-fn kind() -> impl Strategy<Value = Kind> {
-    prop_oneof![
-        Just(Kind::Uniform),
-        Just(Kind::PerSite),
-        Just(Kind::Constant),
-        Just(Kind::Linear)
-    ]
-}
-
-fn distance() -> impl Strategy<Value = Distance> {
-    prop_oneof![Just(Distance::LabelleShewchuk), Just(Distance::DuWang)]
-}
+mod common;
+use common::build::{build, unit_diagram};
+use common::strategies::{distance, kind, site, sites, tensor};
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 150, ..ProptestConfig::default() })]
@@ -78,11 +18,11 @@ proptest! {
     #[test]
     fn nearest_sites_match_brute_force_and_exact_only(
         kind in kind(), distance in distance(), sites in sites(25),
-        tensors in proptest::collection::vec(tensor(), 1..8),
+        tensors in proptest::collection::vec(tensor(0.05, 20.0, 0.99), 1..8),
         queries in proptest::collection::vec(site(), 1..30),
     ) {
         // invalid combinations (per-site with DW, LS site on a tensor jump) are errors
-        let built = build(&kind, distance, sites, &tensors);
+        let built = build(kind, distance, sites, &tensors);
         prop_assume!(built.is_ok());
         let d = built.unwrap();
         for q in queries {
@@ -96,9 +36,9 @@ proptest! {
     #[test]
     fn every_walk_witness_reverifies_and_fast_walk_equals_exact_walk(
         kind in kind(), distance in distance(), sites in sites(12),
-        tensors in proptest::collection::vec(tensor(), 1..6), seed in 0u64..1000,
+        tensors in proptest::collection::vec(tensor(0.05, 20.0, 0.99), 1..6), seed in 0u64..1000,
     ) {
-        let built = build(&kind, distance, sites, &tensors);
+        let built = build(kind, distance, sites, &tensors);
         prop_assume!(built.is_ok());
         let d = built.unwrap();
         let samples = jittered_grid(d.domain(), 9, seed);
@@ -113,8 +53,8 @@ proptest! {
     }
 
     #[test]
-    fn uniform_metric_never_violates(distance in distance(), sites in sites(30), t in tensor(), seed in 0u64..1000) {
-        let d = Diagram::new(distance, Domain::unit(), sites, MetricField::Uniform(t)).unwrap();
+    fn uniform_metric_never_violates(distance in distance(), sites in sites(30), t in tensor(0.05, 20.0, 0.99), seed in 0u64..1000) {
+        let d = unit_diagram(distance, sites, MetricField::Uniform(t));
         let report = walk(&d, &jittered_grid(d.domain(), 12, seed), |_| {}).unwrap();
         prop_assert!(report.no_violation(), "{:?}", report.violations.first());
     }
@@ -126,13 +66,7 @@ fn grid_sites_tie_exactly_on_shared_bisectors() {
     let sites: Vec<[f64; 2]> = (0..3)
         .flat_map(|j| (0..3).map(move |i| [0.25 + 0.25 * i as f64, 0.25 + 0.25 * j as f64]))
         .collect();
-    let d = Diagram::new(
-        Distance::DuWang,
-        Domain::unit(),
-        sites,
-        MetricField::Uniform(Tensor::identity()),
-    )
-    .unwrap();
+    let d = unit_diagram(Distance::DuWang, sites, MetricField::Uniform(Tensor::identity()));
     assert_eq!(d.nearest_sites([0.375, 0.375]).unwrap(), vec![0, 1, 3, 4]);
     assert_eq!(d.nearest_sites([0.375, 0.3]).unwrap(), vec![0, 1]);
     assert_eq!(d.nearest_sites([0.3, 0.3]).unwrap(), vec![0]);
@@ -155,13 +89,7 @@ fn piecewise_constant_edge_points_belong_to_the_nearest_under_either_tensor() {
     )
     .unwrap();
     let sites = vec![[0.5, 0.1], [0.1, 0.5]];
-    let d = Diagram::new(
-        Distance::DuWang,
-        Domain::unit(),
-        sites,
-        MetricField::PiecewiseConstant(field),
-    )
-    .unwrap();
+    let d = unit_diagram(Distance::DuWang, sites, MetricField::PiecewiseConstant(field));
     // under diag(100, 1) vertical offsets are cheap: site 0 (below) wins; under
     // diag(1, 100) horizontal offsets are cheap: site 1 (left) wins
     assert_eq!(d.nearest_sites([0.5, 0.5]).unwrap(), vec![0, 1]);

@@ -1,28 +1,20 @@
 //! Known answers from the mathematics.
 
 use orphanfree::{
-    jittered_grid, verify_witness, walk, Diagram, Distance, Domain, Mesh, MetricField, PiecewiseConstant,
-    PiecewiseLinear, Tensor,
+    jittered_grid, verify_witness, walk, Distance, Domain, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear,
+    Tensor,
 };
 
-fn t(a: f64, b: f64, c: f64) -> Tensor {
-    Tensor::new(a, b, c).unwrap()
-}
+mod common;
+use common::build::{crossing_pair, grid_mesh, strong_jump, t, unit_diagram};
 
 fn scattered(n: usize, seed: u64) -> Vec<[f64; 2]> {
     jittered_grid(&Domain::unit(), n, seed)
 }
 
-/// A regular (k+1) x (k+1) vertex grid on the unit square, two triangles per cell.
-fn grid_mesh(k: usize) -> Mesh {
-    Mesh::grid([0.0, 0.0], [1.0, 1.0], k, k).unwrap()
-}
-
 #[test]
 fn crossing_anisotropy_under_ls_violates() {
-    let sites = vec![[0.45, 0.5], [0.55, 0.5]];
-    let metric = MetricField::PerSite(vec![t(1.0, 0.0, 50.0), t(50.0, 0.0, 1.0)]);
-    let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, metric).unwrap();
+    let d = crossing_pair();
     let report = walk(&d, &scattered(40, 3), |_| {}).unwrap();
     assert!(!report.violations.is_empty());
     for v in &report.violations {
@@ -35,7 +27,7 @@ fn crossing_anisotropy_under_ls_violates() {
 fn uniform_metric_never_violates_either_distance() {
     for distance in [Distance::LabelleShewchuk, Distance::DuWang] {
         let metric = MetricField::Uniform(t(4.0, 1.9, 1.0));
-        let d = Diagram::new(distance, Domain::unit(), scattered(7, 11), metric).unwrap();
+        let d = unit_diagram(distance, scattered(7, 11), metric);
         let report = walk(&d, &scattered(50, 5), |_| {}).unwrap();
         assert!(report.no_violation(), "{distance:?}: {:?}", report.violations.first());
         assert!(report.segments >= 2500);
@@ -46,7 +38,7 @@ fn uniform_metric_never_violates_either_distance() {
 fn per_site_metric_with_equal_tensors_never_violates() {
     let sites = scattered(6, 2);
     let metric = MetricField::PerSite(vec![t(2.0, -0.5, 3.0); sites.len()]);
-    let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, metric).unwrap();
+    let d = unit_diagram(Distance::LabelleShewchuk, sites, metric);
     assert!(walk(&d, &scattered(40, 9), |_| {}).unwrap().no_violation());
 }
 
@@ -55,7 +47,7 @@ fn piecewise_constant_with_one_tensor_never_violates_under_dw() {
     let mesh = grid_mesh(3);
     let n = mesh.num_triangles();
     let metric = MetricField::PiecewiseConstant(PiecewiseConstant::new(mesh, vec![t(3.0, 1.0, 2.0); n]).unwrap());
-    let d = Diagram::new(Distance::DuWang, Domain::unit(), scattered(5, 4), metric).unwrap();
+    let d = unit_diagram(Distance::DuWang, scattered(5, 4), metric);
     assert!(walk(&d, &scattered(30, 8), |_| {}).unwrap().no_violation());
 }
 
@@ -63,18 +55,7 @@ fn piecewise_constant_with_one_tensor_never_violates_under_dw() {
 fn piecewise_constant_strong_jump_under_dw_violates() {
     // left half isotropic, right half strongly stretched in x: a site just left of
     // the jump owns points far to the right through the cheap y direction
-    let vertices = vec![[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [0.0, 1.0], [0.5, 1.0], [1.0, 1.0]];
-    let triangles = vec![[0, 1, 4], [0, 4, 3], [1, 2, 5], [1, 5, 4]];
-    let mesh = Mesh::new(vertices, triangles).unwrap();
-    let tensors = vec![
-        t(1.0, 0.0, 1.0),
-        t(1.0, 0.0, 1.0),
-        t(400.0, 0.0, 1.0),
-        t(400.0, 0.0, 1.0),
-    ];
-    let metric = MetricField::PiecewiseConstant(PiecewiseConstant::new(mesh, tensors).unwrap());
-    let sites = vec![[0.45, 0.5], [0.75, 0.2], [0.75, 0.8], [0.2, 0.5]];
-    let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
+    let d = strong_jump();
     let report = walk(&d, &scattered(40, 6), |_| {}).unwrap();
     assert!(!report.violations.is_empty());
     for v in &report.violations {
@@ -88,13 +69,7 @@ fn piecewise_linear_with_one_tensor_never_violates() {
     let n = mesh.vertices().len();
     for distance in [Distance::LabelleShewchuk, Distance::DuWang] {
         let field = PiecewiseLinear::new(mesh.clone(), vec![t(1.0, 0.3, 2.0); n]).unwrap();
-        let d = Diagram::new(
-            distance,
-            Domain::unit(),
-            scattered(5, 12),
-            MetricField::PiecewiseLinear(field),
-        )
-        .unwrap();
+        let d = unit_diagram(distance, scattered(5, 12), MetricField::PiecewiseLinear(field));
         assert!(
             walk(&d, &scattered(30, 13), |_| {}).unwrap().no_violation(),
             "{distance:?}"
@@ -140,7 +115,7 @@ fn piecewise_linear_crossing_anisotropy_under_ls_violates_and_witnesses_verify()
     for distance in [Distance::LabelleShewchuk, Distance::DuWang] {
         let field = PiecewiseLinear::new(mesh.clone(), tensors.clone()).unwrap();
         let sites = vec![[0.45, 0.5], [0.55, 0.5]];
-        let d = Diagram::new(distance, Domain::unit(), sites, MetricField::PiecewiseLinear(field)).unwrap();
+        let d = unit_diagram(distance, sites, MetricField::PiecewiseLinear(field));
         let report = walk(&d, &scattered(40, 14), |_| {}).unwrap();
         for v in &report.violations {
             assert!(verify_witness(&d, &v.witness), "{distance:?} {v:?}");
@@ -153,9 +128,7 @@ fn piecewise_linear_crossing_anisotropy_under_ls_violates_and_witnesses_verify()
 
 #[test]
 fn tampered_witnesses_fail_verification() {
-    let sites = vec![[0.45, 0.5], [0.55, 0.5]];
-    let metric = MetricField::PerSite(vec![t(1.0, 0.0, 50.0), t(50.0, 0.0, 1.0)]);
-    let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, metric).unwrap();
+    let d = crossing_pair();
     let report = walk(&d, &scattered(40, 3), |_| {}).unwrap();
     let w = report.violations[0].witness.clone();
     let mut at_site = w.clone();

@@ -10,17 +10,13 @@ use serde_json::Value;
 use std::path::{Path, PathBuf};
 
 mod common;
-use common::{run, run_bounded, temp_file};
+use common::{run, run_bounded, s, temp_file};
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests")
         .join("data")
         .join(name)
-}
-
-fn s(path: &Path) -> &str {
-    path.to_str().expect("a UTF-8 path")
 }
 
 /// A run that must end with a verdict: exit 0 or 1 (3 for certify), never bad input.

@@ -8,40 +8,29 @@ use orphanfree::net::{
     SigmaSamples, StopAt, TheoremCheck,
 };
 use orphanfree::{
-    jittered_grid, Diagram, Distance, Domain, InputError, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor,
+    jittered_grid, Diagram, Distance, Domain, InputError, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor,
 };
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::cmp::Ordering;
 
-fn t(a: f64, b: f64, c: f64) -> Tensor {
-    Tensor::new(a, b, c).unwrap()
-}
-
-/// A regular (k+1) x (k+1) vertex grid on the unit square, two triangles per cell.
-fn grid_mesh(k: usize) -> (Vec<[f64; 2]>, Mesh) {
-    let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], k, k).unwrap();
-    (mesh.vertices().to_vec(), mesh)
-}
+mod common;
+use common::build::{grid_mesh, rotated, t, unit_diagram};
 
 /// Anisotropy ratio up to `ratio`, axes rotating slowly (as in benches/walk.rs).
 fn smooth_pl(k: usize, ratio: f64) -> MetricField {
-    let (vertices, mesh) = grid_mesh(k);
-    let tensors = vertices
+    let mesh = grid_mesh(k);
+    let tensors = mesh
+        .vertices()
         .iter()
-        .map(|p| {
-            let th = 1.5 * p[0] + 0.7 * p[1];
-            let (l1, l2) = (1.0 + (ratio - 1.0) * p[1], 1.0);
-            let (c, s) = (th.cos(), th.sin());
-            t(l1 * c * c + l2 * s * s, (l1 - l2) * c * s, l1 * s * s + l2 * c * c)
-        })
+        .map(|p| rotated(1.0 + (ratio - 1.0) * p[1], 1.0, 1.5 * p[0] + 0.7 * p[1]))
         .collect();
     MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap())
 }
 
 /// Left half [1, 0, 1], right half [9, 0, 1].
 fn pc_jump() -> MetricField {
-    let (_, mesh) = grid_mesh(4);
+    let mesh = grid_mesh(4);
     let tensors = (0..mesh.num_triangles())
         .map(|tri| {
             let c = mesh.triangle_corners(tri);
@@ -69,7 +58,7 @@ fn settings() -> Vec<(&'static str, Distance, MetricField)> {
 }
 
 fn diagram(distance: Distance, sites: Vec<[f64; 2]>, metric: &MetricField) -> Diagram {
-    Diagram::new(distance, Domain::unit(), sites, metric.clone()).unwrap()
+    unit_diagram(distance, sites, metric.clone())
 }
 
 /// `D(v, p) <= r` exactly.
@@ -309,8 +298,9 @@ fn sigma_upper_bounds_every_sampled_ratio_on_pl_metrics() {
     let strategy = (2usize..5, proptest::collection::vec(tensor, 25), 0u64..100);
     runner
         .run(&strategy, |(k, tensors, seed)| {
-            let (vertices, mesh) = grid_mesh(k);
-            let field = PiecewiseLinear::new(mesh, tensors[..vertices.len()].to_vec()).unwrap();
+            let mesh = grid_mesh(k);
+            let n = mesh.vertices().len();
+            let field = PiecewiseLinear::new(mesh, tensors[..n].to_vec()).unwrap();
             let upper = sigma_upper_piecewise_linear(&field);
             let metric = MetricField::PiecewiseLinear(field);
             let samples = SigmaSamples {
@@ -329,8 +319,8 @@ fn sigma_upper_bounds_every_sampled_ratio_on_pl_metrics() {
 fn sigma_upper_is_reasonably_tight_on_a_one_dimensional_field() {
     // Q = diag(q(x), 1), q from 1 to 4: on the x axis M = diag(sqrt q, 1), and the ratio
     // for close pairs at x = 0 tends to (sqrt q)' / q = q'/(2 q^1.5) = 3/2
-    let (vertices, mesh) = grid_mesh(4);
-    let tensors = vertices.iter().map(|p| t(1.0 + 3.0 * p[0], 0.0, 1.0)).collect();
+    let mesh = grid_mesh(4);
+    let tensors = mesh.vertices().iter().map(|p| t(1.0 + 3.0 * p[0], 0.0, 1.0)).collect();
     let field = PiecewiseLinear::new(mesh, tensors).unwrap();
     let upper = sigma_upper_piecewise_linear(&field);
     let metric = MetricField::PiecewiseLinear(field);
@@ -350,8 +340,9 @@ fn sigma_of_a_uniform_metric_is_zero() {
     );
     assert_eq!(sigma_upper(&metric), Some(0.0));
     // a piecewise-linear field with equal vertex tensors is uniform too
-    let (vertices, mesh) = grid_mesh(3);
-    let field = PiecewiseLinear::new(mesh, vec![t(5.0, 2.0, 1.0); vertices.len()]).unwrap();
+    let mesh = grid_mesh(3);
+    let n = mesh.vertices().len();
+    let field = PiecewiseLinear::new(mesh, vec![t(5.0, 2.0, 1.0); n]).unwrap();
     assert_eq!(sigma_upper_piecewise_linear(&field), 0.0);
     let metric = MetricField::PiecewiseLinear(field);
     assert!(sigma_lower(&metric, &Domain::unit(), &SigmaSamples::default()).unwrap() < 1e-6);

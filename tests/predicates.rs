@@ -8,6 +8,8 @@ use orphanfree::Tensor;
 use proptest::prelude::*;
 use rug::Rational;
 
+mod common;
+
 fn plain(t: Tensor) -> TensorAt {
     TensorAt::new(TensorSource::Plain(t))
 }
@@ -28,8 +30,7 @@ fn coord() -> impl Strategy<Value = f64> {
 }
 
 fn tensor() -> impl Strategy<Value = Tensor> {
-    (0.01f64..100.0, -1.0f64..1.0, 0.01f64..100.0)
-        .prop_map(|(a, r, c)| Tensor::new(a, r * (a * c).sqrt() * 0.999, c).unwrap())
+    common::strategies::tensor(0.01, 100.0, 0.999)
 }
 
 /// Tensors with entries of any magnitude, including beyond the static filter's range.

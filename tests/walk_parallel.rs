@@ -3,11 +3,11 @@
 
 use orphanfree::arith::with_exact_only;
 use orphanfree::{
-    jittered_grid, walk, Diagram, Distance, Domain, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor,
-    WalkReport,
+    jittered_grid, walk, Diagram, Distance, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor, WalkReport,
 };
 
 mod common;
+use common::build::{grid_mesh, rotated, unit_diagram};
 
 fn rng(state: &mut u64) -> f64 {
     *state = state
@@ -18,8 +18,7 @@ fn rng(state: &mut u64) -> f64 {
 
 fn tensor(s: &mut u64, ratio: f64) -> Tensor {
     let (l1, l2, th) = (1.0 + ratio * rng(s), 1.0 + rng(s), 3.2 * rng(s));
-    let (c, n) = (th.cos(), th.sin());
-    Tensor::new(l1 * c * c + l2 * n * n, (l1 - l2) * c * n, l1 * n * n + l2 * c * c).unwrap()
+    rotated(l1, l2, th)
 }
 
 /// Diagrams of every metric kind, both distances, some with near-coincident sites.
@@ -27,7 +26,7 @@ fn diagrams() -> Vec<Diagram> {
     let mut s = 99u64;
     let mut out = Vec::new();
     for case in 0..8 {
-        let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], 3, 3).unwrap();
+        let mesh = grid_mesh(3);
         let mut sites: Vec<[f64; 2]> = (0..30).map(|_| [rng(&mut s), rng(&mut s)]).collect();
         // a pair one ulp apart forces ties and the exact stage
         let p = sites[0];
@@ -54,7 +53,7 @@ fn diagrams() -> Vec<Diagram> {
                 )
             }
         };
-        out.push(Diagram::new(distance, Domain::unit(), sites, metric).unwrap());
+        out.push(unit_diagram(distance, sites, metric));
     }
     out
 }

@@ -1,6 +1,11 @@
-//! Helpers shared by the command-line tests: run the binary, make temporary files.
+//! Helpers shared by the integration tests: run the binary, make temporary files
+//! (here); build tensors, meshes and diagrams ([`build`]); proptest strategies
+//! ([`strategies`]).
 
 #![allow(dead_code)] // each test file uses a different subset
+
+pub mod build;
+pub mod strategies;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -25,6 +30,25 @@ pub fn run(args: &[&str]) -> Run {
         stdout: String::from_utf8(out.stdout).expect("utf-8 stdout"),
         stderr: String::from_utf8(out.stderr).expect("utf-8 stderr"),
     }
+}
+
+/// A path as the `&str` argument the binary takes.
+pub fn s(path: &Path) -> &str {
+    path.to_str().expect("a UTF-8 path")
+}
+
+/// Checks the bad-input contract of one run: exit 2, nothing on stdout, one line on
+/// stderr starting `error: ` that contains every `needle`, and no panic.
+pub fn assert_rejected(args: &[&str], needles: &[&str]) {
+    let r = run(args);
+    assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+    assert!(r.stdout.is_empty(), "stdout: {}", r.stdout);
+    assert_eq!(r.stderr.lines().count(), 1, "one line: {}", r.stderr);
+    assert!(r.stderr.starts_with("error: "), "{}", r.stderr);
+    for needle in needles {
+        assert!(r.stderr.contains(needle), "{needle:?} not in {}", r.stderr);
+    }
+    assert!(!r.stderr.contains("panicked"), "{}", r.stderr);
 }
 
 /// A shipped example.

@@ -6,6 +6,8 @@ use orphanfree::{
     Tensor,
 };
 use proptest::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 mod common;
 use common::build::{crossing_pair, grid_mesh, strong_jump, t, unit_diagram};
@@ -126,47 +128,81 @@ fn a_depth_limit_of_zero_leaves_undecided_cells_but_never_a_false_certificate() 
     assert_eq!(c.stats.deepest, 0);
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 40, ..ProptestConfig::default() })]
+/// The entrywise convex combination `(1 - s) a + s b` (positive definite with `a`, `b`).
+fn between(a: &Tensor, b: &Tensor, s: f64) -> Tensor {
+    let ([a0, a1, a2], [b0, b1, b2]) = (a.entries(), b.entries());
+    t(a0 + s * (b0 - a0), a1 + s * (b1 - a1), a2 + s * (b2 - a2))
+}
 
-    #[test]
-    fn certified_diagrams_never_have_walk_violations(
-        sites in proptest::collection::vec(unit_point(), 2..10),
-        tensors in proptest::collection::vec(tensor(0.2, 5.0, 0.9), 10),
-        seed in 0u64..100,
-        kind in 0u8..3,
-    ) {
-        let mut sites = sites;
-        sites.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-        sites.dedup();
-        let (distance, metric) = match kind {
-            0 => (Distance::LabelleShewchuk, MetricField::PerSite(tensors[..sites.len()].to_vec())),
-            1 => {
-                let mesh = grid_mesh(2);
-                let n = mesh.vertices().len();
-                let field = PiecewiseLinear::new(mesh, tensors[..n].to_vec()).unwrap();
-                (Distance::DuWang, MetricField::PiecewiseLinear(field))
+/// A certified diagram has no walk violation, on random per-site, piecewise-linear and
+/// piecewise-constant diagrams whose tensors vary mildly (nearly convex regions, which the
+/// certificate is meant to certify) or strongly (the walk finds violations) around a base
+/// tensor. The 40 cases come from a fixed seed and are counted: the test fails unless
+/// both kinds of outcome occur often, so that the check is not vacuous. (At depth 5 the
+/// piecewise-constant cases with tensor jumps end undecided or refuted, not certified.)
+#[test]
+fn certified_diagrams_never_have_walk_violations() {
+    let mut runner = TestRunner::new_with_rng(
+        Config {
+            cases: 40,
+            ..Config::default()
+        },
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]),
+    );
+    let strategy = (
+        proptest::collection::vec(unit_point(), 2..10),
+        proptest::collection::vec(tensor(0.2, 5.0, 0.9), 10),
+        0u64..100,
+        0u8..3,
+        tensor(0.2, 5.0, 0.9),
+        prop_oneof![Just(0.003), Just(0.02), Just(0.1), Just(1.0)],
+    );
+    let (certified, violated) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    runner
+        .run(&strategy, |(mut sites, tensors, seed, kind, base, spread)| {
+            // mostly mild variation around `base` (often certified), sometimes none
+            let tensors: Vec<Tensor> = tensors.iter().map(|t| between(&base, t, spread)).collect();
+            sites.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
+            sites.dedup();
+            let (distance, metric) = match kind {
+                0 => (
+                    Distance::LabelleShewchuk,
+                    MetricField::PerSite(tensors[..sites.len()].to_vec()),
+                ),
+                1 => {
+                    let mesh = grid_mesh(2);
+                    let n = mesh.vertices().len();
+                    let field = PiecewiseLinear::new(mesh, tensors[..n].to_vec()).unwrap();
+                    (Distance::DuWang, MetricField::PiecewiseLinear(field))
+                }
+                _ => {
+                    let mesh = grid_mesh(2);
+                    let n = mesh.num_triangles();
+                    let field = PiecewiseConstant::new(mesh, tensors[..n].to_vec()).unwrap();
+                    (Distance::DuWang, MetricField::PiecewiseConstant(field))
+                }
+            };
+            let d = unit_diagram(distance, sites, metric);
+            let c = certify(&d, &CertifyOptions::default().max_depth(5), &|_, _| {}).unwrap();
+            for w in &c.witnesses {
+                prop_assert!(verify_witness(&d, w));
             }
-            _ => {
-                let mesh = grid_mesh(2);
-                let n = mesh.num_triangles();
-                let field = PiecewiseConstant::new(mesh, tensors[..n].to_vec()).unwrap();
-                (Distance::DuWang, MetricField::PiecewiseConstant(field))
+            let report = walk(&d, &jittered_grid(d.domain(), 20, seed), |_| {}).unwrap();
+            if c.verdict == Verdict::Certified {
+                certified.fetch_add(1, Ordering::Relaxed);
+                prop_assert!(report.no_violation(), "{:?}", report.violations.first());
             }
-        };
-        let d = unit_diagram(distance, sites, metric);
-        let c = certify(&d, &CertifyOptions::default().max_depth(5), &|_, _| {}).unwrap();
-        for w in &c.witnesses {
-            prop_assert!(verify_witness(&d, w));
-        }
-        let report = walk(&d, &jittered_grid(d.domain(), 20, seed), |_| {}).unwrap();
-        if c.verdict == Verdict::Certified {
-            prop_assert!(report.no_violation(), "{:?}", report.violations.first());
-        }
-        if !report.no_violation() {
-            prop_assert_ne!(c.verdict, Verdict::Certified);
-        }
-    }
+            if !report.no_violation() {
+                violated.fetch_add(1, Ordering::Relaxed);
+            }
+            Ok(())
+        })
+        .unwrap();
+    let (certified, violated) = (certified.into_inner(), violated.into_inner());
+    assert!(
+        certified >= 8 && violated >= 8,
+        "of 40 cases {certified} certified, {violated} with walk violations"
+    );
 }
 
 /// `v = (0, 0)` with diag(1, 3) and `w = (0.1, 0)` with diag(2, 2): `g_vw = (x - 0.2)^2 -

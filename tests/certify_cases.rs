@@ -252,7 +252,7 @@ fn random_du_wang_diagrams_on_coarse_meshes_are_certified_only_when_a_dense_walk
 }
 
 proptest::proptest! {
-    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 24, rng_seed: proptest::test_runner::RngSeed::Fixed(5), ..Default::default() })]
 
     /// Scaling coordinates (with the domain) and tensors by powers of two leaves the
     /// regions unchanged, so the certificate must not change either.

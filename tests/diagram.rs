@@ -7,13 +7,14 @@ use orphanfree::{
     Tensor,
 };
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 
 mod common;
 use common::build::{build, unit_diagram};
 use common::strategies::{distance, kind, site, sites, tensor};
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 150, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 150, rng_seed: RngSeed::Fixed(1), ..ProptestConfig::default() })]
 
     #[test]
     fn nearest_sites_match_brute_force_and_exact_only(

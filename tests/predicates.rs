@@ -6,6 +6,7 @@ use orphanfree::predicates::forms::{gap_per_site, gap_shared, ls_along, quad};
 use orphanfree::predicates::{clip_to_triangle, fixed, gap_sign, gap_sign_shared, ls_segment, Along};
 use orphanfree::Tensor;
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use rug::Rational;
 
 mod common;
@@ -71,7 +72,7 @@ fn assert_enclosed(a: &Approx, e: &Exact) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 2000, rng_seed: RngSeed::Fixed(2), ..ProptestConfig::default() })]
 
     #[test]
     fn filter_never_disagrees_with_exact_per_site(p in point(), v in point(), w in point(), tv in tensor(), tw in tensor()) {
@@ -225,7 +226,7 @@ fn approx_error_bound_encloses_deep_expressions() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 500, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 500, rng_seed: RngSeed::Fixed(3), ..ProptestConfig::default() })]
 
     #[test]
     fn edge_implication_matches_exact_only_and_dense_sampling(

@@ -5,6 +5,7 @@
 use orphanfree::io::{IoError, Reader, SampleStream, SamplesSyntax};
 use orphanfree::{jittered_grid, walk, walk_stream, Diagram, Distance, Domain, MetricField, Tensor};
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use std::path::PathBuf;
 
 /// A file of its own under the temporary directory (tests run in parallel).
@@ -96,7 +97,7 @@ fn samples_text(points: &[[f64; 2]], styles: &[u8], ws: &str) -> String {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 192, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 192, rng_seed: RngSeed::Fixed(4), ..ProptestConfig::default() })]
 
     #[test]
     fn valid_files_read_the_same(

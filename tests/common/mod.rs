@@ -1,9 +1,10 @@
 //! Helpers shared by the integration tests: run the binary, make temporary files
 //! (here); build tensors, meshes and diagrams ([`build`]); proptest strategies
-//! ([`strategies`]).
+//! ([`strategies`]); the walk without pruning, as an oracle ([`brute`]).
 
 #![allow(dead_code)] // each test file uses a different subset
 
+pub mod brute;
 pub mod build;
 pub mod strategies;
 

@@ -13,5 +13,7 @@ fuzz_target!(
             std::env::set_var("RAYON_NUM_THREADS", "1");
         }
     },
-    |input: CertifyInput| check(&input)
+    |input: CertifyInput| {
+        check(&input);
+    }
 );

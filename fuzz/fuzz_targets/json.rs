@@ -4,4 +4,6 @@
 
 use libfuzzer_sys::fuzz_target;
 
-fuzz_target!(|data: &[u8]| orphanfree_fuzz::json::check(data));
+fuzz_target!(|data: &[u8]| {
+    orphanfree_fuzz::json::check(data);
+});

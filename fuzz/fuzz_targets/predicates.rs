@@ -5,4 +5,6 @@
 use libfuzzer_sys::fuzz_target;
 use orphanfree_fuzz::predicates::{check, PredicateInput};
 
-fuzz_target!(|input: PredicateInput| check(&input));
+fuzz_target!(|input: PredicateInput| {
+    check(&input);
+});

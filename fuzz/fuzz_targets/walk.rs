@@ -5,4 +5,6 @@
 use libfuzzer_sys::fuzz_target;
 use orphanfree_fuzz::walk::{check, WalkInput};
 
-fuzz_target!(|input: WalkInput| check(&input));
+fuzz_target!(|input: WalkInput| {
+    check(&input);
+});

@@ -43,10 +43,12 @@ impl fmt::Debug for CertifyInput {
     }
 }
 
-/// The fuzz target's body.
-pub fn check(input: &CertifyInput) {
-    let Ok(r) = input.diagram.resolve() else { return };
+/// The fuzz target's body. Returns whether the input was exercised: `false` when it
+/// specifies no valid diagram (rejected by `Diagram::new`, and skipped).
+pub fn check(input: &CertifyInput) -> bool {
+    let Ok(r) = input.diagram.resolve() else { return false };
     check_diagram(&r.diagram, &input.samples(), r.metric == MetricSpec::Uniform);
+    true
 }
 
 /// Every certificate property on one diagram. `uniform`: regions are convex, so no

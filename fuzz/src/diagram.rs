@@ -14,8 +14,8 @@ pub const RANGE: TensorRange = TensorRange {
     scale_exp: 30,
 };
 
-/// The same 2 x 2 grid mesh of the unit square as `grid_mesh(2)` in `tests/diagram.rs`
-/// and `tests/certify.rs`: 9 vertices, 8 triangles.
+/// The same 2 x 2 grid mesh of the unit square as `grid_mesh(2)` in
+/// `tests/common/build.rs`: 9 vertices, 8 triangles.
 pub fn grid_mesh_2x2() -> Mesh {
     let k = 2;
     let mut vertices = Vec::new();

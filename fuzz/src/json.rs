@@ -6,11 +6,12 @@
 /// positive definite, at a positive distance from every other site).
 ///
 /// Bytes that are not UTF-8 are read lossily, so every input reaches the parser.
-pub fn check(data: &[u8]) {
+/// Returns whether `parse_input` accepted the bytes (and the diagram was checked).
+pub fn check(data: &[u8]) -> bool {
     let text = String::from_utf8_lossy(data);
     let _ = orphanfree::io::parse_samples(&text);
     let Ok(input) = orphanfree::io::parse_input(&text) else {
-        return;
+        return false;
     };
     let d = &input.diagram;
     assert!(!d.sites().is_empty(), "a parsed diagram has sites");
@@ -30,4 +31,5 @@ pub fn check(data: &[u8]) {
             "site {i}: nearest_sites against brute force"
         );
     }
+    true
 }

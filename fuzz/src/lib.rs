@@ -63,7 +63,8 @@ pub fn lit_points(ps: &[[f64; 2]]) -> String {
 #[cfg(test)]
 mod smoke {
     //! Runs every check on a few hundred deterministic pseudo-random inputs, without
-    //! libFuzzer: `cargo test --lib` in `fuzz/`.
+    //! libFuzzer: `cargo test --lib` in `fuzz/`. Each test counts the inputs its check
+    //! accepted and fails below a floor, so skipping every input cannot pass.
 
     use arbitrary::{Arbitrary, Unstructured};
 
@@ -80,38 +81,81 @@ mod smoke {
             .collect()
     }
 
-    fn run<T: for<'a> Arbitrary<'a>>(cases: u64, len: usize, check: impl Fn(&T)) {
+    /// Feeds `cases` deterministic inputs of `len` bytes to `check` and returns how many
+    /// it accepted (built into a valid input and exercised, as `check` reports).
+    fn run<T: for<'a> Arbitrary<'a>>(cases: u64, len: usize, check: impl Fn(&T) -> bool) -> u64 {
+        let mut accepted = 0;
         for seed in 0..cases {
             let data = bytes(seed, len);
             if let Ok(input) = T::arbitrary(&mut Unstructured::new(&data)) {
-                check(&input);
+                accepted += u64::from(check(&input));
             }
         }
+        accepted
+    }
+
+    /// Fails unless at least `min` of `cases` inputs were accepted, so that a smoke test
+    /// cannot pass by rejecting (skipping) every input.
+    fn assert_accepted(name: &str, accepted: u64, cases: u64, min: u64) {
+        println!("{name}: {accepted} of {cases} inputs accepted");
+        assert!(
+            accepted >= min,
+            "{name}: only {accepted} of {cases} inputs accepted (want {min})"
+        );
     }
 
     #[test]
     fn predicates() {
-        run(2000, 256, crate::predicates::check);
+        let accepted = run(2000, 256, crate::predicates::check);
+        // a case is skipped only when its triangle or tensors are degenerate
+        assert_accepted("predicates", accepted, 2000, 1500);
     }
 
     #[test]
     fn walk() {
-        run(200, 512, crate::walk::check);
+        let accepted = run(200, 512, crate::walk::check);
+        // skipped: per-site with Du/Wang, a Labelle/Shewchuk site on a tensor jump,
+        // duplicate sites, too few bytes
+        assert_accepted("walk", accepted, 200, 100);
     }
 
     #[test]
     fn certify() {
-        run(40, 512, crate::certify::check);
+        let accepted = run(40, 512, crate::certify::check);
+        assert_accepted("certify", accepted, 40, 20);
     }
 
     #[test]
     fn json_examples() {
-        for name in ["uniform", "crossing_ls", "pc_jump_dw", "pl_smooth", "samples"] {
+        for name in ["uniform", "crossing_ls", "pc_jump_dw", "pl_smooth"] {
             let path = format!("{}/../examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
             let text = std::fs::read(&path).unwrap();
-            crate::json::check(&text);
+            assert!(crate::json::check(&text), "{name}.json is a valid input");
         }
+        let path = format!("{}/../examples/samples.json", env!("CARGO_MANIFEST_DIR"));
+        assert!(
+            !crate::json::check(&std::fs::read(&path).unwrap()),
+            "a samples file is not an input"
+        );
+        // random bytes are almost never JSON: these only show that nothing panics
         run(500, 256, |b: &Vec<u8>| crate::json::check(b));
+        // the examples with one byte replaced by a digit: mostly still valid, or
+        // rejected with an error, never a panic
+        let mut accepted = 0;
+        let mut cases = 0;
+        for name in ["uniform", "crossing_ls", "pc_jump_dw", "pl_smooth"] {
+            let path = format!("{}/../examples/{name}.json", env!("CARGO_MANIFEST_DIR"));
+            let text = std::fs::read(&path).unwrap();
+            for seed in 0..50 {
+                let r = bytes(seed, 2);
+                let mut edited = text.clone();
+                let at = (usize::from(r[0]) << 8 | usize::from(r[1])) % edited.len();
+                edited[at] = b'0' + (seed % 10) as u8;
+                cases += 1;
+                accepted += u64::from(crate::json::check(&edited));
+            }
+        }
+        assert_accepted("json (edited examples)", accepted, cases, cases / 10);
     }
 
     #[test]

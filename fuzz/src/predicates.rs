@@ -173,15 +173,17 @@ impl fmt::Debug for PredicateInput {
 }
 
 /// The fuzz target's body.
-pub fn check(input: &PredicateInput) {
+pub fn check(input: &PredicateInput) -> bool {
     // tensor validation itself: decided exactly, whatever the entries
     for spec in input.tensors {
         let [a, b, c] = spec.entries(RANGE);
         check_tensor_new(a, b, c);
     }
-    if let Some(case) = input.resolve() {
-        check_case(&case);
+    let case = input.resolve();
+    if let Some(case) = &case {
+        check_case(case);
     }
+    case.is_some()
 }
 
 /// `Tensor::new` accepts exactly the finite entries with `a > 0` and `a c - b^2 > 0`.

@@ -38,10 +38,12 @@ impl fmt::Debug for WalkInput {
     }
 }
 
-/// The fuzz target's body.
-pub fn check(input: &WalkInput) {
-    let Ok(r) = input.diagram.resolve() else { return };
+/// The fuzz target's body. Returns whether the input was exercised: `false` when it
+/// specifies no valid diagram (rejected by `Diagram::new`, and skipped).
+pub fn check(input: &WalkInput) -> bool {
+    let Ok(r) = input.diagram.resolve() else { return false };
     check_diagram(&r.diagram, &input.samples(), r.metric == MetricSpec::Uniform);
+    true
 }
 
 /// `(sample, site, competitor)` of each violation.

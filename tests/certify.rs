@@ -10,7 +10,7 @@ use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 mod common;
-use common::build::{crossing_pair, grid_mesh, strong_jump, t, unit_diagram};
+use common::build::{between, crossing_pair, grid_mesh, strong_jump, t, unit_diagram};
 use common::strategies::{tensor, unit_point};
 
 fn run(d: &Diagram) -> orphanfree::certify::Certificate {
@@ -126,12 +126,6 @@ fn a_depth_limit_of_zero_leaves_undecided_cells_but_never_a_false_certificate() 
     let c = certify(&d, &CertifyOptions::default().max_depth(0), &|_, _| {}).unwrap();
     assert_ne!(c.verdict, Verdict::Certified);
     assert_eq!(c.stats.deepest, 0);
-}
-
-/// The entrywise convex combination `(1 - s) a + s b` (positive definite with `a`, `b`).
-fn between(a: &Tensor, b: &Tensor, s: f64) -> Tensor {
-    let ([a0, a1, a2], [b0, b1, b2]) = (a.entries(), b.entries());
-    t(a0 + s * (b0 - a0), a1 + s * (b1 - a1), a2 + s * (b2 - a2))
 }
 
 /// A certified diagram has no walk violation, on random per-site, piecewise-linear and

@@ -9,7 +9,7 @@ use std::path::Path;
 use std::time::Duration;
 
 mod common;
-use common::build::{grid_mesh, rotated, unit_diagram};
+use common::build::{between, grid_mesh, rotated, unit_diagram};
 
 fn load(name: &str) -> Diagram {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name);
@@ -295,4 +295,56 @@ fn at_two_to_the_minus_1000_every_witness_has_an_f64_parameter() {
     }
     let at_one = walk(&base, &jittered_grid(base.domain(), 60, 3), |_| {}).unwrap();
     assert_eq!(at_one.violations.len(), report.violations.len());
+}
+
+/// The layer above for fields that vary mildly, where the certificate can certify
+/// piecewise-constant fields too: Du/Wang piecewise-linear fields on coarse grid meshes
+/// whose vertex tensors lie close to one base tensor of anisotropy up to 50, and
+/// piecewise-constant fields that take the base tensor except on the grid cell at the
+/// origin, where a nearby tensor makes a jump. Every certified verdict must survive a
+/// dense exact walk, and both kinds of field must be certified.
+#[test]
+fn mildly_varying_du_wang_fields_on_coarse_meshes_are_certified_only_when_a_dense_walk_agrees() {
+    let mut rng = Rng(77);
+    let (mut linear, mut constant) = (0, 0);
+    for case in 0..16 {
+        // piecewise-linear on 2 x 2 and 3 x 3 meshes, piecewise-constant on 3 x 3 (the
+        // cell at the origin is a ninth of the square)
+        let pl = case % 2 == 0;
+        let k = if pl { 2 + case / 2 % 2 } else { 3 };
+        let mesh = grid_mesh(k);
+        let base = rng.tensor(50.0);
+        let spread = [0.001, 0.01, 0.05][case % 3];
+        let metric = if pl {
+            let ts = (0..mesh.vertices().len())
+                .map(|_| between(&base, &rng.tensor(50.0), spread))
+                .collect();
+            MetricField::PiecewiseLinear(orphanfree::PiecewiseLinear::new(mesh, ts).unwrap())
+        } else {
+            let near = between(&base, &rng.tensor(50.0), spread);
+            let at_origin = |c: [[f64; 2]; 3]| (0..2).all(|i| (c[0][i] + c[1][i] + c[2][i]) / 3.0 < 1.0 / k as f64);
+            let ts = (0..mesh.num_triangles())
+                .map(|t| {
+                    if at_origin(mesh.triangle_corners(t)) {
+                        near
+                    } else {
+                        base
+                    }
+                })
+                .collect();
+            MetricField::PiecewiseConstant(orphanfree::PiecewiseConstant::new(mesh, ts).unwrap())
+        };
+        let sites = rng.sites(3 + case % 4);
+        let d = unit_diagram(Distance::DuWang, sites, metric);
+        let c = certify(&d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap();
+        assert_evidence_verifies(&d, &c);
+        if c.verdict == Verdict::Certified {
+            *if pl { &mut linear } else { &mut constant } += 1;
+            assert_dense_walk_clean(&d, 80);
+        }
+    }
+    assert!(
+        linear >= 2 && constant >= 2,
+        "certified: {linear} piecewise-linear, {constant} piecewise-constant"
+    );
 }

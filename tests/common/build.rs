@@ -17,6 +17,13 @@ pub fn rotated(l1: f64, l2: f64, theta: f64) -> Tensor {
     t(l1 * c * c + l2 * s * s, (l1 - l2) * c * s, l1 * s * s + l2 * c * c)
 }
 
+/// The entrywise convex combination `(1 - s) a + s b`, `s` in `[0, 1]` (positive definite
+/// with `a` and `b`).
+pub fn between(a: &Tensor, b: &Tensor, s: f64) -> Tensor {
+    let ([a0, a1, a2], [b0, b1, b2]) = (a.entries(), b.entries());
+    t(a0 + s * (b0 - a0), a1 + s * (b1 - a1), a2 + s * (b2 - a2))
+}
+
 /// A regular (k+1) x (k+1) vertex grid on the unit square, two triangles per cell.
 pub fn grid_mesh(k: usize) -> Mesh {
     Mesh::grid([0.0, 0.0], [1.0, 1.0], k, k).unwrap()

@@ -6,7 +6,7 @@ use orphanfree::predicates::forms::{gap_per_site, gap_shared, ls_along, quad};
 use orphanfree::predicates::{clip_to_triangle, fixed, gap_sign, gap_sign_shared, ls_segment, Along};
 use orphanfree::Tensor;
 use proptest::prelude::*;
-use proptest::test_runner::RngSeed;
+use proptest::test_runner::{Config, RngAlgorithm, RngSeed, TestRng, TestRunner};
 use rug::Rational;
 
 mod common;
@@ -128,18 +128,6 @@ proptest! {
     }
 
     #[test]
-    fn ls_segment_agrees_with_dense_exact_sampling(v in [0.0f64..1.0, 0.0f64..1.0], q in [0.0f64..1.0, 0.0f64..1.0], w in [0.0f64..1.0, 0.0f64..1.0], tv in tensor(), tw in tensor()) {
-        prop_assume!(v != w);
-        let (tv, tw) = (plain(tv), plain(tw));
-        let h: orphanfree::predicates::forms::Quadratic<Exact> = ls_along(&lift(v), &lift(q), &tv.exact(), &lift(w), &tw.exact(), false);
-        // a sampled negative value proves a dip; the predicate must find it
-        let sampled_dip = (0..=64).any(|k| h.at_value(&Exact::from_f64(k as f64 / 64.0)).sign() == Sign::Negative);
-        if sampled_dip {
-            prop_assert!(matches!(ls_segment(v, q, &tv, w, &tw), Along::Dips(_)));
-        }
-    }
-
-    #[test]
     fn clip_matches_exact_only(v in point(), q in point(), a in point(), b in point(), c in point()) {
         prop_assume!(v != q);
         let o = orphanfree::metric::orient(&lift::<Exact>(a), &lift(b), &lift(c)).sign();
@@ -251,4 +239,39 @@ proptest! {
             prop_assert!(!holds);
         }
     }
+}
+
+/// A dip found by sampling `h(t)` exactly at 65 parameters must be found by
+/// `ls_segment`. 2000 fixed-seed cases; the sampled dips are counted so that the test
+/// fails if too few cases have one.
+#[test]
+fn ls_segment_agrees_with_dense_exact_sampling() {
+    let mut runner = TestRunner::new_with_rng(
+        Config {
+            cases: 2000,
+            ..Config::default()
+        },
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[17; 32]),
+    );
+    let unit = || [0.0f64..1.0, 0.0f64..1.0];
+    let dips = std::cell::Cell::new(0);
+    runner
+        .run(&(unit(), unit(), unit(), tensor(), tensor()), |(v, q, w, tv, tw)| {
+            prop_assume!(v != w);
+            let (tv, tw) = (plain(tv), plain(tw));
+            let h: orphanfree::predicates::forms::Quadratic<Exact> =
+                ls_along(&lift(v), &lift(q), &tv.exact(), &lift(w), &tw.exact(), false);
+            let sampled_dip = (0..=64).any(|k| h.at_value(&Exact::from_f64(k as f64 / 64.0)).sign() == Sign::Negative);
+            if sampled_dip {
+                dips.set(dips.get() + 1);
+                prop_assert!(matches!(ls_segment(v, q, &tv, w, &tw), Along::Dips(_)));
+            }
+            Ok(())
+        })
+        .unwrap();
+    assert!(
+        dips.get() >= 500,
+        "only {} of 2000 cases have a sampled dip",
+        dips.get()
+    );
 }

@@ -6,12 +6,11 @@ use orphanfree::{
     Tensor,
 };
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 mod common;
 use common::build::{between, crossing_pair, grid_mesh, strong_jump, t, unit_diagram};
-use common::strategies::{tensor, unit_point};
+use common::strategies::{runner, tensor, unit_point};
 
 fn run(d: &Diagram) -> orphanfree::certify::Certificate {
     certify(d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap()
@@ -136,13 +135,7 @@ fn a_depth_limit_of_zero_leaves_undecided_cells_but_never_a_false_certificate() 
 /// piecewise-constant cases with tensor jumps end undecided or refuted, not certified.)
 #[test]
 fn certified_diagrams_never_have_walk_violations() {
-    let mut runner = TestRunner::new_with_rng(
-        Config {
-            cases: 40,
-            ..Config::default()
-        },
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]),
-    );
+    let mut runner = runner(40, 7);
     let strategy = (
         proptest::collection::vec(unit_point(), 2..10),
         proptest::collection::vec(tensor(0.2, 5.0, 0.9), 10),

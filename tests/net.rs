@@ -11,11 +11,11 @@ use orphanfree::{
     jittered_grid, Diagram, Distance, Domain, InputError, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor,
 };
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::cmp::Ordering;
 
 mod common;
 use common::build::{grid_mesh, rotated, t, unit_diagram};
+use common::strategies::runner;
 
 /// Anisotropy ratio up to `ratio`, axes rotating slowly (as in benches/walk.rs).
 fn smooth_pl(k: usize, ratio: f64) -> MetricField {
@@ -262,13 +262,7 @@ fn asymmetric_packing_needs_only_one_direction() {
 
 #[test]
 fn fast_packing_check_matches_brute_force() {
-    let mut runner = TestRunner::new_with_rng(
-        Config {
-            cases: 30,
-            ..Config::default()
-        },
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[11; 32]),
-    );
+    let mut runner = runner(30, 11);
     let settings = settings();
     // up to 196 jittered sites (small grid cells, so a pruning box that is too small
     // would miss pairs), radii from well below to above the spacing 1/14
@@ -287,13 +281,7 @@ fn fast_packing_check_matches_brute_force() {
 
 #[test]
 fn sigma_upper_bounds_every_sampled_ratio_on_pl_metrics() {
-    let mut runner = TestRunner::new_with_rng(
-        Config {
-            cases: 12,
-            ..Config::default()
-        },
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[5; 32]),
-    );
+    let mut runner = runner(12, 5);
     let tensor = (0.2f64..20.0, -1.0f64..1.0, 0.2f64..20.0).prop_map(|(a, r, c)| t(a, 0.95 * r * (a * c).sqrt(), c));
     let strategy = (2usize..5, proptest::collection::vec(tensor, 25), 0u64..100);
     runner

@@ -6,10 +6,11 @@ use orphanfree::predicates::forms::{gap_per_site, gap_shared, ls_along, quad};
 use orphanfree::predicates::{clip_to_triangle, fixed, gap_sign, gap_sign_shared, ls_segment, Along};
 use orphanfree::Tensor;
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, RngSeed, TestRng, TestRunner};
+use proptest::test_runner::RngSeed;
 use rug::Rational;
 
 mod common;
+use common::strategies::runner;
 
 fn plain(t: Tensor) -> TensorAt {
     TensorAt::new(TensorSource::Plain(t))
@@ -246,13 +247,7 @@ proptest! {
 /// fails if too few cases have one.
 #[test]
 fn ls_segment_agrees_with_dense_exact_sampling() {
-    let mut runner = TestRunner::new_with_rng(
-        Config {
-            cases: 2000,
-            ..Config::default()
-        },
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[17; 32]),
-    );
+    let mut runner = runner(2000, 17);
     let unit = || [0.0f64..1.0, 0.0f64..1.0];
     let dips = std::cell::Cell::new(0);
     runner

@@ -10,13 +10,12 @@ use orphanfree::{
     jittered_grid, walk, Diagram, Distance, Domain, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor, WalkReport,
 };
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::cell::Cell;
 
 mod common;
 use common::brute::{self, Outcome};
 use common::build::{build, field, grid_mesh, rotated, t, unit_diagram, Kind};
-use common::strategies::{distance, kind, sites, tensor as tensor_strategy};
+use common::strategies::{distance, kind, runner, sites, tensor as tensor_strategy};
 
 fn rng(state: &mut u64) -> f64 {
     *state = state
@@ -385,13 +384,7 @@ fn the_walk_equals_the_unpruned_walk_at_extreme_magnitudes() {
 /// if they compare nothing: violations must occur, and the filter must prune.
 #[test]
 fn pruning_never_drops_a_competitor_the_unpruned_walk_needs() {
-    let mut runner = TestRunner::new_with_rng(
-        Config {
-            cases: 64,
-            ..Config::default()
-        },
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[13; 32]),
-    );
+    let mut runner = runner(64, 13);
     let strategy = (
         kind(),
         distance(),

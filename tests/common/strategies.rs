@@ -3,6 +3,19 @@
 use super::build::{t, Kind};
 use orphanfree::{Distance, Tensor};
 use proptest::prelude::*;
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+
+/// A runner of `cases` cases from a fixed seed (every byte `seed`), for properties whose
+/// cases a test counts or whose strategies it builds at run time.
+pub fn runner(cases: u32, seed: u8) -> TestRunner {
+    TestRunner::new_with_rng(
+        Config {
+            cases,
+            ..Config::default()
+        },
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]),
+    )
+}
 
 /// Positive definite tensors `[a, b, c]` with `a, c` in `[lo, hi)` and
 /// `b = r sqrt(a c) shrink`, `|r| < 1`: `shrink < 1` keeps them away from singular.

@@ -8,6 +8,9 @@ use orphanfree::{jittered_grid, verify_witness, walk, Diagram, Distance, Domain,
 use std::path::Path;
 use std::time::Duration;
 
+mod common;
+use common::build::{between, grid_mesh, rotated, unit_diagram};
+
 fn load(name: &str) -> Diagram {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name);
     orphanfree::io::read_input(&path).expect("a valid test input").diagram
@@ -203,9 +206,7 @@ impl Rng {
     /// A tensor with eigenvalues in `[1, ratio]` and a random axis.
     fn tensor(&mut self, ratio: f64) -> Tensor {
         let (l1, l2) = (1.0 + (ratio - 1.0) * self.next(), 1.0 + (ratio - 1.0) * self.next());
-        let th = std::f64::consts::PI * self.next();
-        let (c, s) = (th.cos(), th.sin());
-        Tensor::new(l1 * c * c + l2 * s * s, (l1 - l2) * c * s, l1 * s * s + l2 * c * c).unwrap()
+        rotated(l1, l2, std::f64::consts::PI * self.next())
     }
 
     fn sites(&mut self, n: usize) -> Vec<[f64; 2]> {
@@ -220,7 +221,7 @@ fn random_du_wang_diagrams_on_coarse_meshes_are_certified_only_when_a_dense_walk
     let mut refuted = 0;
     for case in 0..24 {
         let k = 2 + case % 2;
-        let mesh = orphanfree::Mesh::grid([0.0, 0.0], [1.0, 1.0], k, k).unwrap();
+        let mesh = grid_mesh(k);
         // mild fields are mostly orphan-free, strong ones mostly not
         let ratio = if case % 3 == 0 { 30.0 } else { 3.0 };
         let metric = if case % 4 < 2 {
@@ -231,7 +232,7 @@ fn random_du_wang_diagrams_on_coarse_meshes_are_certified_only_when_a_dense_walk
             MetricField::PiecewiseConstant(orphanfree::PiecewiseConstant::new(mesh, ts).unwrap())
         };
         let sites = rng.sites(4 + case % 5);
-        let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
+        let d = unit_diagram(Distance::DuWang, sites, metric);
         let c = certify(&d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap();
         assert_evidence_verifies(&d, &c);
         match c.verdict {
@@ -251,7 +252,7 @@ fn random_du_wang_diagrams_on_coarse_meshes_are_certified_only_when_a_dense_walk
 }
 
 proptest::proptest! {
-    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 24, rng_seed: proptest::test_runner::RngSeed::Fixed(5), ..Default::default() })]
 
     /// Scaling coordinates (with the domain) and tensors by powers of two leaves the
     /// regions unchanged, so the certificate must not change either.
@@ -264,7 +265,7 @@ proptest::proptest! {
         let mut rng = Rng(seed);
         let n = 3 + (seed % 3) as usize;
         let metric = MetricField::PerSite((0..n).map(|_| rng.tensor(40.0)).collect());
-        let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), rng.sites(n), metric).unwrap();
+        let d = unit_diagram(Distance::LabelleShewchuk, rng.sites(n), metric);
         let options = CertifyOptions::default().max_depth(6);
         let c0 = certify(&d, &options, &|_, _| {}).unwrap();
         let scaled = with_tensors_scaled(&with_coordinates_scaled(&d, coords), tensors);
@@ -294,4 +295,56 @@ fn at_two_to_the_minus_1000_every_witness_has_an_f64_parameter() {
     }
     let at_one = walk(&base, &jittered_grid(base.domain(), 60, 3), |_| {}).unwrap();
     assert_eq!(at_one.violations.len(), report.violations.len());
+}
+
+/// The layer above for fields that vary mildly, where the certificate can certify
+/// piecewise-constant fields too: Du/Wang piecewise-linear fields on coarse grid meshes
+/// whose vertex tensors lie close to one base tensor of anisotropy up to 50, and
+/// piecewise-constant fields that take the base tensor except on the grid cell at the
+/// origin, where a nearby tensor makes a jump. Every certified verdict must survive a
+/// dense exact walk, and both kinds of field must be certified.
+#[test]
+fn mildly_varying_du_wang_fields_on_coarse_meshes_are_certified_only_when_a_dense_walk_agrees() {
+    let mut rng = Rng(77);
+    let (mut linear, mut constant) = (0, 0);
+    for case in 0..16 {
+        // piecewise-linear on 2 x 2 and 3 x 3 meshes, piecewise-constant on 3 x 3 (the
+        // cell at the origin is a ninth of the square)
+        let pl = case % 2 == 0;
+        let k = if pl { 2 + case / 2 % 2 } else { 3 };
+        let mesh = grid_mesh(k);
+        let base = rng.tensor(50.0);
+        let spread = [0.001, 0.01, 0.05][case % 3];
+        let metric = if pl {
+            let ts = (0..mesh.vertices().len())
+                .map(|_| between(&base, &rng.tensor(50.0), spread))
+                .collect();
+            MetricField::PiecewiseLinear(orphanfree::PiecewiseLinear::new(mesh, ts).unwrap())
+        } else {
+            let near = between(&base, &rng.tensor(50.0), spread);
+            let at_origin = |c: [[f64; 2]; 3]| (0..2).all(|i| (c[0][i] + c[1][i] + c[2][i]) / 3.0 < 1.0 / k as f64);
+            let ts = (0..mesh.num_triangles())
+                .map(|t| {
+                    if at_origin(mesh.triangle_corners(t)) {
+                        near
+                    } else {
+                        base
+                    }
+                })
+                .collect();
+            MetricField::PiecewiseConstant(orphanfree::PiecewiseConstant::new(mesh, ts).unwrap())
+        };
+        let sites = rng.sites(3 + case % 4);
+        let d = unit_diagram(Distance::DuWang, sites, metric);
+        let c = certify(&d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap();
+        assert_evidence_verifies(&d, &c);
+        if c.verdict == Verdict::Certified {
+            *if pl { &mut linear } else { &mut constant } += 1;
+            assert_dense_walk_clean(&d, 80);
+        }
+    }
+    assert!(
+        linear >= 2 && constant >= 2,
+        "certified: {linear} piecewise-linear, {constant} piecewise-constant"
+    );
 }

@@ -6,7 +6,11 @@ use orphanfree::predicates::forms::{gap_per_site, gap_shared, ls_along, quad};
 use orphanfree::predicates::{clip_to_triangle, fixed, gap_sign, gap_sign_shared, ls_segment, Along};
 use orphanfree::Tensor;
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use rug::Rational;
+
+mod common;
+use common::strategies::runner;
 
 fn plain(t: Tensor) -> TensorAt {
     TensorAt::new(TensorSource::Plain(t))
@@ -28,8 +32,7 @@ fn coord() -> impl Strategy<Value = f64> {
 }
 
 fn tensor() -> impl Strategy<Value = Tensor> {
-    (0.01f64..100.0, -1.0f64..1.0, 0.01f64..100.0)
-        .prop_map(|(a, r, c)| Tensor::new(a, r * (a * c).sqrt() * 0.999, c).unwrap())
+    common::strategies::tensor(0.01, 100.0, 0.999)
 }
 
 /// Tensors with entries of any magnitude, including beyond the static filter's range.
@@ -70,7 +73,7 @@ fn assert_enclosed(a: &Approx, e: &Exact) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 2000, rng_seed: RngSeed::Fixed(2), ..ProptestConfig::default() })]
 
     #[test]
     fn filter_never_disagrees_with_exact_per_site(p in point(), v in point(), w in point(), tv in tensor(), tw in tensor()) {
@@ -123,18 +126,6 @@ proptest! {
         let fast = ls_segment(v, q, &plain(tv), w, &plain(tw));
         let exact = with_exact_only(|| ls_segment(v, q, &plain(tv), w, &plain(tw)));
         prop_assert_eq!(fast, exact);
-    }
-
-    #[test]
-    fn ls_segment_agrees_with_dense_exact_sampling(v in [0.0f64..1.0, 0.0f64..1.0], q in [0.0f64..1.0, 0.0f64..1.0], w in [0.0f64..1.0, 0.0f64..1.0], tv in tensor(), tw in tensor()) {
-        prop_assume!(v != w);
-        let (tv, tw) = (plain(tv), plain(tw));
-        let h: orphanfree::predicates::forms::Quadratic<Exact> = ls_along(&lift(v), &lift(q), &tv.exact(), &lift(w), &tw.exact(), false);
-        // a sampled negative value proves a dip; the predicate must find it
-        let sampled_dip = (0..=64).any(|k| h.at_value(&Exact::from_f64(k as f64 / 64.0)).sign() == Sign::Negative);
-        if sampled_dip {
-            prop_assert!(matches!(ls_segment(v, q, &tv, w, &tw), Along::Dips(_)));
-        }
     }
 
     #[test]
@@ -224,7 +215,7 @@ fn approx_error_bound_encloses_deep_expressions() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 500, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 500, rng_seed: RngSeed::Fixed(3), ..ProptestConfig::default() })]
 
     #[test]
     fn edge_implication_matches_exact_only_and_dense_sampling(
@@ -249,4 +240,33 @@ proptest! {
             prop_assert!(!holds);
         }
     }
+}
+
+/// A dip found by sampling `h(t)` exactly at 65 parameters must be found by
+/// `ls_segment`. 2000 fixed-seed cases; the sampled dips are counted so that the test
+/// fails if too few cases have one.
+#[test]
+fn ls_segment_agrees_with_dense_exact_sampling() {
+    let mut runner = runner(2000, 17);
+    let unit = || [0.0f64..1.0, 0.0f64..1.0];
+    let dips = std::cell::Cell::new(0);
+    runner
+        .run(&(unit(), unit(), unit(), tensor(), tensor()), |(v, q, w, tv, tw)| {
+            prop_assume!(v != w);
+            let (tv, tw) = (plain(tv), plain(tw));
+            let h: orphanfree::predicates::forms::Quadratic<Exact> =
+                ls_along(&lift(v), &lift(q), &tv.exact(), &lift(w), &tw.exact(), false);
+            let sampled_dip = (0..=64).any(|k| h.at_value(&Exact::from_f64(k as f64 / 64.0)).sign() == Sign::Negative);
+            if sampled_dip {
+                dips.set(dips.get() + 1);
+                prop_assert!(matches!(ls_segment(v, q, &tv, w, &tw), Along::Dips(_)));
+            }
+            Ok(())
+        })
+        .unwrap();
+    assert!(
+        dips.get() >= 500,
+        "only {} of 2000 cases have a sampled dip",
+        dips.get()
+    );
 }

@@ -3,7 +3,7 @@
 
 use crate::arith::{round_down, round_up, Approx, Exact, Sign};
 use crate::error::{check_finite, InputError};
-use crate::metric::{check_mesh_range, lift2, Location, MetricField, Tensor, TensorAt, TensorSource};
+use crate::metric::{check_mesh_range, lift2, MetricField, RefLambda, TensorAt};
 use crate::predicates::forms::{diff, quad};
 use crate::predicates::{distance_sign, gap_sign, gap_sign_shared, radius_sign, Lift};
 use crate::site_grid::SiteGrid;
@@ -100,12 +100,10 @@ pub struct Diagram {
     metric: MetricField,
     /// Labelle/Shewchuk: the tensor of each site. Empty for Du/Wang.
     site_tensors: Vec<TensorAt>,
-    /// Rigorous lower bound of `lambda_min` over the site tensors (Labelle/Shewchuk).
-    site_lambda_lo: f64,
-    /// Rigorous bounds over every tensor the field takes.
+    /// Rigorous bounds over every tensor the field takes (so over the site tensors too).
     field_lambda: (f64, f64),
-    /// Per-triangle lower bounds of `lambda_min` for mesh fields.
-    triangle_lambda_lo: Vec<f64>,
+    /// Per tensor reference, a rigorous lower bound of `lambda_min` (Du/Wang views).
+    ref_lambda: RefLambda,
     grid: SiteGrid,
 }
 
@@ -133,17 +131,7 @@ impl Diagram {
                 });
             }
         }
-        let mut order: Vec<usize> = (0..sites.len()).collect();
-        let key = |i: usize| ((sites[i][0] + 0.0).to_bits(), (sites[i][1] + 0.0).to_bits());
-        order.sort_by_key(|&i| (key(i), i));
-        for pair in order.windows(2) {
-            if key(pair[0]) == key(pair[1]) {
-                return Err(InputError::DuplicateSite {
-                    first: pair[0].min(pair[1]),
-                    second: pair[0].max(pair[1]),
-                });
-            }
-        }
+        check_distinct(&sites)?;
         if let Some(mesh) = metric.mesh() {
             for (k, c) in [domain.min, domain.max].iter().enumerate() {
                 check_mesh_range(|| format!("domain corner {k}"), *c)?;
@@ -163,11 +151,7 @@ impl Diagram {
             (Distance::LabelleShewchuk, _) => ls_site_tensors(&sites, &metric)?,
         };
         let field_lambda = metric.eigenvalue_bounds();
-        let site_lambda_lo = match &metric {
-            MetricField::PerSite(ts) => ts.iter().map(|t| t.eigenvalue_bounds().0).fold(f64::INFINITY, f64::min),
-            _ => field_lambda.0,
-        };
-        let triangle_lambda_lo = triangle_lambda_lo(&metric);
+        let ref_lambda = RefLambda::new(&metric);
         let grid = SiteGrid::new(domain.min, domain.max, &sites);
         Ok(Diagram {
             distance,
@@ -175,9 +159,8 @@ impl Diagram {
             sites,
             metric,
             site_tensors,
-            site_lambda_lo,
             field_lambda,
-            triangle_lambda_lo,
+            ref_lambda,
             grid,
         })
     }
@@ -207,8 +190,9 @@ impl Diagram {
         self.field_lambda
     }
 
+    /// A rigorous lower bound of `lambda_min` over the Labelle/Shewchuk site tensors.
     pub(crate) fn site_lambda_lo(&self) -> f64 {
-        self.site_lambda_lo
+        self.field_lambda.0
     }
 
     pub(crate) fn grid(&self) -> &SiteGrid {
@@ -226,46 +210,24 @@ impl Diagram {
         check_query_point(&self.domain, &self.metric, item, p)
     }
 
-    /// The ways distances are compared at `p` (see [`View`]).
+    /// The ways distances are compared at `p` (see [`View`]): under Du/Wang one per
+    /// tensor that applies at `p` (closure semantics, [`MetricField`]'s `refs_at`).
     pub(crate) fn views_at(&self, p: [f64; 2]) -> Vec<View> {
-        match (self.distance, &self.metric) {
-            (Distance::LabelleShewchuk, _) => vec![View::PerSite],
-            (Distance::DuWang, MetricField::Uniform(t)) => vec![View::Shared {
-                tensor: TensorAt::new(TensorSource::Plain(*t)),
-                lambda_lo: self.field_lambda.0,
-            }],
-            (Distance::DuWang, MetricField::PiecewiseConstant(f)) => {
-                let mut views: Vec<View> = Vec::new();
-                let mut seen: Vec<Tensor> = Vec::new();
-                for t in containing(f.mesh().locate(p)) {
-                    let tensor = *f.tensor(t);
-                    if !seen.contains(&tensor) {
-                        seen.push(tensor);
-                        views.push(View::Shared {
-                            tensor: TensorAt::new(TensorSource::Plain(tensor)),
-                            lambda_lo: self.triangle_lambda_lo[t],
-                        });
-                    }
-                }
-                views
-            }
-            (Distance::DuWang, MetricField::PiecewiseLinear(f)) => {
-                // the field is continuous: any closed triangle containing p gives the
-                // same tensor
-                let t = containing(f.mesh().locate(p))[0];
-                vec![View::Shared {
-                    tensor: TensorAt::new(TensorSource::Interpolated {
-                        corners: f.mesh().triangle_corners(t),
-                        tensors: f.corner_tensors(t),
-                        at: p,
-                    }),
-                    lambda_lo: self.triangle_lambda_lo[t],
-                }]
-            }
-            (Distance::DuWang, MetricField::PerSite(_)) => {
-                unreachable!("rejected by Diagram::new: this is a bug in orphanfree")
-            }
+        if self.distance == Distance::LabelleShewchuk {
+            return vec![View::PerSite];
         }
+        let mut views = Vec::new();
+        self.metric.for_each_ref_at(p, |r| {
+            views.push(View::Shared {
+                tensor: TensorAt::new(self.metric.source_at(r, p)),
+                lambda_lo: self.ref_lambda.get(r),
+            })
+        });
+        assert!(
+            !views.is_empty(),
+            "point outside a mesh that covers the domain: this is a bug in orphanfree"
+        );
+        views
     }
 
     /// The sign of `g_vw(p) = d_w(p) - d_v(p)` in one view.
@@ -389,7 +351,7 @@ impl Diagram {
 
     fn view_lambda_lo(&self, view: &View) -> f64 {
         match view {
-            View::PerSite => self.site_lambda_lo,
+            View::PerSite => self.field_lambda.0,
             View::Shared { lambda_lo, .. } => *lambda_lo,
         }
     }
@@ -568,61 +530,24 @@ pub(crate) fn distance_enclosure(t: &TensorAt, p: [f64; 2], v: [f64; 2]) -> (f64
     (lo.max(0.0), hi.max(0.0))
 }
 
-/// The closed triangles containing a point that lies in the mesh.
-fn containing(loc: Location) -> Vec<usize> {
-    let t = loc.triangles();
-    assert!(
-        !t.is_empty(),
-        "point outside a mesh that covers the domain: this is a bug in orphanfree"
-    );
-    t
-}
-
-fn triangle_lambda_lo(metric: &MetricField) -> Vec<f64> {
-    match metric {
-        MetricField::PiecewiseConstant(f) => f.tensors().iter().map(|t| t.eigenvalue_bounds().0).collect(),
-        MetricField::PiecewiseLinear(f) => {
-            let per_vertex: Vec<f64> = f.tensors().iter().map(|t| t.eigenvalue_bounds().0).collect();
-            (0..f.mesh().num_triangles())
-                .map(|t| {
-                    f.mesh()
-                        .triangle(t)
-                        .iter()
-                        .map(|&i| per_vertex[i])
-                        .fold(f64::INFINITY, f64::min)
-                })
-                .collect()
+/// Checks that no two sites coincide (`-0.0` and `0.0` are the same coordinate),
+/// naming the lowest-index pair of equal sites.
+pub(crate) fn check_distinct(sites: &[[f64; 2]]) -> Result<(), InputError> {
+    let mut order: Vec<usize> = (0..sites.len()).collect();
+    let key = |i: usize| ((sites[i][0] + 0.0).to_bits(), (sites[i][1] + 0.0).to_bits());
+    order.sort_by_key(|&i| (key(i), i));
+    for pair in order.windows(2) {
+        if key(pair[0]) == key(pair[1]) {
+            return Err(InputError::DuplicateSite {
+                first: pair[0].min(pair[1]),
+                second: pair[0].max(pair[1]),
+            });
         }
-        _ => Vec::new(),
     }
+    Ok(())
 }
 
 fn ls_site_tensors(sites: &[[f64; 2]], metric: &MetricField) -> Result<Vec<TensorAt>, InputError> {
-    let source = |i: usize, s: [f64; 2]| -> Result<TensorSource, InputError> {
-        Ok(match metric {
-            MetricField::Uniform(t) => TensorSource::Plain(*t),
-            MetricField::PerSite(ts) => TensorSource::Plain(ts[i]),
-            MetricField::PiecewiseConstant(f) => {
-                let tris = containing(f.mesh().locate(s));
-                let first = *f.tensor(tris[0]);
-                if tris.iter().any(|&t| *f.tensor(t) != first) {
-                    return Err(InputError::AmbiguousSiteMetric {
-                        site: i,
-                        triangles: tris,
-                    });
-                }
-                TensorSource::Plain(first)
-            }
-            MetricField::PiecewiseLinear(f) => {
-                let t = containing(f.mesh().locate(s))[0];
-                TensorSource::Interpolated {
-                    corners: f.mesh().triangle_corners(t),
-                    tensors: f.corner_tensors(t),
-                    at: s,
-                }
-            }
-        })
-    };
     if let MetricField::PerSite(ts) = metric {
         if ts.len() != sites.len() {
             return Err(InputError::TensorCount {
@@ -635,6 +560,6 @@ fn ls_site_tensors(sites: &[[f64; 2]], metric: &MetricField) -> Result<Vec<Tenso
     sites
         .iter()
         .enumerate()
-        .map(|(i, &s)| source(i, s).map(TensorAt::new))
+        .map(|(i, &s)| metric.site_source(i, s).map(TensorAt::new))
         .collect()
 }

@@ -164,22 +164,6 @@ impl MetricField {
         }
     }
 
-    /// Rigorous global eigenvalue bounds `(lo, hi)` over every tensor the field can
-    /// take (interpolation is a convex combination, and `lambda_min` is concave and
-    /// `lambda_max` convex, so vertex tensors bound a piecewise-linear field).
-    pub fn eigenvalue_bounds(&self) -> (f64, f64) {
-        let tensors: &[Tensor] = match self {
-            MetricField::Uniform(t) => std::slice::from_ref(t),
-            MetricField::PerSite(ts) => ts,
-            MetricField::PiecewiseConstant(f) => f.tensors(),
-            MetricField::PiecewiseLinear(f) => f.tensors(),
-        };
-        tensors
-            .iter()
-            .map(Tensor::eigenvalue_bounds)
-            .fold((f64::INFINITY, 0.0), |(lo, hi), (l, h)| (lo.min(l), hi.max(h)))
-    }
-
     /// Where `p` lies on the field's mesh (`None` for mesh-free fields).
     pub fn locate(&self, p: [f64; 2]) -> Option<Location> {
         self.mesh().map(|m| m.locate(p))

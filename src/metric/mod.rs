@@ -1,12 +1,14 @@
-//! Tensors, metric fields and the mesh they live on.
+//! Tensors, metric fields and the mesh they live on, and the metric at a point.
 
+mod at_point;
 mod field;
 mod mesh;
 mod tensor;
 
+pub(crate) use at_point::{approx_entries, triangle_lambda_lo, RefLambda, TensorRef};
 pub use field::{
     interpolate, lift2, orient, MetricField, PiecewiseConstant, PiecewiseLinear, ScaledTensor, TensorAt, TensorSource,
 };
 pub(crate) use mesh::{check_mesh_range, flush_to_mesh_range};
 pub use mesh::{Location, Mesh};
-pub use tensor::{static_magnitude, Tensor, MAX_STATIC_ENTRY};
+pub use tensor::{lambda_min_lower, static_magnitude, Tensor, MAX_STATIC_ENTRY};

@@ -1,7 +1,8 @@
 //! Symmetric positive definite 2x2 tensors.
 
-use crate::arith::{decide, Approx, Exact, Scalar, Sign};
+use crate::arith::{decide, round_down, round_up, Approx, Exact, Scalar, Sign};
 use crate::error::{check_finite, InputError};
+use rug::Rational;
 
 /// The symmetric matrix `[[a, b], [b, c]]`, validated positive definite exactly.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,23 +65,42 @@ impl Tensor {
         [T::from_f64(self.a), T::from_f64(self.b), T::from_f64(self.c)]
     }
 
-    /// Rigorous bounds `(lo, hi)` with `0 <= lo <= lambda_min` and `lambda_max <= hi`.
-    ///
-    /// `lo = det / trace` (since `lambda_max <= trace`), rounded down; `hi = trace`,
-    /// rounded up. `lo` may be 0 when the determinant underflows; callers treat that
-    /// as "no pruning".
+    /// Rigorous bounds `(lo, hi)` with `0 <= lo <= lambda_min` and `lambda_max <= hi`:
+    /// `lo` is [`lambda_min_lower`], `hi` the trace rounded up (`lambda_max <= trace`).
+    /// `lo` may be 0 when the determinant underflows; callers treat that as "no pruning".
     pub fn eigenvalue_bounds(&self) -> (f64, f64) {
-        let det = determinant(
-            &Exact::from_f64(self.a),
-            &Exact::from_f64(self.b),
-            &Exact::from_f64(self.c),
-        );
-        let trace_hi = (self.a + self.c).next_up();
-        // to_f64 rounds to nearest, so one step down is a lower bound
-        let det_lo = det.to_f64().next_down().max(0.0);
-        let lo = (det_lo / trace_hi).next_down().max(0.0);
-        (lo, trace_hi)
+        (lambda_min_lower(self), (self.a + self.c).next_up())
     }
+}
+
+/// A rigorous lower bound of the smallest eigenvalue of a tensor `[a, b, c]`, tight to
+/// a few ulps.
+///
+/// `lambda_min = det / lambda_max`, and `lambda_max` is bounded from above twice:
+/// `(tr + sqrt(disc)) / 2` with `disc = (a - c)^2 + 4 b^2` (tight), and `tr` (looser,
+/// but fewer roundings, so smaller when `lambda_min` is below a few ulps of
+/// `lambda_max`); the smaller bound is used. `det`, `tr` and `disc` are formed exactly
+/// (rationals), `det` is rounded down, `tr` and `disc` up, and every later `f64` step
+/// is rounded in the safe direction. Returns `0` only when the determinant underflows.
+///
+/// ```
+/// use orphanfree::{net::lambda_min_lower, Tensor};
+/// let lo = lambda_min_lower(&Tensor::new(10.0, 0.0, 1.0)?);
+/// assert!(lo <= 1.0 && lo > 0.999_999_999);
+/// # Ok::<(), orphanfree::InputError>(())
+/// ```
+pub fn lambda_min_lower(t: &Tensor) -> f64 {
+    let [a, b, c] = t.entries().map(|x| Exact::from_f64(x).0);
+    let det = Rational::from(&a * &c) - Rational::from(&b * &b);
+    let amc = Rational::from(&a - &c);
+    let disc = Rational::from(&amc * &amc) + Rational::from(&b * &b) * 4u32;
+    let trace_up = round_up(&Rational::from(&a + &c));
+    let disc_up = round_up(&disc);
+    // f64::sqrt is correctly rounded, so one step up bounds the root
+    let root_up = if disc_up > 0.0 { disc_up.sqrt().next_up() } else { 0.0 };
+    let lmax_up = ((trace_up + root_up).next_up() / 2.0).next_up().min(trace_up);
+    let det_lo = round_down(&det).max(0.0);
+    (det_lo / lmax_up).next_down().max(0.0)
 }
 
 /// Tensors whose entries are at most this large in magnitude admit the static filter of
@@ -109,13 +129,45 @@ mod tests {
         assert!(Tensor::new(a, b2, 1.0).is_err());
     }
 
+    /// `lo <= lambda_min` exactly: `Q - lo I` is positive semidefinite.
+    fn below_spectrum(t: &Tensor, lo: f64) -> bool {
+        let [a, b, c] = t.entries().map(|x| Exact::from_f64(x).0);
+        let lo = Exact::from_f64(lo).0;
+        let (a, c) = (Rational::from(&a - &lo), Rational::from(&c - &lo));
+        a >= 0 && c >= 0 && Rational::from(&a * &c) >= Rational::from(&b * &b)
+    }
+
+    #[test]
+    fn lambda_min_lower_is_rigorous_and_at_least_det_over_trace() {
+        for [a, b, c] in [
+            [50.0, 3.0, 1.0],
+            [1.0, 0.0, 1.0],
+            [2.0, 1.0, 1.0],
+            [1.0, 0.0, 1e-20],
+            [1e300, 0.0, 1e-300],
+            [1e-300, 1e-301, 1e-300],
+            [1.0 + f64::EPSILON, 1.0, 1.0],
+        ] {
+            let t = Tensor::new(a, b, c).unwrap();
+            let lo = lambda_min_lower(&t);
+            assert!(below_spectrum(&t, lo), "{a} {b} {c}: {lo}");
+            let det = determinant(&Exact::from_f64(a), &Exact::from_f64(b), &Exact::from_f64(c));
+            let det_over_trace = ((det.to_f64().next_down().max(0.0)) / (a + c).next_up())
+                .next_down()
+                .max(0.0);
+            assert!(lo >= det_over_trace, "{a} {b} {c}: {lo} < {det_over_trace}");
+        }
+    }
+
     #[test]
     fn eigenvalue_bounds_enclose_the_spectrum() {
         let t = Tensor::new(50.0, 3.0, 1.0).unwrap();
         let (lo, hi) = t.eigenvalue_bounds();
         let mean = 25.5f64;
         let rad = ((50.0f64 - 1.0) * (50.0 - 1.0) / 4.0 + 9.0).sqrt();
-        assert!(lo <= mean - rad && mean - rad <= 1.0);
+        // lo is tight to a few ulps, so it is compared with lambda_min exactly, and
+        // with its f64 estimate only to within a relative 1e-12
+        assert!(below_spectrum(&t, lo) && (mean - rad) * (1.0 - 1e-12) <= lo && mean - rad <= 1.0);
         assert!(hi >= mean + rad);
     }
 }

@@ -15,11 +15,10 @@
 //! (`grid.rs`). The box only proposes; every verdict is exact.
 
 use super::grid::{box_around, pruning_radius, CellGrid};
-use super::tensors::SiteTensors;
 use super::{sqrt_down, sqrt_up};
 use crate::arith::Sign;
 use crate::error::InputError;
-use crate::metric::TensorAt;
+use crate::metric::{lambda_min_lower, MetricField, RefLambda, TensorAt, TensorSource};
 use crate::predicates::radius_sign;
 use crate::{Diagram, Distance};
 use std::cmp::Ordering;
@@ -145,6 +144,59 @@ pub(crate) fn packing(
         }
     }
     Packing::Holds
+}
+
+/// The tensors that measure distances from each site, for packing checks: `D(v, w)`
+/// uses `of[v]` under Labelle/Shewchuk (the metric at the site `v`) and `of[w]` under
+/// Du/Wang (the metric at the point `w`, which is also a site). Several tensors for one
+/// site means a piecewise-constant element boundary (Du/Wang): the distance is the
+/// smallest of them, as in [`crate::Diagram::compare_radius`].
+pub(crate) struct SiteTensors {
+    /// Per site, the range of its tensors in `tensors`.
+    offsets: Vec<u32>,
+    tensors: Vec<TensorAt>,
+    /// Per site, a rigorous lower bound of `lambda_min` over its tensors.
+    pub lambda_lo: Vec<f64>,
+}
+
+impl SiteTensors {
+    /// Builds the tensors of `sites` (validated: in the domain, covered by the mesh);
+    /// a per-site metric (Labelle/Shewchuk only) gives site `i` its tensor `i`.
+    pub fn new(metric: &MetricField, sites: &[[f64; 2]]) -> Result<SiteTensors, InputError> {
+        let mut out = SiteTensors {
+            offsets: vec![0],
+            tensors: Vec::with_capacity(sites.len()),
+            lambda_lo: Vec::with_capacity(sites.len()),
+        };
+        let lambda = RefLambda::new(metric);
+        for (i, &s) in sites.iter().enumerate() {
+            let (sources, lo): (Vec<TensorSource>, f64) = match metric {
+                MetricField::PerSite(ts) => {
+                    let t = ts.get(i).ok_or(InputError::TensorCount {
+                        attached_to: "sites",
+                        expected: sites.len(),
+                        found: ts.len(),
+                    })?;
+                    (vec![TensorSource::Plain(*t)], lambda_min_lower(t))
+                }
+                _ => {
+                    let refs = metric.refs_at(s);
+                    assert!(!refs.is_empty(), "site outside the mesh: this is a bug in orphanfree");
+                    let lo = refs.iter().map(|&r| lambda.get(r)).fold(f64::INFINITY, f64::min);
+                    (refs.iter().map(|&r| metric.source_at(r, s)).collect(), lo)
+                }
+            };
+            out.tensors.extend(sources.into_iter().map(TensorAt::new));
+            out.offsets.push(out.tensors.len() as u32);
+            out.lambda_lo.push(lo);
+        }
+        Ok(out)
+    }
+
+    /// The tensors of site `i`.
+    pub fn of(&self, i: usize) -> &[TensorAt] {
+        &self.tensors[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+    }
 }
 
 /// [`check_packing`] by brute force over all pairs, through

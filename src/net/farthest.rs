@@ -16,12 +16,11 @@
 //! this pruning: `eps` is computed from the owners, and `min_v D(v, c) <= D(owner, c)`
 //! whoever the owner is.
 
-use super::check::{packing, Packing};
+use super::check::{packing, Packing, SiteTensors};
 use super::grid::{box_around, pruning_radius, CellGrid, MaxTree};
-use super::tensors::{approx_entries, quad_f64, refs_at, source, RefLambda, SiteTensors, UNIFORM};
 use super::{sqrt_up, NetError, StopAt};
 use crate::diagram::distance_enclosure;
-use crate::metric::{MetricField, TensorAt};
+use crate::metric::{approx_entries, MetricField, RefLambda, TensorAt, TensorRef};
 use crate::{Distance, Domain};
 use std::ops::Range;
 
@@ -29,7 +28,7 @@ use std::ops::Range;
 /// piecewise-constant element boundary has several, and its distance is the smallest.
 pub(crate) struct PerCandidate {
     pub offsets: Vec<u32>,
-    pub refs: Vec<u32>,
+    pub refs: Vec<TensorRef>,
     pub approx: Vec<[f64; 3]>,
 }
 
@@ -43,14 +42,14 @@ impl PerCandidate {
         };
         out.offsets.push(0);
         for &p in pos {
-            let refs = refs_at(metric, p);
+            let refs = metric.refs_at(p);
             assert!(
                 !refs.is_empty(),
                 "candidate outside the mesh: this is a bug in orphanfree"
             );
             for r in refs {
                 out.refs.push(r);
-                out.approx.push(approx_entries(&source(metric, r, p)));
+                out.approx.push(approx_entries(&metric.source_at(r, p)));
             }
             out.offsets.push(out.refs.len() as u32);
         }
@@ -85,7 +84,7 @@ pub(crate) struct Farthest<'a> {
     ref_lambda: RefLambda,
     pub sites: Vec<[f64; 2]>,
     /// Per site: the reference of its tensor (Labelle/Shewchuk and uniform Du/Wang).
-    site_ref: Vec<u32>,
+    site_ref: Vec<TensorRef>,
     /// Per site: the squared value at which it was picked; infinite for seeds.
     picked: Vec<f64>,
     /// The approximate cover radius over the candidates after each insertion.
@@ -114,7 +113,7 @@ impl<'a> Farthest<'a> {
             value: MaxTree::new(n, f64::INFINITY),
             owner: vec![0; n],
             measure,
-            dw_lambda: super::tensors::field_lambda_lo(metric),
+            dw_lambda: metric.eigenvalue_bounds().0,
             ref_lambda: RefLambda::new(metric),
             sites: Vec::new(),
             site_ref: Vec::new(),
@@ -139,15 +138,15 @@ impl<'a> Farthest<'a> {
         let m = self.current_max();
         // the site's own tensor matters only when distances are measured per site
         let r = match self.measure {
-            Measure::PerSite => refs_at(self.metric, p).first().copied().unwrap_or(UNIFORM),
-            Measure::PerCandidate(_) => UNIFORM,
+            Measure::PerSite => self.metric.refs_at(p).first().copied().unwrap_or(TensorRef::Uniform),
+            Measure::PerCandidate(_) => TensorRef::Uniform,
         };
         let lambda = match self.measure {
             Measure::PerSite if self.distance == Distance::LabelleShewchuk => self.ref_lambda.get(r),
             _ => self.dw_lambda,
         };
         let q = match self.measure {
-            Measure::PerSite => approx_entries(&source(self.metric, r, p)),
+            Measure::PerSite => approx_entries(&self.metric.source_at(r, p)),
             Measure::PerCandidate(_) => [0.0; 3],
         };
         let k = self.sites.len() as u32;
@@ -206,7 +205,7 @@ impl<'a> Farthest<'a> {
     pub fn rigorous_eps(&self) -> f64 {
         let site_tensors: Vec<TensorAt> = match self.measure {
             Measure::PerSite => (0..self.sites.len())
-                .map(|s| TensorAt::new(source(self.metric, self.site_ref[s], self.sites[s])))
+                .map(|s| TensorAt::new(self.metric.source_at(self.site_ref[s], self.sites[s])))
                 .collect(),
             Measure::PerCandidate(_) => Vec::new(),
         };
@@ -218,7 +217,7 @@ impl<'a> Farthest<'a> {
                 Measure::PerSite => distance_enclosure(&site_tensors[s], p, v).1,
                 Measure::PerCandidate(pc) => pc
                     .range(c)
-                    .map(|t| distance_enclosure(&TensorAt::new(source(self.metric, pc.refs[t], p)), p, v).1)
+                    .map(|t| distance_enclosure(&TensorAt::new(self.metric.source_at(pc.refs[t], p)), p, v).1)
                     .fold(f64::INFINITY, f64::min),
             };
             eps = eps.max(sqrt_up(upper));
@@ -306,4 +305,10 @@ fn relax(range: Range<usize>, value: &mut [f64], owner: &mut [u32], k: u32, d: i
     } else {
         first..last + 1
     }
+}
+
+/// `n0 dx^2 + 2 n1 dx dy + n2 dy^2` in plain `f64` (an estimate).
+#[inline(always)]
+fn quad_f64(q: &[f64; 3], dx: f64, dy: f64) -> f64 {
+    q[0] * dx * dx + 2.0 * q[1] * dx * dy + q[2] * dy * dy
 }

@@ -5,9 +5,8 @@
 
 use super::check::Packing;
 use super::farthest::Farthest;
-use super::tensors::{approx_entries, refs_at, source};
 use super::NetError;
-use crate::diagram::check_query_point;
+use crate::diagram::{check_distinct, check_query_point};
 use crate::error::InputError;
 use crate::metric::{check_mesh_range, flush_to_mesh_range, MetricField};
 use crate::{jittered_grid_for, Distance, Domain};
@@ -303,36 +302,22 @@ impl<'a> NetBuilder<'a> {
     }
 
     /// Under Labelle/Shewchuk a site on a piecewise-constant boundary between different
-    /// tensors has no well-defined metric (as in [`crate::Diagram::new`]).
-    fn ambiguous(&self, p: [f64; 2]) -> Option<Vec<usize>> {
+    /// tensors has no well-defined metric (as in [`crate::Diagram::new`]): the error
+    /// names it as site `i`. Only such a field can make a site ambiguous, so no other
+    /// is located.
+    fn check_site(&self, i: usize, p: [f64; 2]) -> Result<(), InputError> {
         match (self.distance, self.metric) {
-            (Distance::LabelleShewchuk, MetricField::PiecewiseConstant(f)) if refs_at(self.metric, p).len() > 1 => {
-                Some(f.mesh().locate(p).triangles())
-            }
-            _ => None,
+            (Distance::LabelleShewchuk, MetricField::PiecewiseConstant(_)) => self.metric.site_source(i, p).map(drop),
+            _ => Ok(()),
         }
     }
 
     fn check_seeds(&self) -> Result<(), NetError> {
         for (i, &s) in self.seeds.iter().enumerate() {
             self.check_point(|| format!("seed {i}"), s)?;
-            if let Some(triangles) = self.ambiguous(s) {
-                return Err(InputError::AmbiguousSiteMetric { site: i, triangles }.into());
-            }
+            self.check_site(i, s)?;
         }
-        let mut order: Vec<usize> = (0..self.seeds.len()).collect();
-        let key = |i: usize| ((self.seeds[i][0] + 0.0).to_bits(), (self.seeds[i][1] + 0.0).to_bits());
-        order.sort_by_key(|&i| (key(i), i));
-        for pair in order.windows(2) {
-            if key(pair[0]) == key(pair[1]) {
-                return Err(InputError::DuplicateSite {
-                    first: pair[0].min(pair[1]),
-                    second: pair[0].max(pair[1]),
-                }
-                .into());
-            }
-        }
-        Ok(())
+        Ok(check_distinct(&self.seeds)?)
     }
 
     fn candidate_points(&self) -> Result<Vec<[f64; 2]>, NetError> {
@@ -344,7 +329,7 @@ impl<'a> NetBuilder<'a> {
                 return Ok(points
                     .iter()
                     .copied()
-                    .filter(|&p| self.ambiguous(p).is_none())
+                    .filter(|&p| self.check_site(0, p).is_ok())
                     .collect());
             }
             Candidates::PerAxis(k) => *k,
@@ -362,7 +347,7 @@ impl<'a> NetBuilder<'a> {
                 "generated candidate {i} {p:?} is not a valid query point: this is a bug in orphanfree"
             );
         }
-        Ok(points.into_iter().filter(|&p| self.ambiguous(p).is_none()).collect())
+        Ok(points.into_iter().filter(|&p| self.check_site(0, p).is_ok()).collect())
     }
 
     fn auto_count(&self) -> usize {
@@ -413,8 +398,7 @@ fn metric_balls(domain: &Domain, metric: &MetricField, e: f64) -> f64 {
                 (lo[axis] * (1.0 - f) + hi[axis] * f).clamp(lo[axis], hi[axis])
             };
             let p = flush_to_mesh_range([at(0, i), at(1, j)]);
-            if let Some(&r) = refs_at(metric, p).first() {
-                let [a, b, c] = approx_entries(&source(metric, r, p));
+            if let Some([a, b, c]) = metric.approx_at(p) {
                 let root_a = a.sqrt();
                 let det_root = root_a * (c - (b / root_a).powi(2)).max(0.0).sqrt();
                 mean += det_root / (k * k) as f64;

@@ -32,13 +32,12 @@ mod farthest;
 mod greedy;
 mod grid;
 mod sigma;
-mod tensors;
 mod theorem;
 
+pub use crate::metric::lambda_min_lower;
 pub use check::{check_packing, check_packing_brute, cover_over_points, CoverOverPoints, Packing};
 pub use greedy::{Candidates, Net, NetBuilder, StopAt};
 pub use sigma::{sigma_lower, sigma_ratio_estimate, sigma_upper, sigma_upper_piecewise_linear, SigmaSamples};
-pub use tensors::lambda_min_lower;
 pub use theorem::{dw_threshold, ls_threshold, threshold, TheoremCheck};
 
 use crate::error::InputError;

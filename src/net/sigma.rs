@@ -16,9 +16,8 @@
 //! The proof of the upper bound is on [`sigma_upper_piecewise_linear`].
 
 use super::sqrt_up;
-use super::tensors::{approx_entries, lambda_min_lower, refs_at, source};
 use crate::arith::{round_up, Exact, Scalar};
-use crate::metric::{Location, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear};
+use crate::metric::{triangle_lambda_lo, Location, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear};
 use crate::Domain;
 use rug::Rational;
 
@@ -141,7 +140,8 @@ pub fn sigma_upper(metric: &MetricField) -> Option<f64> {
 ///
 /// *Rounding.* `g_T^2 / (4 lambda_T)` is a rational function of the inputs and is
 /// evaluated exactly (`rug`) and rounded up; the square root and the final division
-/// are rounded up; `lambda_T` comes from [`super::lambda_min_lower`] (rounded down).
+/// are rounded up; `lambda_T` comes from [`super::lambda_min_lower`] (rounded down) of
+/// the corner tensors.
 ///
 /// # Example
 ///
@@ -157,16 +157,9 @@ pub fn sigma_upper(metric: &MetricField) -> Option<f64> {
 /// # Ok::<(), orphanfree::InputError>(())
 /// ```
 pub fn sigma_upper_piecewise_linear(field: &PiecewiseLinear) -> f64 {
-    let vertex_lambda: Vec<f64> = field.tensors().iter().map(lambda_min_lower).collect();
     let mut lambda_lo = f64::INFINITY;
     let mut s2 = 0.0f64;
-    for t in 0..field.mesh().num_triangles() {
-        let lambda_t = field
-            .mesh()
-            .triangle(t)
-            .iter()
-            .map(|&i| vertex_lambda[i])
-            .fold(f64::INFINITY, f64::min);
+    for (t, lambda_t) in triangle_lambda_lo(field).into_iter().enumerate() {
         lambda_lo = lambda_lo.min(lambda_t);
         s2 = s2.max(element_bound_squared(field, t, lambda_t));
     }
@@ -225,8 +218,8 @@ fn element_bound_squared(field: &PiecewiseLinear, t: usize, lambda_t: f64) -> f6
 /// (closed-form square roots): an **estimate**. `None` when `a == b`, for a per-site
 /// field, or when a point is outside the mesh.
 pub fn sigma_ratio_estimate(metric: &MetricField, a: [f64; 2], b: [f64; 2]) -> Option<f64> {
-    let qa = tensor_f64(metric, a)?;
-    let qb = tensor_f64(metric, b)?;
+    let qa = metric.approx_at(a)?;
+    let qb = metric.approx_at(b)?;
     let ma = sqrt_spd(qa);
     let mb = sqrt_spd(qb);
     let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
@@ -245,12 +238,6 @@ pub fn sigma_ratio_estimate(metric: &MetricField, a: [f64; 2], b: [f64; 2]) -> O
         mb[1] * inv[1] + mb[2] * inv[2] - 1.0,
     ];
     Some(spectral_norm(x) / den)
-}
-
-/// The tensor at `p` in plain `f64` (the first closed triangle containing `p`).
-fn tensor_f64(metric: &MetricField, p: [f64; 2]) -> Option<[f64; 3]> {
-    let r = *refs_at(metric, p).first()?;
-    Some(approx_entries(&source(metric, r, p)))
 }
 
 /// The symmetric positive definite square root of `[a, b, c]`, closed form

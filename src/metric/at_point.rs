@@ -1,0 +1,181 @@
+//! The metric at a point, for the diagram and the net code alike: which tensors of a
+//! field apply at `p` (closure semantics), where each comes from (a [`TensorSource`],
+//! so the exact stage can rebuild it from the inputs), its plain `f64` value (to guide
+//! constructions only), and rigorous lower bounds of the smallest eigenvalue per tensor
+//! and over the whole field.
+
+use super::{interpolate, lambda_min_lower, lift2, MetricField, PiecewiseLinear, Tensor, TensorSource};
+use crate::error::InputError;
+
+/// Which tensor of a field applies: the single tensor of a uniform field, or the one a
+/// mesh triangle gives (a piecewise-constant triangle's tensor, or the piecewise-linear
+/// interpolation on that triangle at the point in question).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum TensorRef {
+    /// The tensor of a uniform field.
+    Uniform,
+    /// The tensor mesh triangle `t` gives.
+    Triangle(u32),
+}
+
+impl MetricField {
+    /// The tensors of the field that apply at `p`, without repeats: one for a uniform or
+    /// piecewise-linear field (continuous, so any closed triangle containing `p` gives
+    /// the same tensor; the lowest-numbered is used), and one per distinct tensor of the
+    /// closed triangles containing `p` for a piecewise-constant field (the
+    /// lowest-numbered triangle of each, in increasing order). Empty for a per-site
+    /// field, or when `p` is outside the mesh (callers check coverage first).
+    pub(crate) fn refs_at(&self, p: [f64; 2]) -> Vec<TensorRef> {
+        let mut out = Vec::new();
+        self.for_each_ref_at(p, |r| out.push(r));
+        out
+    }
+
+    /// Calls `f` with each of [`MetricField::refs_at`], in order, without collecting them.
+    pub(crate) fn for_each_ref_at(&self, p: [f64; 2], mut f: impl FnMut(TensorRef)) {
+        match self {
+            MetricField::Uniform(_) => f(TensorRef::Uniform),
+            MetricField::PerSite(_) => {}
+            MetricField::PiecewiseLinear(field) => {
+                if let Some(&t) = field.mesh().locate(p).triangles().first() {
+                    f(TensorRef::Triangle(t as u32));
+                }
+            }
+            MetricField::PiecewiseConstant(field) => {
+                let triangles = field.mesh().locate(p).triangles();
+                for (k, &t) in triangles.iter().enumerate() {
+                    // a tensor an earlier triangle has is already given
+                    if !triangles[..k].iter().any(|&s| field.tensor(s) == field.tensor(t)) {
+                        f(TensorRef::Triangle(t as u32));
+                    }
+                }
+            }
+        }
+    }
+
+    /// Where the tensor `r` at the point `at` comes from, for the exact predicates.
+    pub(crate) fn source_at(&self, r: TensorRef, at: [f64; 2]) -> TensorSource {
+        match self {
+            MetricField::Uniform(t) => TensorSource::Plain(*t),
+            MetricField::PiecewiseConstant(f) => TensorSource::Plain(*f.tensor(triangle(r))),
+            MetricField::PiecewiseLinear(f) => TensorSource::Interpolated {
+                corners: f.mesh().triangle_corners(triangle(r)),
+                tensors: f.corner_tensors(triangle(r)),
+                at,
+            },
+            MetricField::PerSite(_) => {
+                unreachable!("per-site tensors have no field reference: this is a bug in orphanfree")
+            }
+        }
+    }
+
+    /// The Labelle/Shewchuk metric of site `i` at `s` (in the domain, covered by the
+    /// mesh): the per-site tensor `i`, or the one tensor the field takes at `s`. Errors
+    /// when `s` lies on a boundary between piecewise-constant triangles with different
+    /// tensors, where the site's metric is ambiguous.
+    pub(crate) fn site_source(&self, i: usize, s: [f64; 2]) -> Result<TensorSource, InputError> {
+        if let MetricField::PerSite(ts) = self {
+            return Ok(TensorSource::Plain(ts[i]));
+        }
+        match self.refs_at(s)[..] {
+            [r] => Ok(self.source_at(r, s)),
+            [] => panic!("site {i} outside the mesh: this is a bug in orphanfree"),
+            _ => Err(InputError::AmbiguousSiteMetric {
+                site: i,
+                triangles: self.locate(s).map(|l| l.triangles()).unwrap_or_default(),
+            }),
+        }
+    }
+
+    /// The first tensor that applies at `p` ([`MetricField::refs_at`]) in plain `f64`
+    /// ([`approx_entries`], an estimate); `None` for a per-site field or outside the mesh.
+    pub(crate) fn approx_at(&self, p: [f64; 2]) -> Option<[f64; 3]> {
+        let r = *self.refs_at(p).first()?;
+        Some(approx_entries(&self.source_at(r, p)))
+    }
+
+    /// Rigorous bounds `(lo, hi)` on the eigenvalues of every tensor the field can take
+    /// ([`Tensor::eigenvalue_bounds`] of each input tensor: interpolation is a convex
+    /// combination, and `lambda_min` is concave and `lambda_max` convex, so vertex
+    /// tensors bound a piecewise-linear field).
+    pub fn eigenvalue_bounds(&self) -> (f64, f64) {
+        self.input_tensors()
+            .iter()
+            .map(Tensor::eigenvalue_bounds)
+            .fold((f64::INFINITY, 0.0), |(lo, hi), (l, h)| (lo.min(l), hi.max(h)))
+    }
+
+    fn input_tensors(&self) -> &[Tensor] {
+        match self {
+            MetricField::Uniform(t) => std::slice::from_ref(t),
+            MetricField::PerSite(ts) => ts,
+            MetricField::PiecewiseConstant(f) => f.tensors(),
+            MetricField::PiecewiseLinear(f) => f.tensors(),
+        }
+    }
+}
+
+/// The triangle of a mesh field's reference.
+fn triangle(r: TensorRef) -> usize {
+    match r {
+        TensorRef::Triangle(t) => t as usize,
+        TensorRef::Uniform => unreachable!("a mesh field's tensor is a triangle's: this is a bug in orphanfree"),
+    }
+}
+
+/// The entries `[a, b, c]` of a tensor in plain `f64` (an estimate: for guiding
+/// constructions and sampled estimates, never for a decision).
+pub(crate) fn approx_entries(src: &TensorSource) -> [f64; 3] {
+    match src {
+        TensorSource::Plain(t) => t.entries(),
+        TensorSource::Interpolated { corners, tensors, at } => {
+            let s = interpolate::<f64>(corners, tensors, &lift2(*at));
+            let den = s.den.unwrap_or(1.0);
+            s.n.map(|x| x / den)
+        }
+    }
+}
+
+/// Rigorous lower bounds of `lambda_min` of every tensor that each reference can
+/// denote, computed once per field.
+#[derive(Clone, Debug)]
+pub(crate) struct RefLambda(Vec<f64>);
+
+impl RefLambda {
+    /// The bounds of a uniform, piecewise-constant or piecewise-linear field (empty for
+    /// a per-site field): [`lambda_min_lower`] of the tensor itself, or per
+    /// piecewise-linear triangle [`triangle_lambda_lo`].
+    pub fn new(metric: &MetricField) -> RefLambda {
+        RefLambda(match metric {
+            MetricField::Uniform(t) => vec![lambda_min_lower(t)],
+            MetricField::PerSite(_) => Vec::new(),
+            MetricField::PiecewiseConstant(f) => f.tensors().iter().map(lambda_min_lower).collect(),
+            MetricField::PiecewiseLinear(f) => triangle_lambda_lo(f),
+        })
+    }
+
+    /// The bound for reference `r`.
+    pub fn get(&self, r: TensorRef) -> f64 {
+        match r {
+            TensorRef::Uniform => self.0[0],
+            TensorRef::Triangle(t) => self.0[t as usize],
+        }
+    }
+}
+
+/// Per triangle, a rigorous lower bound of `lambda_min` over the triangle's closure:
+/// the minimum of [`lambda_min_lower`] over its corner tensors, since `lambda_min` is
+/// concave and interpolation is a convex combination.
+pub(crate) fn triangle_lambda_lo(field: &PiecewiseLinear) -> Vec<f64> {
+    let vertex: Vec<f64> = field.tensors().iter().map(lambda_min_lower).collect();
+    (0..field.mesh().num_triangles())
+        .map(|t| {
+            field
+                .mesh()
+                .triangle(t)
+                .iter()
+                .map(|&i| vertex[i])
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect()
+}

@@ -1,35 +1,52 @@
-//! A uniform grid of site indices (compressed rows), used only for pruning: it never
+//! A uniform grid of point indices (compressed rows), used only for pruning: it never
 //! decides anything, it only proposes candidates, and every exclusion it makes is
-//! backed by a rigorous distance bound in the caller.
+//! backed by a rigorous distance bound in the caller. The diagram buckets its sites in
+//! it, the net code its candidates and sites.
+//!
+//! # Why no query needs a margin
+//!
+//! The cell of a coordinate is `clamp(floor(fl((x - min) / cell)))`, a composition of
+//! monotone functions (a rounded subtraction, a division by a positive constant,
+//! `floor` and clamping all are), so `lo <= x <= hi` implies
+//! `cell(lo) <= cell(x) <= cell(hi)`. Points and query boxes go through the same
+//! function, so rounding can never move a point outside the cells of a box that
+//! contains it: every query returns a superset of the points in its box.
 
-/// Sites bucketed in a uniform grid over a box.
+use std::ops::Range;
+
+/// Point indices bucketed in `dims[0] x dims[1]` cells over a box, rows of cells
+/// contiguous.
 #[derive(Clone, Debug)]
 pub struct SiteGrid {
     min: [f64; 2],
     cell: [f64; 2],
     dims: [usize; 2],
+    /// `offsets[id]..offsets[id + 1]` is the range of cell `id` in `order`.
     offsets: Vec<u32>,
-    items: Vec<u32>,
+    /// Point indices sorted by cell (stable: input order within a cell).
+    order: Vec<u32>,
 }
 
+/// The most cells along one axis.
+const MAX_CELLS_PER_AXIS: usize = 8192;
+
 impl SiteGrid {
-    /// Buckets `points` (all inside `[min, max]`) in about `points.len() / 2` cells.
+    /// Buckets `points` (inside `[min, max]`; points outside land in border cells) in
+    /// about `points.len() / 2` square-ish cells.
     pub fn new(min: [f64; 2], max: [f64; 2], points: &[[f64; 2]]) -> Self {
         let w = (max[0] - min[0]).max(f64::MIN_POSITIVE);
         let h = (max[1] - min[1]).max(f64::MIN_POSITIVE);
         let target = (points.len() as f64 / 2.0).max(1.0);
         // square-ish cells: nx / ny ~ w / h
         let ratio = (w / h).clamp(1e-6, 1e6);
-        let nx = ((target * ratio).sqrt().round() as usize).clamp(1, 4096);
-        let ny = ((target / nx as f64).round() as usize).clamp(1, 4096);
-        let dims = [nx, ny];
-        let cell = [w / nx as f64, h / ny as f64];
+        let nx = ((target * ratio).sqrt().round() as usize).clamp(1, MAX_CELLS_PER_AXIS);
+        let ny = ((target / nx as f64).round() as usize).clamp(1, MAX_CELLS_PER_AXIS);
         let mut grid = SiteGrid {
             min,
-            cell,
-            dims,
+            cell: [w / nx as f64, h / ny as f64],
+            dims: [nx, ny],
             offsets: vec![0; nx * ny + 1],
-            items: vec![0; points.len()],
+            order: vec![0; points.len()],
         };
         let ids: Vec<usize> = points.iter().map(|&p| grid.cell_id(grid.cell_of(p))).collect();
         for &c in &ids {
@@ -40,56 +57,19 @@ impl SiteGrid {
         }
         let mut fill = grid.offsets.clone();
         for (i, &c) in ids.iter().enumerate() {
-            grid.items[fill[c] as usize] = i as u32;
+            grid.order[fill[c] as usize] = i as u32;
             fill[c] += 1;
         }
         grid
     }
 
-    fn cell_of(&self, p: [f64; 2]) -> [usize; 2] {
-        let mut c = [0; 2];
-        for k in 0..2 {
-            let x = ((p[k] - self.min[k]) / self.cell[k]).floor();
-            c[k] = if x.is_nan() || x < 0.0 {
-                0
-            } else {
-                (x as usize).min(self.dims[k] - 1)
-            };
-        }
-        c
+    /// The point indices in cell order: position `k` of the grid holds point `order()[k]`.
+    pub fn order(&self) -> &[u32] {
+        &self.order
     }
 
-    fn cell_id(&self, c: [usize; 2]) -> usize {
-        c[1] * self.dims[0] + c[0]
-    }
-
-    fn cell_items(&self, c: [usize; 2]) -> &[u32] {
-        let id = self.cell_id(c);
-        &self.items[self.offsets[id] as usize..self.offsets[id + 1] as usize]
-    }
-
-    /// Calls `f` for every point in cells that meet the box `[lo, hi]` (a superset of
-    /// the points inside it). No margin is needed: points are bucketed with the same
-    /// cell function, which is monotone in each coordinate (a rounded subtraction, a
-    /// division by a positive constant, `floor` and clamping all are), so a point `p`
-    /// with `lo <= p <= hi` has `cell(lo) <= cell(p) <= cell(hi)`.
-    pub fn for_each_in_box(&self, lo: [f64; 2], hi: [f64; 2], mut f: impl FnMut(usize)) {
-        let mut a = [0usize; 2];
-        let mut b = [0usize; 2];
-        for k in 0..2 {
-            a[k] = self.cell_of_coord(k, lo[k]);
-            b[k] = self.cell_of_coord(k, hi[k]);
-        }
-        for y in a[1]..=b[1] {
-            for x in a[0]..=b[0] {
-                for &i in self.cell_items([x, y]) {
-                    f(i as usize);
-                }
-            }
-        }
-    }
-
-    fn cell_of_coord(&self, k: usize, v: f64) -> usize {
+    /// The cell of coordinate `v` along axis `k` (see the module docs).
+    fn coord_cell(&self, k: usize, v: f64) -> usize {
         let x = ((v - self.min[k]) / self.cell[k]).floor();
         if x.is_nan() || x < 0.0 {
             0
@@ -98,6 +78,43 @@ impl SiteGrid {
         } else {
             x as usize
         }
+    }
+
+    fn cell_of(&self, p: [f64; 2]) -> [usize; 2] {
+        [self.coord_cell(0, p[0]), self.coord_cell(1, p[1])]
+    }
+
+    fn cell_id(&self, c: [usize; 2]) -> usize {
+        c[1] * self.dims[0] + c[0]
+    }
+
+    /// Calls `f` with ranges of grid positions (indices into [`SiteGrid::order`]) that
+    /// together hold every point `p` with `lo <= p <= hi` (and possibly more): one
+    /// contiguous range per row of cells, rows in increasing order.
+    pub fn for_each_range(&self, lo: [f64; 2], hi: [f64; 2], mut f: impl FnMut(Range<usize>)) {
+        let (a, b) = (self.cell_of(lo), self.cell_of(hi));
+        for y in a[1]..=b[1] {
+            let start = self.offsets[self.cell_id([a[0], y])] as usize;
+            let end = self.offsets[self.cell_id([b[0], y]) + 1] as usize;
+            if start < end {
+                f(start..end);
+            }
+        }
+    }
+
+    /// Calls `f` for every point in cells that meet the box `[lo, hi]` (a superset of
+    /// the points inside it), row by row of cells.
+    pub fn for_each_in_box(&self, lo: [f64; 2], hi: [f64; 2], mut f: impl FnMut(usize)) {
+        self.for_each_range(lo, hi, |range| {
+            for &i in &self.order[range] {
+                f(i as usize);
+            }
+        });
+    }
+
+    fn cell_items(&self, c: [usize; 2]) -> &[u32] {
+        let id = self.cell_id(c);
+        &self.order[self.offsets[id] as usize..self.offsets[id + 1] as usize]
     }
 
     /// Calls `f` for the points of the rings of cells at Chebyshev distance `ring`
@@ -145,6 +162,16 @@ pub(crate) fn pruning_radius(u: f64, lambda_lo: f64) -> f64 {
     } else {
         f64::INFINITY
     }
+}
+
+/// The box `[p - r, p + r]` with its ends one more step outward (`r = inf` gives the
+/// whole plane). By the argument on [`pruning_radius`] the box computed in `f64`
+/// already suffices; the net code keeps the extra step, which only ever adds cells.
+pub(crate) fn box_around(p: [f64; 2], r: f64) -> ([f64; 2], [f64; 2]) {
+    (
+        [(p[0] - r).next_down(), (p[1] - r).next_down()],
+        [(p[0] + r).next_up(), (p[1] + r).next_up()],
+    )
 }
 
 /// Every site that can be nearest somewhere in the box `[lo, hi]` (a superset, sorted):
@@ -199,17 +226,21 @@ mod tests {
     }
 
     #[test]
-    fn box_queries_find_points_on_the_box_edges() {
+    fn box_and_range_queries_find_every_point_inside_and_on_the_edges() {
         let pts: Vec<[f64; 2]> = (0..900)
             .map(|i| [(i % 30) as f64 / 29.0, (i / 30) as f64 / 29.0])
             .collect();
         let g = SiteGrid::new([0.0, 0.0], [1.0, 1.0], &pts);
         for (lo, hi) in [([0.2, 0.3], [0.5, 0.9]), ([1.0 / 29.0, 0.0], [2.0 / 29.0, 1.0 / 29.0])] {
-            let mut found = Vec::new();
-            g.for_each_in_box(lo, hi, |i| found.push(i));
+            let mut in_box = Vec::new();
+            g.for_each_in_box(lo, hi, |i| in_box.push(i));
+            let mut in_ranges = Vec::new();
+            g.for_each_range(lo, hi, |r| in_ranges.extend(r.map(|k| g.order()[k] as usize)));
+            assert_eq!(in_box, in_ranges);
+            assert!(in_box.len() < pts.len());
             for (i, p) in pts.iter().enumerate() {
                 if (0..2).all(|k| lo[k] <= p[k] && p[k] <= hi[k]) {
-                    assert!(found.contains(&i), "{p:?} in [{lo:?}, {hi:?}]");
+                    assert!(in_box.contains(&i), "{p:?} in [{lo:?}, {hi:?}]");
                 }
             }
         }

@@ -12,14 +12,14 @@
 //! rigorous lower bound of `lambda_min` of the tensor that measures `D(v, w)` (the
 //! site's own under Labelle/Shewchuk, the one at `w` under Du/Wang), such a `w` lies
 //! in the box of half-width `eps / sqrt(lambda_lo)` around `v`, rounded up
-//! (`grid.rs`). The box only proposes; every verdict is exact.
+//! (`crate::site_grid`). The box only proposes; every verdict is exact.
 
-use super::grid::{box_around, pruning_radius, CellGrid};
 use super::{sqrt_down, sqrt_up};
 use crate::arith::Sign;
 use crate::error::InputError;
 use crate::metric::{lambda_min_lower, MetricField, RefLambda, TensorAt, TensorSource};
 use crate::predicates::radius_sign;
+use crate::site_grid::{box_around, pruning_radius, SiteGrid};
 use crate::{Diagram, Distance};
 use std::cmp::Ordering;
 
@@ -116,7 +116,7 @@ pub(crate) fn packing(
     if let Some(trivial) = trivial_packing(sites.len(), eps).expect("eps is not NaN: this is a bug in orphanfree") {
         return trivial;
     }
-    let grid = CellGrid::new(min, max, sites, 2.0);
+    let grid = SiteGrid::new(min, max, sites);
     let r2 = (eps * eps).next_up();
     let dw_lambda = tensors.lambda_lo.iter().copied().fold(f64::INFINITY, f64::min);
     // D(a, b) <= eps: the tensors of the site a (LS) or of the point b (DW)

@@ -1,10 +1,10 @@
 //! The farthest-point engine behind [`super::NetBuilder`].
 //!
-//! State: candidates stored in grid order (`grid.rs`), each with its current value
-//! `min_v d_v(c)` over the sites so far (squared, plain `f64`: it only chooses the
-//! next site) and the site attaining it (its *owner*). The values are the leaves of a
-//! max segment tree (`grid::MaxTree`): the farthest candidate is its argmax (lowest
-//! grid position on ties), and the candidates one insertion changes lie in a few
+//! State: candidates stored in grid order (`SiteGrid::order`), each with its current
+//! value `min_v d_v(c)` over the sites so far (squared, plain `f64`: it only chooses
+//! the next site) and the site attaining it (its *owner*). The values are the leaves of
+//! a max segment tree (`tree.rs`): the farthest candidate is its argmax (lowest grid
+//! position on ties), and the candidates one insertion changes lie in a few
 //! contiguous rows of grid cells, whose ancestors are refreshed together. (A lazy
 //! max-heap, the first version, spent 60% of the time popping stale entries.)
 //!
@@ -17,10 +17,11 @@
 //! whoever the owner is.
 
 use super::check::{packing, Packing, SiteTensors};
-use super::grid::{box_around, pruning_radius, CellGrid, MaxTree};
+use super::tree::MaxTree;
 use super::{sqrt_up, NetError, StopAt};
 use crate::diagram::distance_enclosure;
 use crate::metric::{approx_entries, MetricField, RefLambda, TensorAt, TensorRef};
+use crate::site_grid::{box_around, pruning_radius, SiteGrid};
 use crate::{Distance, Domain};
 use std::ops::Range;
 
@@ -74,7 +75,7 @@ pub(crate) struct Farthest<'a> {
     metric: &'a MetricField,
     distance: Distance,
     domain: Domain,
-    grid: CellGrid,
+    grid: SiteGrid,
     pos: Vec<[f64; 2]>,
     /// The values, as leaves of a max tree.
     value: MaxTree,
@@ -95,7 +96,7 @@ impl<'a> Farthest<'a> {
     /// Sets up the engine over validated candidates (finite, in the domain, covered by
     /// the mesh, and usable as sites).
     pub fn new(distance: Distance, domain: Domain, metric: &'a MetricField, candidates: &[[f64; 2]]) -> Self {
-        let grid = CellGrid::new(domain.min(), domain.max(), candidates, 2.0);
+        let grid = SiteGrid::new(domain.min(), domain.max(), candidates);
         let pos: Vec<[f64; 2]> = grid.order().iter().map(|&i| candidates[i as usize]).collect();
         let measure = match (distance, metric) {
             (Distance::DuWang, MetricField::PiecewiseConstant(_) | MetricField::PiecewiseLinear(_)) => {

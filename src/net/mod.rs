@@ -30,9 +30,9 @@
 mod check;
 mod farthest;
 mod greedy;
-mod grid;
 mod sigma;
 mod theorem;
+mod tree;
 
 pub use crate::metric::lambda_min_lower;
 pub use check::{check_packing, check_packing_brute, cover_over_points, CoverOverPoints, Packing};

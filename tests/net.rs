@@ -434,14 +434,23 @@ fn bad_settings_are_rejected() {
         b(NetBuilder::new(Distance::DuWang, Domain::unit(), m)).build()
     };
     assert_eq!(build(&per_site, |b| b).unwrap_err(), NetError::PerSiteMetric);
-    assert!(matches!(
-        build(&uniform, |b| b.stop(StopAt::Count(0))),
-        Err(NetError::BadStop { .. })
-    ));
-    assert!(matches!(
-        build(&uniform, |b| b.stop(StopAt::Eps(-1.0))),
-        Err(NetError::BadStop { .. })
-    ));
+    assert_eq!(
+        build(&uniform, |b| b.stop(StopAt::Count(0))).unwrap_err(),
+        NetError::ZeroCount
+    );
+    assert_eq!(
+        build(&uniform, |b| b.stop(StopAt::Eps(-1.0))).unwrap_err(),
+        NetError::BadEps { eps: -1.0 }
+    );
+    // the messages name the rule as written
+    assert_eq!(
+        NetError::ZeroCount.to_string(),
+        "stop rule: Count(0) without seeds: a net needs at least one site"
+    );
+    assert_eq!(
+        NetError::BadEps { eps: f64::NAN }.to_string(),
+        "stop rule: Eps(NaN): the radius must be finite and >= 0"
+    );
     assert_eq!(
         build(&uniform, |b| b.candidates(Candidates::Points(vec![]))).unwrap_err(),
         NetError::NoCandidates

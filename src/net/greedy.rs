@@ -246,16 +246,8 @@ impl<'a> NetBuilder<'a> {
             return Err(NetError::PerSiteMetric);
         }
         match self.stop {
-            StopAt::Count(0) if self.seeds.is_empty() => {
-                return Err(NetError::BadStop {
-                    reason: "Count(0) without seeds: a net needs at least one site".into(),
-                })
-            }
-            StopAt::Eps(e) if !(e.is_finite() && e >= 0.0) => {
-                return Err(NetError::BadStop {
-                    reason: format!("Eps({e:?}): the radius must be finite and >= 0"),
-                })
-            }
+            StopAt::Count(0) if self.seeds.is_empty() => return Err(NetError::ZeroCount),
+            StopAt::Eps(eps) if !(eps.is_finite() && eps >= 0.0) => return Err(NetError::BadEps { eps }),
             _ => {}
         }
         if let Some(mesh) = self.metric.mesh() {

@@ -55,11 +55,12 @@ pub enum NetError {
     /// The candidate set is empty (after removing, under Labelle/Shewchuk with a
     /// piecewise-constant metric, candidates whose site metric would be ambiguous).
     NoCandidates,
-    /// The stop rule cannot be met: `StopAt::Count(0)` without seeds, or a negative or
-    /// non-finite `StopAt::Eps`.
-    BadStop {
-        /// What is wrong with it.
-        reason: String,
+    /// The stop rule `StopAt::Count(0)` without seeds: a net needs at least one site.
+    ZeroCount,
+    /// The stop rule `StopAt::Eps(eps)` with a negative or non-finite radius.
+    BadEps {
+        /// The radius given.
+        eps: f64,
     },
     /// The stop rule needs more sites than [`NetBuilder::max_sites`] allows: refused up
     /// front when the estimate for `StopAt::Eps` or the count exceeds the limit, or when
@@ -90,7 +91,8 @@ impl fmt::Display for NetError {
                  place new sites under it; use a uniform, piecewise_constant or piecewise_linear metric"
             ),
             NetError::NoCandidates => write!(f, "candidates: no usable candidate points"),
-            NetError::BadStop { reason } => write!(f, "stop rule: {reason}"),
+            NetError::ZeroCount => write!(f, "stop rule: Count(0) without seeds: a net needs at least one site"),
+            NetError::BadEps { eps } => write!(f, "stop rule: Eps({eps:?}): the radius must be finite and >= 0"),
             NetError::TooManySites {
                 limit,
                 estimate,

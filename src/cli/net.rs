@@ -9,8 +9,8 @@
 //! domain ([`orphanfree::certify::CertifyStats::eps_upper`]).
 //!
 //! `--until-certified` is the paper's practical algorithm (insert until the diagram is
-//! orphan-free), with the certificate deciding "orphan-free". The search is documented
-//! on [`until_certified`].
+//! orphan-free), with the certificate deciding "orphan-free": the search is
+//! [`NetBuilder::smallest_accepted`] with the certificate as its [`Judge`].
 
 use super::{certify_quietly, print_text, Progress};
 use crate::Failure;
@@ -18,9 +18,8 @@ use clap::{ArgGroup, Args};
 use orphanfree::certify::{Certificate, Verdict};
 use orphanfree::io::medit::{sol_at_points, write_mesh, write_sol, MeditMesh, MeditSol};
 use orphanfree::io::{format_input, write_input, InputParts, NetInfo, Reader};
-use orphanfree::net::{Candidates, Net, NetBuilder, NetError, Packing, StopAt};
-use orphanfree::{Diagram, MetricField};
-use std::collections::HashMap;
+use orphanfree::net::{Candidates, Judge, Judged, Net, NetBuilder, NetError, Packing, SearchError, SearchStep, StopAt};
+use orphanfree::{Diagram, InputError, MetricField};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -86,15 +85,6 @@ const DEFAULT_MAX_COUNT: u64 = 1_000_000;
 const MAX_SITES: u64 = 1 << 24;
 /// Largest `--candidates`.
 const MAX_CANDIDATES: u64 = 1 << 24;
-/// `--until-certified` starts at this many sites (or the number of seeds, if larger).
-const START_COUNT: usize = 16;
-/// `--until-certified` multiplies the count by this factor until certified.
-const GROWTH: f64 = 1.5;
-/// The candidate counts `--until-certified` uses without `--candidates`: the smallest
-/// with at least [`PER_SITE`] candidates per site, or the last.
-const CANDIDATE_LEVELS: [usize; 3] = [1 << 16, 1 << 19, 1 << 22];
-/// Candidates per site that `--until-certified` keeps when it may choose.
-const PER_SITE: usize = 10;
 
 /// Runs `net`: exit 0 with the result written; 1 when `--until-certified` found no
 /// certified net or the stop rule needs more than `--max-count` sites (nothing
@@ -138,54 +128,66 @@ pub fn run(args: &NetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
         max_depth: args.max_depth,
         max_sites: max_count as usize,
     };
-    match build_and_certify(&setting, args) {
-        Ok(Some((net, certificate))) => write_net(&parts, net, certificate.as_ref(), args),
-        Ok(None) => Ok(ExitCode::from(1)),
-        Err(e) => match e.downcast_ref::<NetError>() {
-            // a limit of the request, not bad input: say why, write nothing
-            Some(limit @ NetError::TooManySites { .. }) => {
-                let larger_eps = if args.eps.is_some() {
-                    ", or ask for a larger --eps"
-                } else {
-                    ""
-                };
-                eprintln!("net: {limit}; nothing written (raise --max-count{larger_eps})");
-                Ok(ExitCode::from(1))
-            }
-            Some(NetError::Unbounded) => {
-                eprintln!("net: {}; nothing written", NetError::Unbounded);
-                Ok(ExitCode::from(1))
-            }
-            _ => Err(named(&*e)),
-        },
+    let failed = match build_and_certify(&setting, args) {
+        Ok((net, certificate)) => return write_net(&parts, net, certificate.as_ref(), args),
+        Err(e) => e,
+    };
+    // a limit of the request or a search that gave up, not bad input: say why, write nothing
+    match failed {
+        SearchError::Net(limit @ NetError::TooManySites { .. }) => {
+            let larger_eps = if args.eps.is_some() {
+                ", or ask for a larger --eps"
+            } else {
+                ""
+            };
+            eprintln!("net: {limit}; nothing written (raise --max-count{larger_eps})");
+        }
+        SearchError::Net(NetError::Unbounded) => eprintln!("net: {}; nothing written", NetError::Unbounded),
+        SearchError::CandidatesExhausted { candidates, judged } => eprintln!(
+            "net: every one of the {candidates} candidates is a site and the diagram is not certified (after {}); \
+             raise --candidates",
+            runs(judged)
+        ),
+        SearchError::LimitReached {
+            limit,
+            judged,
+            last_count,
+            last_verdict,
+        } => eprintln!(
+            "net: no certified net up to --max-count {limit} sites (after {}; the last, at {last_count} sites, was \
+             {last_verdict})",
+            runs(judged)
+        ),
+        SearchError::Net(e) => return Err(named(&e)),
+        SearchError::Judge(e) => return Err(named(&e)),
     }
+    Ok(ExitCode::from(1))
 }
 
 /// A net and, when one was run, its certificate.
 type NetAndBound = (Net, Option<Certificate>);
 
-/// The net of the stop rule and its certificate, or `None` when `--until-certified`
-/// gave up (said on stderr).
-fn build_and_certify(setting: &Setting, args: &NetArgs) -> Result<Option<NetAndBound>, Box<dyn std::error::Error>> {
-    let max_count = setting.max_sites;
-    Ok(Some(if args.until_certified {
-        match until_certified(setting, args.candidates, max_count)? {
-            Search::Certified(found) => {
-                eprintln!(
-                    "net: certified at {} sites ({} candidates) after {}; the smallest certified count this search \
-                     found, not a proven minimum (certification is not monotone in the count)",
-                    found.net.count,
-                    found.net.candidates,
-                    runs(found.runs)
-                );
-                let found = *found;
-                (found.net, Some(found.certificate))
-            }
-            Search::GaveUp(reason) => {
-                eprintln!("net: {reason}");
-                return Ok(None);
-            }
-        }
+/// The net of the stop rule and its certificate (with `--until-certified`, the
+/// smallest certified net the search found, said on stderr).
+fn build_and_certify(setting: &Setting, args: &NetArgs) -> Result<NetAndBound, SearchError<InputError>> {
+    Ok(if args.until_certified {
+        let mut certifier = Certifier {
+            setting,
+            progress: Progress::on_terminal(),
+        };
+        let found = setting
+            .builder()
+            .smallest_accepted(args.candidates.map(|k| k as usize), &mut certifier);
+        certifier.progress.clear();
+        let found = found?;
+        eprintln!(
+            "net: certified at {} sites ({} candidates) after {}; the smallest certified count this search found, \
+             not a proven minimum (certification is not monotone in the count)",
+            found.net.count,
+            found.net.candidates,
+            runs(found.judged)
+        );
+        (found.net, Some(found.evidence))
     } else {
         let stop = match (args.count, args.eps) {
             (Some(n), _) => StopAt::Count(n as usize),
@@ -196,10 +198,14 @@ fn build_and_certify(setting: &Setting, args: &NetArgs) -> Result<Option<NetAndB
             Some(k) => Candidates::Count(k as usize),
             None => Candidates::Auto,
         };
-        let net = setting.build(candidates, stop)?;
-        let certificate = if args.bound { Some(setting.certify(&net)?) } else { None };
+        let net = setting.builder().candidates(candidates).stop(stop).build()?;
+        let certificate = if args.bound {
+            Some(setting.certify(&net).map_err(SearchError::Judge)?)
+        } else {
+            None
+        };
         (net, certificate)
-    }))
+    })
 }
 
 /// Writes OUT.json and says on stderr what it does not prove: exit 0, or 1 when the
@@ -297,202 +303,57 @@ struct Setting<'a> {
 }
 
 impl Setting<'_> {
-    fn build(&self, candidates: Candidates, stop: StopAt) -> Result<Net, orphanfree::net::NetError> {
+    /// The builder of every net of the run; the stop rule and candidates are set per net.
+    fn builder(&self) -> NetBuilder<'_> {
         NetBuilder::new(self.parts.distance, self.parts.domain, &self.parts.metric)
-            .candidates(candidates)
             .jitter_seed(self.seed)
             .seeds(self.seeds.clone())
-            .stop(stop)
             .max_sites(self.max_sites)
-            .build()
     }
 
     /// The certificate of the net's diagram (its `eps_upper` is the whole-domain bound).
-    fn certify(&self, net: &Net) -> Result<Certificate, orphanfree::InputError> {
+    fn certify(&self, net: &Net) -> Result<Certificate, InputError> {
         let p = self.parts;
         let diagram = Diagram::new(p.distance, p.domain, net.sites.clone(), p.metric.clone())?;
         certify_quietly(&diagram, self.max_depth)
     }
 }
 
-/// A certified net found by [`until_certified`].
-struct Found {
-    net: Net,
-    certificate: Certificate,
-    /// How many certificates were computed.
-    runs: usize,
+/// `--until-certified`'s judge: the certificate, with the search's progress on stderr.
+struct Certifier<'a> {
+    setting: &'a Setting<'a>,
+    progress: Progress,
 }
 
-/// The outcome of [`until_certified`].
-enum Search {
-    Certified(Box<Found>),
-    /// No certified net within the limits, and why.
-    GaveUp(String),
-}
+impl Judge for Certifier<'_> {
+    type Evidence = Certificate;
+    type Error = InputError;
 
-/// Grows the greedy net until its diagram is certified, then narrows down to the
-/// smallest certified count in the same greedy sequence.
-///
-/// The greedy order over a fixed candidate set is deterministic, so the nets built with
-/// `StopAt::Count(n)` for growing `n` are prefixes of one sequence of insertions (each
-/// extended, as [`NetBuilder`] documents, past exact ties). Each attempt builds afresh
-/// with `StopAt::Count(n)` and certifies the result ([`Verdict::Certified`] counts;
-/// orphans, witnesses and undecided cells do not).
-///
-/// 1. Grow: `n` starts at `max(seeds, 16)` and is multiplied by 1.5 (at least + 1, at
-///    most `--max-count`) until a net is certified. Without `--candidates` the candidate
-///    set is the smallest of 2^16, 2^19, 2^22 points with 10 per site (or 2^22); when
-///    it grows, the sequence changes and earlier failures no longer bracket.
-/// 2. Bracket: if no count of the current sequence below the certified one has failed,
-///    step down by the same factor until one fails (or the start is certified).
-/// 3. Bisect between the largest failing and the smallest certified count.
-///
-/// Certification is not monotone in the count in general (a net that is certified can
-/// lose its certificate after more insertions), so the result is the smallest certified
-/// count this search visits, not a proven minimum. Attempts that end at a site count
-/// already certified are not certified again. Cost: about `log_1.5(n) + log_2(n / 3)`
-/// builds and certificates.
-fn until_certified(
-    setting: &Setting,
-    candidates: Option<u64>,
-    max_count: usize,
-) -> Result<Search, Box<dyn std::error::Error>> {
-    let fixed = candidates.map(|k| k as usize);
-    let candidates_for = |n: usize| {
-        fixed.unwrap_or_else(|| {
-            CANDIDATE_LEVELS
-                .iter()
-                .copied()
-                .find(|&k| k >= PER_SITE * n)
-                .unwrap_or(CANDIDATE_LEVELS[CANDIDATE_LEVELS.len() - 1])
+    fn judge(&mut self, net: &Net) -> Result<Judged<Certificate>, InputError> {
+        let certificate = self.setting.certify(net)?;
+        Ok(Judged {
+            accepted: certificate.verdict == Verdict::Certified,
+            verdict: certificate.verdict.as_str(),
+            evidence: certificate,
         })
-    };
-    let start = setting.seeds.len().max(START_COUNT).min(max_count);
-    let mut search = Attempts {
-        setting,
-        verdicts: HashMap::new(),
-        runs: 0,
-        progress: Progress::on_terminal(),
-    };
-    // 1. grow
-    let mut k = candidates_for(start);
-    let mut n = start;
-    let mut failed: Option<usize> = None;
-    let mut best = loop {
-        if candidates_for(n) > k {
-            k = candidates_for(n);
-            failed = None;
-        }
-        let attempt = search.attempt(n, k)?;
-        if attempt.net.count < n {
-            return Ok(Search::GaveUp(format!(
-                "every one of the {} candidates is a site and the diagram is not certified (after {}); \
-                 raise --candidates",
-                attempt.net.candidates,
-                runs(search.runs)
-            )));
-        }
-        if attempt.certified() {
-            break (n, attempt);
-        }
-        failed = Some(n);
-        if n >= max_count {
-            return Ok(Search::GaveUp(format!(
-                "no certified net up to --max-count {max_count} sites (after {}; the last, at {} sites, was {})",
-                runs(search.runs),
-                attempt.net.count,
-                attempt.verdict.as_str()
-            )));
-        }
-        n = ((n as f64 * GROWTH).ceil() as usize).max(n + 1).min(max_count);
-    };
-    // 2. bracket from below, in the same sequence
-    while failed.is_none() && best.0 > start {
-        let lower = ((best.0 as f64 / GROWTH).floor() as usize).max(start).min(best.0 - 1);
-        let attempt = search.attempt(lower, k)?;
-        if attempt.certified() {
-            best = (lower, attempt);
-        } else {
-            failed = Some(lower);
-        }
     }
-    // 3. bisect
-    while let Some(lo) = failed.filter(|&lo| best.0 - lo > 1) {
-        let mid = lo + (best.0 - lo) / 2;
-        let attempt = search.attempt(mid, k)?;
-        if attempt.certified() {
-            best = (mid, attempt);
-        } else {
-            failed = Some(mid);
-        }
+
+    fn progress(&mut self, step: SearchStep) {
+        self.progress.show(&match step {
+            SearchStep::Building {
+                sites,
+                candidates,
+                judged,
+            } => format!(
+                "net: building {sites} sites from {candidates} candidates ({} so far)",
+                runs(judged)
+            ),
+            SearchStep::Judging { sites, run } => format!("net: certifying {sites} sites (certify run {run})"),
+        });
     }
-    let attempt = best.1;
-    let certificate = match attempt.certificate {
-        Some(c) => c,
-        // the verdict came from the cache: certify this exact net once more for its bound
-        None => setting.certify(&attempt.net)?,
-    };
-    Ok(Search::Certified(Box::new(Found {
-        net: attempt.net,
-        certificate,
-        runs: search.runs,
-    })))
 }
 
 /// `"1 certify run"`, `"2 certify runs"`.
 fn runs(n: usize) -> String {
     format!("{n} certify run{}", if n == 1 { "" } else { "s" })
-}
-
-/// One net of the search and its certificate's verdict.
-struct Attempt {
-    net: Net,
-    verdict: Verdict,
-    /// `None` when the verdict was known from an earlier attempt with the same sites.
-    certificate: Option<Certificate>,
-}
-
-impl Attempt {
-    fn certified(&self) -> bool {
-        self.verdict == Verdict::Certified
-    }
-}
-
-/// The attempts of one search, with the verdicts by (candidate count, site count): two
-/// nets of the same sequence with the same count are the same net.
-struct Attempts<'a> {
-    setting: &'a Setting<'a>,
-    verdicts: HashMap<(usize, usize), Verdict>,
-    runs: usize,
-    progress: Progress,
-}
-
-impl Attempts<'_> {
-    fn attempt(&mut self, n: usize, candidates: usize) -> Result<Attempt, Box<dyn std::error::Error>> {
-        self.progress.show(&format!(
-            "net: building {n} sites from {candidates} candidates ({} so far)",
-            runs(self.runs)
-        ));
-        let net = self.setting.build(Candidates::Count(candidates), StopAt::Count(n))?;
-        if let Some(&verdict) = self.verdicts.get(&(candidates, net.count)) {
-            return Ok(Attempt {
-                net,
-                verdict,
-                certificate: None,
-            });
-        }
-        self.progress.show(&format!(
-            "net: certifying {} sites (certify run {})",
-            net.count,
-            self.runs + 1
-        ));
-        let certificate = self.setting.certify(&net)?;
-        self.runs += 1;
-        self.verdicts.insert((candidates, net.count), certificate.verdict);
-        Ok(Attempt {
-            net,
-            verdict: certificate.verdict,
-            certificate: Some(certificate),
-        })
-    }
 }

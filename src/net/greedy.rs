@@ -110,9 +110,9 @@ pub struct NetBuilder<'a> {
     metric: &'a MetricField,
     candidates: Candidates,
     jitter_seed: u64,
-    seeds: Vec<[f64; 2]>,
+    pub(super) seeds: Vec<[f64; 2]>,
     stop: StopAt,
-    max_sites: usize,
+    pub(super) max_sites: usize,
 }
 
 /// A greedy net: the sites in insertion order (seeds first), with the rigorous cover

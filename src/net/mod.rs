@@ -15,7 +15,9 @@
 //!
 //! - [`NetBuilder`] (`greedy.rs`): the greedy farthest-point construction (Gonzalez)
 //!   over a candidate set, with a rigorous cover bound over the candidates and the
-//!   packing verified exactly.
+//!   packing verified exactly; [`NetBuilder::smallest_accepted`] (`search.rs`) grows
+//!   it until a [`Judge`] (the binary's: the certificate) accepts its diagram, then
+//!   bisects to the smallest accepted count.
 //! - [`check_packing`], [`cover_over_points`] (`check.rs`): verification of any site
 //!   set: packing decided exactly, and a *sampled* cover bound. The rigorous
 //!   whole-domain cover bound comes from the certificate ([`crate::certify`]).
@@ -30,6 +32,7 @@
 mod check;
 mod farthest;
 mod greedy;
+mod search;
 mod sigma;
 mod theorem;
 mod tree;
@@ -37,6 +40,7 @@ mod tree;
 pub use crate::metric::lambda_min_lower;
 pub use check::{check_packing, check_packing_brute, cover_over_points, CoverOverPoints, Packing};
 pub use greedy::{Candidates, Net, NetBuilder, StopAt};
+pub use search::{Accepted, Judge, Judged, SearchError, SearchStep};
 pub use sigma::{sigma_lower, sigma_ratio_estimate, sigma_upper, sigma_upper_piecewise_linear, SigmaSamples};
 pub use theorem::{dw_threshold, ls_threshold, threshold, TheoremCheck};
 

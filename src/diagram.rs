@@ -132,15 +132,8 @@ impl Diagram {
             }
         }
         check_distinct(&sites)?;
-        if let Some(mesh) = metric.mesh() {
-            for (k, c) in [domain.min, domain.max].iter().enumerate() {
-                check_mesh_range(|| format!("domain corner {k}"), *c)?;
-            }
-            if !mesh.covers_box(domain.min, domain.max) {
-                return Err(InputError::BadMesh {
-                    reason: "the triangles do not cover the domain; the domain must lie inside the mesh".into(),
-                });
-            }
+        check_covers(&domain, &metric)?;
+        if metric.mesh().is_some() {
             for (i, s) in sites.iter().enumerate() {
                 check_mesh_range(|| format!("site {i}"), *s)?;
             }
@@ -528,6 +521,23 @@ pub(crate) fn distance_enclosure(t: &TensorAt, p: [f64; 2], v: [f64; 2]) -> (f64
         (round_down(&value), round_up(&value))
     });
     (lo.max(0.0), hi.max(0.0))
+}
+
+/// Checks that a mesh field covers the domain, whose corners must lie in the exact
+/// range of mesh point location (nothing to check for a mesh-free field).
+pub(crate) fn check_covers(domain: &Domain, metric: &MetricField) -> Result<(), InputError> {
+    let Some(mesh) = metric.mesh() else {
+        return Ok(());
+    };
+    for (k, c) in [domain.min, domain.max].iter().enumerate() {
+        check_mesh_range(|| format!("domain corner {k}"), *c)?;
+    }
+    if !mesh.covers_box(domain.min, domain.max) {
+        return Err(InputError::BadMesh {
+            reason: "the triangles do not cover the domain; the domain must lie inside the mesh".into(),
+        });
+    }
+    Ok(())
 }
 
 /// Checks that no two sites coincide (`-0.0` and `0.0` are the same coordinate),

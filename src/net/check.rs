@@ -68,7 +68,7 @@ impl Packing {
 /// ```
 pub fn check_packing(diagram: &Diagram, eps: f64) -> Result<Packing, InputError> {
     trivial_packing(diagram.sites().len(), eps)?;
-    let tensors = SiteTensors::new(diagram.metric(), diagram.sites())?;
+    let tensors = SiteTensors::new(diagram.metric(), diagram.sites());
     Ok(packing(
         diagram.distance(),
         diagram.sites(),
@@ -160,9 +160,10 @@ pub(crate) struct SiteTensors {
 }
 
 impl SiteTensors {
-    /// Builds the tensors of `sites` (validated: in the domain, covered by the mesh);
-    /// a per-site metric (Labelle/Shewchuk only) gives site `i` its tensor `i`.
-    pub fn new(metric: &MetricField, sites: &[[f64; 2]]) -> Result<SiteTensors, InputError> {
+    /// Builds the tensors of `sites` (validated: in the domain, covered by the mesh, and
+    /// as many as a per-site metric has tensors); a per-site metric (Labelle/Shewchuk
+    /// only) gives site `i` its tensor `i`.
+    pub fn new(metric: &MetricField, sites: &[[f64; 2]]) -> SiteTensors {
         let mut out = SiteTensors {
             offsets: vec![0],
             tensors: Vec::with_capacity(sites.len()),
@@ -170,27 +171,20 @@ impl SiteTensors {
         };
         let lambda = RefLambda::new(metric);
         for (i, &s) in sites.iter().enumerate() {
-            let (sources, lo): (Vec<TensorSource>, f64) = match metric {
-                MetricField::PerSite(ts) => {
-                    let t = ts.get(i).ok_or(InputError::TensorCount {
-                        attached_to: "sites",
-                        expected: sites.len(),
-                        found: ts.len(),
-                    })?;
-                    (vec![TensorSource::Plain(*t)], lambda_min_lower(t))
-                }
-                _ => {
-                    let refs = metric.refs_at(s);
-                    assert!(!refs.is_empty(), "site outside the mesh: this is a bug in orphanfree");
-                    let lo = refs.iter().map(|&r| lambda.get(r)).fold(f64::INFINITY, f64::min);
-                    (refs.iter().map(|&r| metric.source_at(r, s)).collect(), lo)
-                }
-            };
-            out.tensors.extend(sources.into_iter().map(TensorAt::new));
+            if let MetricField::PerSite(ts) = metric {
+                out.tensors.push(TensorAt::new(TensorSource::Plain(ts[i])));
+                out.lambda_lo.push(lambda_min_lower(&ts[i]));
+            } else {
+                let refs = metric.refs_at(s);
+                assert!(!refs.is_empty(), "site outside the mesh: this is a bug in orphanfree");
+                out.tensors
+                    .extend(refs.iter().map(|&r| TensorAt::new(metric.source_at(r, s))));
+                out.lambda_lo
+                    .push(refs.iter().map(|&r| lambda.get(r)).fold(f64::INFINITY, f64::min));
+            }
             out.offsets.push(out.tensors.len() as u32);
-            out.lambda_lo.push(lo);
         }
-        Ok(out)
+        out
     }
 
     /// The tensors of site `i`.

@@ -228,8 +228,7 @@ impl<'a> Farthest<'a> {
 
     /// The exact packing verdict of the current sites at `eps`.
     pub fn packing(&self, eps: f64) -> Packing {
-        let tensors = SiteTensors::new(self.metric, &self.sites)
-            .expect("sites of a net have field tensors: this is a bug in orphanfree");
+        let tensors = SiteTensors::new(self.metric, &self.sites);
         packing(
             self.distance,
             &self.sites,

@@ -6,9 +6,9 @@
 use super::check::Packing;
 use super::farthest::Farthest;
 use super::NetError;
-use crate::diagram::{check_distinct, check_query_point};
+use crate::diagram::{check_covers, check_distinct, check_query_point};
 use crate::error::InputError;
-use crate::metric::{check_mesh_range, flush_to_mesh_range, MetricField};
+use crate::metric::{flush_to_mesh_range, MetricField};
 use crate::{jittered_grid_for, Distance, Domain};
 
 /// When the greedy construction stops.
@@ -250,18 +250,7 @@ impl<'a> NetBuilder<'a> {
             StopAt::Eps(eps) if !(eps.is_finite() && eps >= 0.0) => return Err(NetError::BadEps { eps }),
             _ => {}
         }
-        if let Some(mesh) = self.metric.mesh() {
-            for (k, c) in [self.domain.min(), self.domain.max()].iter().enumerate() {
-                check_mesh_range(|| format!("domain corner {k}"), *c)?;
-            }
-            if !mesh.covers_box(self.domain.min(), self.domain.max()) {
-                return Err(InputError::BadMesh {
-                    reason: "the triangles do not cover the domain; the domain must lie inside the mesh".into(),
-                }
-                .into());
-            }
-        }
-        Ok(())
+        Ok(check_covers(&self.domain, self.metric)?)
     }
 
     /// The up-front refusals of [`NetBuilder::max_sites`].

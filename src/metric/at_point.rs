@@ -70,7 +70,8 @@ impl MetricField {
     }
 
     /// The Labelle/Shewchuk metric of site `i` at `s` (in the domain, covered by the
-    /// mesh): the per-site tensor `i`, or the one tensor the field takes at `s`. Errors
+    /// mesh): the per-site tensor `i` (the caller checked there is one per site), or the
+    /// one tensor the field takes at `s`. Errors
     /// when `s` lies on a boundary between piecewise-constant triangles with different
     /// tensors, where the site's metric is ambiguous.
     pub(crate) fn site_source(&self, i: usize, s: [f64; 2]) -> Result<TensorSource, InputError> {

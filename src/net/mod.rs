@@ -20,7 +20,8 @@
 //!   bisects to the smallest accepted count.
 //! - [`check_packing`], [`cover_over_points`] (`check.rs`): verification of any site
 //!   set: packing decided exactly, and a *sampled* cover bound. The rigorous
-//!   whole-domain cover bound comes from the certificate ([`crate::certify`]).
+//!   whole-domain cover bound comes from the certificate
+//!   ([`crate::certify`](mod@crate::certify)).
 //! - [`sigma_lower`], [`sigma_upper`] (`sigma.rs`): a sampled lower estimate of sigma
 //!   and a rigorous upper bound for piecewise-linear metrics, with its proof.
 //! - [`threshold`], [`TheoremCheck`] (`theorem.rs`): the thresholds computed as

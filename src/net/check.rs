@@ -12,15 +12,14 @@
 //! rigorous lower bound of `lambda_min` of the tensor that measures `D(v, w)` (the
 //! site's own under Labelle/Shewchuk, the one at `w` under Du/Wang), such a `w` lies
 //! in the box of half-width `eps / sqrt(lambda_lo)` around `v`, rounded up
-//! (`grid.rs`). The box only proposes; every verdict is exact.
+//! (`crate::site_grid`). The box only proposes; every verdict is exact.
 
-use super::grid::{box_around, pruning_radius, CellGrid};
-use super::tensors::SiteTensors;
 use super::{sqrt_down, sqrt_up};
 use crate::arith::Sign;
 use crate::error::InputError;
-use crate::metric::TensorAt;
+use crate::metric::{lambda_min_lower, MetricField, RefLambda, TensorAt, TensorSource};
 use crate::predicates::radius_sign;
+use crate::site_grid::{box_around, pruning_radius, SiteGrid};
 use crate::{Diagram, Distance};
 use std::cmp::Ordering;
 
@@ -69,7 +68,7 @@ impl Packing {
 /// ```
 pub fn check_packing(diagram: &Diagram, eps: f64) -> Result<Packing, InputError> {
     trivial_packing(diagram.sites().len(), eps)?;
-    let tensors = SiteTensors::new(diagram.metric(), diagram.sites())?;
+    let tensors = SiteTensors::new(diagram.metric(), diagram.sites());
     Ok(packing(
         diagram.distance(),
         diagram.sites(),
@@ -117,7 +116,7 @@ pub(crate) fn packing(
     if let Some(trivial) = trivial_packing(sites.len(), eps).expect("eps is not NaN: this is a bug in orphanfree") {
         return trivial;
     }
-    let grid = CellGrid::new(min, max, sites, 2.0);
+    let grid = SiteGrid::new(min, max, sites);
     let r2 = (eps * eps).next_up();
     let dw_lambda = tensors.lambda_lo.iter().copied().fold(f64::INFINITY, f64::min);
     // D(a, b) <= eps: the tensors of the site a (LS) or of the point b (DW)
@@ -145,6 +144,53 @@ pub(crate) fn packing(
         }
     }
     Packing::Holds
+}
+
+/// The tensors that measure distances from each site, for packing checks: `D(v, w)`
+/// uses `of[v]` under Labelle/Shewchuk (the metric at the site `v`) and `of[w]` under
+/// Du/Wang (the metric at the point `w`, which is also a site). Several tensors for one
+/// site means a piecewise-constant element boundary (Du/Wang): the distance is the
+/// smallest of them, as in [`crate::Diagram::compare_radius`].
+pub(crate) struct SiteTensors {
+    /// Per site, the range of its tensors in `tensors`.
+    offsets: Vec<u32>,
+    tensors: Vec<TensorAt>,
+    /// Per site, a rigorous lower bound of `lambda_min` over its tensors.
+    pub lambda_lo: Vec<f64>,
+}
+
+impl SiteTensors {
+    /// Builds the tensors of `sites` (validated: in the domain, covered by the mesh, and
+    /// as many as a per-site metric has tensors); a per-site metric (Labelle/Shewchuk
+    /// only) gives site `i` its tensor `i`.
+    pub fn new(metric: &MetricField, sites: &[[f64; 2]]) -> SiteTensors {
+        let mut out = SiteTensors {
+            offsets: vec![0],
+            tensors: Vec::with_capacity(sites.len()),
+            lambda_lo: Vec::with_capacity(sites.len()),
+        };
+        let lambda = RefLambda::new(metric);
+        for (i, &s) in sites.iter().enumerate() {
+            if let MetricField::PerSite(ts) = metric {
+                out.tensors.push(TensorAt::new(TensorSource::Plain(ts[i])));
+                out.lambda_lo.push(lambda_min_lower(&ts[i]));
+            } else {
+                let refs = metric.refs_at(s);
+                assert!(!refs.is_empty(), "site outside the mesh: this is a bug in orphanfree");
+                out.tensors
+                    .extend(refs.iter().map(|&r| TensorAt::new(metric.source_at(r, s))));
+                out.lambda_lo
+                    .push(refs.iter().map(|&r| lambda.get(r)).fold(f64::INFINITY, f64::min));
+            }
+            out.offsets.push(out.tensors.len() as u32);
+        }
+        out
+    }
+
+    /// The tensors of site `i`.
+    pub fn of(&self, i: usize) -> &[TensorAt] {
+        &self.tensors[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+    }
 }
 
 /// [`check_packing`] by brute force over all pairs, through

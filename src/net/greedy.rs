@@ -5,11 +5,10 @@
 
 use super::check::Packing;
 use super::farthest::Farthest;
-use super::tensors::{approx_entries, refs_at, source};
 use super::NetError;
-use crate::diagram::check_query_point;
+use crate::diagram::{check_covers, check_distinct, check_query_point};
 use crate::error::InputError;
-use crate::metric::{check_mesh_range, flush_to_mesh_range, MetricField};
+use crate::metric::{flush_to_mesh_range, MetricField};
 use crate::{jittered_grid_for, Distance, Domain};
 
 /// When the greedy construction stops.
@@ -111,9 +110,9 @@ pub struct NetBuilder<'a> {
     metric: &'a MetricField,
     candidates: Candidates,
     jitter_seed: u64,
-    seeds: Vec<[f64; 2]>,
+    pub(super) seeds: Vec<[f64; 2]>,
     stop: StopAt,
-    max_sites: usize,
+    pub(super) max_sites: usize,
 }
 
 /// A greedy net: the sites in insertion order (seeds first), with the rigorous cover
@@ -247,30 +246,11 @@ impl<'a> NetBuilder<'a> {
             return Err(NetError::PerSiteMetric);
         }
         match self.stop {
-            StopAt::Count(0) if self.seeds.is_empty() => {
-                return Err(NetError::BadStop {
-                    reason: "Count(0) without seeds: a net needs at least one site".into(),
-                })
-            }
-            StopAt::Eps(e) if !(e.is_finite() && e >= 0.0) => {
-                return Err(NetError::BadStop {
-                    reason: format!("Eps({e:?}): the radius must be finite and >= 0"),
-                })
-            }
+            StopAt::Count(0) if self.seeds.is_empty() => return Err(NetError::ZeroCount),
+            StopAt::Eps(eps) if !(eps.is_finite() && eps >= 0.0) => return Err(NetError::BadEps { eps }),
             _ => {}
         }
-        if let Some(mesh) = self.metric.mesh() {
-            for (k, c) in [self.domain.min(), self.domain.max()].iter().enumerate() {
-                check_mesh_range(|| format!("domain corner {k}"), *c)?;
-            }
-            if !mesh.covers_box(self.domain.min(), self.domain.max()) {
-                return Err(InputError::BadMesh {
-                    reason: "the triangles do not cover the domain; the domain must lie inside the mesh".into(),
-                }
-                .into());
-            }
-        }
-        Ok(())
+        Ok(check_covers(&self.domain, self.metric)?)
     }
 
     /// The up-front refusals of [`NetBuilder::max_sites`].
@@ -303,36 +283,22 @@ impl<'a> NetBuilder<'a> {
     }
 
     /// Under Labelle/Shewchuk a site on a piecewise-constant boundary between different
-    /// tensors has no well-defined metric (as in [`crate::Diagram::new`]).
-    fn ambiguous(&self, p: [f64; 2]) -> Option<Vec<usize>> {
+    /// tensors has no well-defined metric (as in [`crate::Diagram::new`]): the error
+    /// names it as site `i`. Only such a field can make a site ambiguous, so no other
+    /// is located.
+    fn check_site(&self, i: usize, p: [f64; 2]) -> Result<(), InputError> {
         match (self.distance, self.metric) {
-            (Distance::LabelleShewchuk, MetricField::PiecewiseConstant(f)) if refs_at(self.metric, p).len() > 1 => {
-                Some(f.mesh().locate(p).triangles())
-            }
-            _ => None,
+            (Distance::LabelleShewchuk, MetricField::PiecewiseConstant(_)) => self.metric.site_source(i, p).map(drop),
+            _ => Ok(()),
         }
     }
 
     fn check_seeds(&self) -> Result<(), NetError> {
         for (i, &s) in self.seeds.iter().enumerate() {
             self.check_point(|| format!("seed {i}"), s)?;
-            if let Some(triangles) = self.ambiguous(s) {
-                return Err(InputError::AmbiguousSiteMetric { site: i, triangles }.into());
-            }
+            self.check_site(i, s)?;
         }
-        let mut order: Vec<usize> = (0..self.seeds.len()).collect();
-        let key = |i: usize| ((self.seeds[i][0] + 0.0).to_bits(), (self.seeds[i][1] + 0.0).to_bits());
-        order.sort_by_key(|&i| (key(i), i));
-        for pair in order.windows(2) {
-            if key(pair[0]) == key(pair[1]) {
-                return Err(InputError::DuplicateSite {
-                    first: pair[0].min(pair[1]),
-                    second: pair[0].max(pair[1]),
-                }
-                .into());
-            }
-        }
-        Ok(())
+        Ok(check_distinct(&self.seeds)?)
     }
 
     fn candidate_points(&self) -> Result<Vec<[f64; 2]>, NetError> {
@@ -344,7 +310,7 @@ impl<'a> NetBuilder<'a> {
                 return Ok(points
                     .iter()
                     .copied()
-                    .filter(|&p| self.ambiguous(p).is_none())
+                    .filter(|&p| self.check_site(0, p).is_ok())
                     .collect());
             }
             Candidates::PerAxis(k) => *k,
@@ -362,7 +328,7 @@ impl<'a> NetBuilder<'a> {
                 "generated candidate {i} {p:?} is not a valid query point: this is a bug in orphanfree"
             );
         }
-        Ok(points.into_iter().filter(|&p| self.ambiguous(p).is_none()).collect())
+        Ok(points.into_iter().filter(|&p| self.check_site(0, p).is_ok()).collect())
     }
 
     fn auto_count(&self) -> usize {
@@ -413,8 +379,7 @@ fn metric_balls(domain: &Domain, metric: &MetricField, e: f64) -> f64 {
                 (lo[axis] * (1.0 - f) + hi[axis] * f).clamp(lo[axis], hi[axis])
             };
             let p = flush_to_mesh_range([at(0, i), at(1, j)]);
-            if let Some(&r) = refs_at(metric, p).first() {
-                let [a, b, c] = approx_entries(&source(metric, r, p));
+            if let Some([a, b, c]) = metric.approx_at(p) {
                 let root_a = a.sqrt();
                 let det_root = root_a * (c - (b / root_a).powi(2)).max(0.0).sqrt();
                 mean += det_root / (k * k) as f64;

@@ -15,10 +15,13 @@
 //!
 //! - [`NetBuilder`] (`greedy.rs`): the greedy farthest-point construction (Gonzalez)
 //!   over a candidate set, with a rigorous cover bound over the candidates and the
-//!   packing verified exactly.
+//!   packing verified exactly; [`NetBuilder::smallest_accepted`] (`search.rs`) grows
+//!   it until a [`Judge`] (the binary's: the certificate) accepts its diagram, then
+//!   bisects to the smallest accepted count.
 //! - [`check_packing`], [`cover_over_points`] (`check.rs`): verification of any site
 //!   set: packing decided exactly, and a *sampled* cover bound. The rigorous
-//!   whole-domain cover bound comes from the certificate ([`crate::certify`]).
+//!   whole-domain cover bound comes from the certificate
+//!   ([`crate::certify`](mod@crate::certify)).
 //! - [`sigma_lower`], [`sigma_upper`] (`sigma.rs`): a sampled lower estimate of sigma
 //!   and a rigorous upper bound for piecewise-linear metrics, with its proof.
 //! - [`threshold`], [`TheoremCheck`] (`theorem.rs`): the thresholds computed as
@@ -30,15 +33,16 @@
 mod check;
 mod farthest;
 mod greedy;
-mod grid;
+mod search;
 mod sigma;
-mod tensors;
 mod theorem;
+mod tree;
 
+pub use crate::metric::lambda_min_lower;
 pub use check::{check_packing, check_packing_brute, cover_over_points, CoverOverPoints, Packing};
 pub use greedy::{Candidates, Net, NetBuilder, StopAt};
+pub use search::{Accepted, Judge, Judged, SearchError, SearchStep};
 pub use sigma::{sigma_lower, sigma_ratio_estimate, sigma_upper, sigma_upper_piecewise_linear, SigmaSamples};
-pub use tensors::lambda_min_lower;
 pub use theorem::{dw_threshold, ls_threshold, threshold, TheoremCheck};
 
 use crate::error::InputError;
@@ -56,11 +60,12 @@ pub enum NetError {
     /// The candidate set is empty (after removing, under Labelle/Shewchuk with a
     /// piecewise-constant metric, candidates whose site metric would be ambiguous).
     NoCandidates,
-    /// The stop rule cannot be met: `StopAt::Count(0)` without seeds, or a negative or
-    /// non-finite `StopAt::Eps`.
-    BadStop {
-        /// What is wrong with it.
-        reason: String,
+    /// The stop rule `StopAt::Count(0)` without seeds: a net needs at least one site.
+    ZeroCount,
+    /// The stop rule `StopAt::Eps(eps)` with a negative or non-finite radius.
+    BadEps {
+        /// The radius given.
+        eps: f64,
     },
     /// The stop rule needs more sites than [`NetBuilder::max_sites`] allows: refused up
     /// front when the estimate for `StopAt::Eps` or the count exceeds the limit, or when
@@ -91,7 +96,8 @@ impl fmt::Display for NetError {
                  place new sites under it; use a uniform, piecewise_constant or piecewise_linear metric"
             ),
             NetError::NoCandidates => write!(f, "candidates: no usable candidate points"),
-            NetError::BadStop { reason } => write!(f, "stop rule: {reason}"),
+            NetError::ZeroCount => write!(f, "stop rule: Count(0) without seeds: a net needs at least one site"),
+            NetError::BadEps { eps } => write!(f, "stop rule: Eps({eps:?}): the radius must be finite and >= 0"),
             NetError::TooManySites {
                 limit,
                 estimate,

@@ -3,7 +3,7 @@
 
 use crate::arith::{round_down, round_up, Approx, Exact, Sign};
 use crate::error::{check_finite, InputError};
-use crate::metric::{check_mesh_range, lift2, MetricField, RefLambda, TensorAt};
+use crate::metric::{check_mesh_range, lift2, MetricField, RefLambda, TensorAt, TensorRef};
 use crate::predicates::forms::{diff, quad};
 use crate::predicates::{distance_sign, gap_sign, gap_sign_shared, radius_sign, Lift};
 use crate::site_grid::SiteGrid;
@@ -349,6 +349,14 @@ impl Diagram {
             None => d,
             Some(den) => d / den.value(),
         }
+    }
+
+    /// Rigorous bounds `(lo, hi)` on the eigenvalues of every tensor that mesh
+    /// triangle `t` takes (its closure included), or of the uniform tensor for
+    /// `t = None`. Not for per-site fields.
+    pub(crate) fn triangle_eigenvalue_bounds(&self, t: Option<usize>) -> (f64, f64) {
+        self.ref_lambda
+            .bounds(t.map_or(TensorRef::Uniform, |t| TensorRef::Triangle(t as u32)))
     }
 
     fn view_lambda_lo(&self, view: &View) -> f64 {

@@ -15,6 +15,7 @@ use crate::predicates::{
     ls_quadratic_approx, ls_segment_owned, ls_sign_at, ls_vertex_exact, param_approx, param_exact,
     proven_farther_on_segment, Along, AlongSource, AlongTensor, DipAt, ParamSource, ParamValue, TensorBox,
 };
+use crate::site_grid::pruning_radius;
 use rayon::prelude::*;
 use std::cmp::Ordering;
 
@@ -296,10 +297,14 @@ fn segment_verdict_with(
         // competitor instead, and tests check that both agree)
         return SegmentVerdict::Inside;
     }
-    competitors_into(diagram, v, q, &mut scratch.competitors);
-    let competitors = &scratch.competitors;
     match diagram.distance() {
         Distance::LabelleShewchuk => {
+            // d_v(p(t)) = t^2 d_v(q) <= d_v(q) <= U, and d_w(p) >= lambda_lo |p - w|^2
+            let radius = diagram
+                .distance_upper(&crate::diagram::View::PerSite, q, v)
+                .map_or(f64::INFINITY, |u| pruning_radius(u, diagram.site_lambda_lo()));
+            competitors_into(diagram, v, q, radius, &mut scratch.competitors);
+            let competitors = &scratch.competitors;
             let tv = diagram.site_tensor(v);
             *tested += competitors.len() as u64;
             for &w in competitors {
@@ -313,7 +318,9 @@ fn segment_verdict_with(
             SegmentVerdict::Inside
         }
         Distance::DuWang => {
-            let pieces = pieces(diagram, vp, q);
+            let (pieces, bounds) = pieces(diagram, vp, q);
+            competitors_into(diagram, v, q, dw_radius(vp, q, bounds), &mut scratch.competitors);
+            let competitors = &scratch.competitors;
             let edge_union = matches!(diagram.metric(), MetricField::PiecewiseConstant(_));
             // a piecewise-linear field: prune competitors proven farther on the whole
             // segment, whose pieces would each cost a quadratic's signs (under a constant
@@ -376,34 +383,37 @@ fn checked(diagram: &Diagram, w: Witness) -> Witness {
 
 /// Sites that can be strictly closer than `v` somewhere on `[v, q]`, in increasing
 /// index order, `v` excluded. Every other site is proven farther by eigenvalue bounds.
+/// The competitors of `[v, q]` (see [`competitors_into`]) under the pruning radius the
+/// walk uses.
 #[cfg(test)]
 fn competitors(diagram: &Diagram, v: usize, q: [f64; 2]) -> Vec<usize> {
-    let mut out = Vec::new();
-    competitors_into(diagram, v, q, &mut out);
+    let (vp, mut out) = (diagram.sites()[v], Vec::new());
+    let radius = match diagram.distance() {
+        Distance::LabelleShewchuk => diagram
+            .distance_upper(&crate::diagram::View::PerSite, q, v)
+            .map_or(f64::INFINITY, |u| pruning_radius(u, diagram.site_lambda_lo())),
+        Distance::DuWang => dw_radius(vp, q, pieces(diagram, vp, q).1),
+    };
+    competitors_into(diagram, v, q, radius, &mut out);
     out
 }
 
-/// [`competitors`] into `out` (cleared first).
-fn competitors_into(diagram: &Diagram, v: usize, q: [f64; 2], out: &mut Vec<usize>) {
+/// The Du/Wang pruning radius of `[v, q]`, given rigorous bounds `(lo, hi)` on the
+/// eigenvalues of every tensor that applies on the segment: `d_v(p) <= hi |e|^2` and
+/// `d_w(p) >= lo |p - w|^2` at every point `p` of it, with `|e|^2` and its product with
+/// `hi` enclosed from above.
+fn dw_radius(vp: [f64; 2], q: [f64; 2], (lo, hi): (f64, f64)) -> f64 {
+    let d = |a: f64, b: f64| Interval::from_f64(a).sub(&Interval::from_f64(b));
+    let (ex, ey) = (d(q[0], vp[0]), d(q[1], vp[1]));
+    let u = ex.square().add(&ey.square()).mul(&Interval::from_f64(hi)).hi();
+    pruning_radius(u, lo)
+}
+
+/// Sites that can be strictly closer than `v` somewhere on `[v, q]`, in increasing
+/// index order, `v` excluded, into `out` (cleared first): the sites within `radius` of
+/// the segment's bounding box. The caller proves every other site farther.
+fn competitors_into(diagram: &Diagram, v: usize, q: [f64; 2], radius: f64, out: &mut Vec<usize>) {
     let vp = diagram.sites()[v];
-    let radius = match diagram.distance() {
-        Distance::LabelleShewchuk => {
-            // d_v(p(t)) = t^2 d_v(q) <= d_v(q) <= U, and d_w(p) >= lambda_lo |p - w|^2
-            let view = crate::diagram::View::PerSite;
-            diagram.distance_upper(&view, q, v).map_or(f64::INFINITY, |u| {
-                crate::site_grid::pruning_radius(u, diagram.site_lambda_lo())
-            })
-        }
-        Distance::DuWang => {
-            // d_v(p(t)) <= lambda_hi |e|^2 and d_w(p) >= lambda_lo |p - w|^2, with |e|^2
-            // and its product with lambda_hi enclosed from above
-            let (lo, hi) = diagram.field_eigenvalue_bounds();
-            let d = |a: f64, b: f64| Interval::from_f64(a).sub(&Interval::from_f64(b));
-            let (ex, ey) = (d(q[0], vp[0]), d(q[1], vp[1]));
-            let u = ex.square().add(&ey.square()).mul(&Interval::from_f64(hi)).hi();
-            crate::site_grid::pruning_radius(u, lo)
-        }
-    };
     out.clear();
     if radius.is_finite() {
         let lo = [vp[0].min(q[0]) - radius, vp[1].min(q[1]) - radius];
@@ -435,54 +445,57 @@ fn tensor_hull(diagram: &Diagram, pieces: &[Piece]) -> Option<[Interval; 3]> {
     }
 }
 
-/// The pieces of `[v, q]` on which the Du/Wang metric is a single polynomial.
-fn pieces(diagram: &Diagram, v: [f64; 2], q: [f64; 2]) -> Vec<Piece> {
-    match diagram.metric() {
-        MetricField::Uniform(t) => vec![Piece {
-            tensor: AlongTensor::new(AlongSource::Constant(*t)),
-            lo: ParamSource::Zero,
-            hi: ParamSource::One,
-            triangle: None,
-            on_edge: false,
-        }],
-        MetricField::PiecewiseConstant(f) => f
-            .mesh()
-            .triangles_along(v, q)
-            .into_iter()
-            .filter_map(|t| {
-                clip_to_triangle(v, q, &f.mesh().triangle_corners(t)).map(|c| Piece {
-                    tensor: AlongTensor::new(AlongSource::Constant(*f.tensor(t))),
-                    lo: c.lo,
-                    hi: c.hi,
-                    triangle: Some(t),
-                    on_edge: c.on_edge,
-                })
-            })
-            .collect(),
-        MetricField::PiecewiseLinear(f) => f
-            .mesh()
-            .triangles_along(v, q)
-            .into_iter()
-            .filter_map(|t| {
-                let corners = f.mesh().triangle_corners(t);
-                clip_to_triangle(v, q, &corners).map(|c| Piece {
-                    tensor: AlongTensor::new(AlongSource::Linear {
-                        corners,
-                        tensors: f.corner_tensors(t),
-                        v,
-                        q,
-                    }),
-                    lo: c.lo,
-                    hi: c.hi,
-                    triangle: Some(t),
-                    on_edge: c.on_edge,
-                })
-            })
-            .collect(),
+/// The pieces of `[v, q]` on which the Du/Wang metric is a single polynomial, and
+/// rigorous bounds `(lo, hi)` on the eigenvalues of every tensor that applies somewhere
+/// on the segment (over every triangle whose closure meets it, so the closure
+/// semantics at edges and vertices are covered).
+fn pieces(diagram: &Diagram, v: [f64; 2], q: [f64; 2]) -> (Vec<Piece>, (f64, f64)) {
+    let (mesh, constant) = match diagram.metric() {
+        MetricField::Uniform(t) => {
+            let piece = Piece {
+                tensor: AlongTensor::new(AlongSource::Constant(*t)),
+                lo: ParamSource::Zero,
+                hi: ParamSource::One,
+                triangle: None,
+                on_edge: false,
+            };
+            return (vec![piece], diagram.triangle_eigenvalue_bounds(None));
+        }
+        MetricField::PiecewiseConstant(f) => (f.mesh(), true),
+        MetricField::PiecewiseLinear(f) => (f.mesh(), false),
         MetricField::PerSite(_) => {
             unreachable!("per-site metrics are rejected for Du/Wang: this is a bug in orphanfree")
         }
-    }
+    };
+    let triangles = mesh.triangles_along(v, q);
+    let bounds = triangles
+        .iter()
+        .map(|&t| diagram.triangle_eigenvalue_bounds(Some(t)))
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), (l, h)| (lo.min(l), hi.max(h)));
+    let pieces = triangles
+        .into_iter()
+        .filter_map(|t| {
+            let corners = mesh.triangle_corners(t);
+            let source = match diagram.metric() {
+                MetricField::PiecewiseConstant(f) if constant => AlongSource::Constant(*f.tensor(t)),
+                MetricField::PiecewiseLinear(f) => AlongSource::Linear {
+                    corners,
+                    tensors: f.corner_tensors(t),
+                    v,
+                    q,
+                },
+                _ => unreachable!("a mesh field: this is a bug in orphanfree"),
+            };
+            clip_to_triangle(v, q, &corners).map(|c| Piece {
+                tensor: AlongTensor::new(source),
+                lo: c.lo,
+                hi: c.hi,
+                triangle: Some(t),
+                on_edge: c.on_edge,
+            })
+        })
+        .collect();
+    (pieces, bounds)
 }
 
 fn ls_witness(diagram: &Diagram, v: usize, q: [f64; 2], w: usize) -> Witness {
@@ -621,7 +634,7 @@ mod tests {
                 if vp == q {
                     continue;
                 }
-                let pieces = pieces(&d, vp, q);
+                let (pieces, _) = pieces(&d, vp, q);
                 let hull = tensor_hull(&d, &pieces).expect("a piecewise-linear field has a hull");
                 let hull = TensorBox::new(&hull).expect("finite tensors");
                 for w in competitors(&d, v, q) {

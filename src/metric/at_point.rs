@@ -4,7 +4,9 @@
 //! constructions only), and rigorous lower bounds of the smallest eigenvalue per tensor
 //! and over the whole field.
 
-use super::{interpolate, lambda_min_lower, lift2, MetricField, PiecewiseLinear, Tensor, TensorSource};
+use super::{
+    interpolate, lambda_max_upper, lambda_min_lower, lift2, MetricField, PiecewiseLinear, Tensor, TensorSource,
+};
 use crate::error::InputError;
 
 /// Which tensor of a field applies: the single tensor of a uniform field, or the one a
@@ -137,30 +139,47 @@ pub(crate) fn approx_entries(src: &TensorSource) -> [f64; 3] {
     }
 }
 
-/// Rigorous lower bounds of `lambda_min` of every tensor that each reference can
-/// denote, computed once per field.
+/// Rigorous bounds of the eigenvalues of every tensor that each reference can denote,
+/// computed once per field.
 #[derive(Clone, Debug)]
-pub(crate) struct RefLambda(Vec<f64>);
+pub(crate) struct RefLambda {
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
 
 impl RefLambda {
     /// The bounds of a uniform, piecewise-constant or piecewise-linear field (empty for
-    /// a per-site field): [`lambda_min_lower`] of the tensor itself, or per
-    /// piecewise-linear triangle [`triangle_lambda_lo`].
+    /// a per-site field): [`lambda_min_lower`] and [`lambda_max_upper`] of the tensor
+    /// itself, or per piecewise-linear triangle [`triangle_lambda_lo`] and
+    /// [`triangle_lambda_hi`].
     pub fn new(metric: &MetricField) -> RefLambda {
-        RefLambda(match metric {
-            MetricField::Uniform(t) => vec![lambda_min_lower(t)],
-            MetricField::PerSite(_) => Vec::new(),
-            MetricField::PiecewiseConstant(f) => f.tensors().iter().map(lambda_min_lower).collect(),
-            MetricField::PiecewiseLinear(f) => triangle_lambda_lo(f),
-        })
+        let each = |ts: &[Tensor]| -> (Vec<f64>, Vec<f64>) {
+            (
+                ts.iter().map(lambda_min_lower).collect(),
+                ts.iter().map(lambda_max_upper).collect(),
+            )
+        };
+        let (lo, hi) = match metric {
+            MetricField::Uniform(t) => each(std::slice::from_ref(t)),
+            MetricField::PerSite(_) => (Vec::new(), Vec::new()),
+            MetricField::PiecewiseConstant(f) => each(f.tensors()),
+            MetricField::PiecewiseLinear(f) => (triangle_lambda_lo(f), triangle_lambda_hi(f)),
+        };
+        RefLambda { lo, hi }
     }
 
-    /// The bound for reference `r`.
+    /// The lower bound for reference `r`.
     pub fn get(&self, r: TensorRef) -> f64 {
-        match r {
-            TensorRef::Uniform => self.0[0],
-            TensorRef::Triangle(t) => self.0[t as usize],
-        }
+        self.bounds(r).0
+    }
+
+    /// The bounds `(lo, hi)` for reference `r`.
+    pub fn bounds(&self, r: TensorRef) -> (f64, f64) {
+        let i = match r {
+            TensorRef::Uniform => 0,
+            TensorRef::Triangle(t) => t as usize,
+        };
+        (self.lo[i], self.hi[i])
     }
 }
 
@@ -168,15 +187,18 @@ impl RefLambda {
 /// the minimum of [`lambda_min_lower`] over its corner tensors, since `lambda_min` is
 /// concave and interpolation is a convex combination.
 pub(crate) fn triangle_lambda_lo(field: &PiecewiseLinear) -> Vec<f64> {
-    let vertex: Vec<f64> = field.tensors().iter().map(lambda_min_lower).collect();
+    per_triangle(field, lambda_min_lower, f64::INFINITY, f64::min)
+}
+
+/// Per triangle, a rigorous upper bound of `lambda_max` over the triangle's closure:
+/// the maximum of [`lambda_max_upper`] over its corner tensors (`lambda_max` is convex).
+pub(crate) fn triangle_lambda_hi(field: &PiecewiseLinear) -> Vec<f64> {
+    per_triangle(field, lambda_max_upper, 0.0, f64::max)
+}
+
+fn per_triangle(field: &PiecewiseLinear, bound: fn(&Tensor) -> f64, start: f64, pick: fn(f64, f64) -> f64) -> Vec<f64> {
+    let vertex: Vec<f64> = field.tensors().iter().map(bound).collect();
     (0..field.mesh().num_triangles())
-        .map(|t| {
-            field
-                .mesh()
-                .triangle(t)
-                .iter()
-                .map(|&i| vertex[i])
-                .fold(f64::INFINITY, f64::min)
-        })
+        .map(|t| field.mesh().triangle(t).iter().map(|&i| vertex[i]).fold(start, pick))
         .collect()
 }

@@ -11,4 +11,4 @@ pub use field::{
 };
 pub(crate) use mesh::{check_mesh_range, flush_to_mesh_range};
 pub use mesh::{Location, Mesh};
-pub use tensor::{lambda_min_lower, static_magnitude, Tensor, MAX_STATIC_ENTRY};
+pub use tensor::{lambda_max_upper, lambda_min_lower, static_magnitude, Tensor, MAX_STATIC_ENTRY};

@@ -92,15 +92,23 @@ impl Tensor {
 pub fn lambda_min_lower(t: &Tensor) -> f64 {
     let [a, b, c] = t.entries().map(|x| Exact::from_f64(x).0);
     let det = Rational::from(&a * &c) - Rational::from(&b * &b);
+    let det_lo = round_down(&det).max(0.0);
+    (det_lo / lambda_max_upper(t)).next_down().max(0.0)
+}
+
+/// A rigorous upper bound of the largest eigenvalue of a tensor `[a, b, c]`, tight to a
+/// few ulps: the smaller of `(tr + sqrt(disc)) / 2` and `tr`, with `tr` and
+/// `disc = (a - c)^2 + 4 b^2` formed exactly and rounded up, and every later `f64` step
+/// rounded up (`f64::sqrt` and the halving are correctly rounded, so one step up each
+/// is enough).
+pub fn lambda_max_upper(t: &Tensor) -> f64 {
+    let [a, b, c] = t.entries().map(|x| Exact::from_f64(x).0);
     let amc = Rational::from(&a - &c);
     let disc = Rational::from(&amc * &amc) + Rational::from(&b * &b) * 4u32;
     let trace_up = round_up(&Rational::from(&a + &c));
     let disc_up = round_up(&disc);
-    // f64::sqrt is correctly rounded, so one step up bounds the root
     let root_up = if disc_up > 0.0 { disc_up.sqrt().next_up() } else { 0.0 };
-    let lmax_up = ((trace_up + root_up).next_up() / 2.0).next_up().min(trace_up);
-    let det_lo = round_down(&det).max(0.0);
-    (det_lo / lmax_up).next_down().max(0.0)
+    ((trace_up + root_up).next_up() / 2.0).next_up().min(trace_up)
 }
 
 /// Tensors whose entries are at most this large in magnitude admit the static filter of
@@ -156,6 +164,40 @@ mod tests {
                 .next_down()
                 .max(0.0);
             assert!(lo >= det_over_trace, "{a} {b} {c}: {lo} < {det_over_trace}");
+        }
+    }
+
+    /// `hi >= lambda_max` exactly: `hi I - Q` is positive semidefinite.
+    fn above_spectrum(t: &Tensor, hi: f64) -> bool {
+        let [a, b, c] = t.entries().map(|x| Exact::from_f64(x).0);
+        let hi = Exact::from_f64(hi).0;
+        let (a, c) = (Rational::from(&hi - &a), Rational::from(&hi - &c));
+        a >= 0 && c >= 0 && Rational::from(&a * &c) >= Rational::from(&b * &b)
+    }
+
+    #[test]
+    fn lambda_max_upper_is_rigorous_tight_and_at_most_the_trace() {
+        for [a, b, c] in [
+            [50.0, 3.0, 1.0],
+            [1.0, 0.0, 1.0],
+            [2.0, 1.0, 1.0],
+            [1.0, 0.0, 1e-20],
+            [1e300, 0.0, 1e-300],
+            [1e-300, 1e-301, 1e-300],
+            [1.0 + f64::EPSILON, 1.0, 1.0],
+        ] {
+            let t = Tensor::new(a, b, c).unwrap();
+            let hi = lambda_max_upper(&t);
+            assert!(above_spectrum(&t, hi), "{a} {b} {c}: {hi}");
+            assert!(hi <= (a + c).next_up(), "{a} {b} {c}: {hi}");
+            // a few ulps above (unless `disc` underflows, as for the 1e-300 tensor, where
+            // the trace is the bound): hi shrunk by 2^-50 relative is below the top
+            if a > 1e-150 {
+                assert!(
+                    !above_spectrum(&t, hi * (1.0 - 2f64.powi(-50))),
+                    "{a} {b} {c}: {hi} is loose"
+                );
+            }
         }
     }
 

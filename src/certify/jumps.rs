@@ -39,7 +39,7 @@ use super::witness::Witness;
 use crate::arith::{Interval, Scalar};
 use crate::diagram::{Diagram, View};
 use crate::metric::{PiecewiseConstant, Tensor, TensorAt, TensorSource};
-use crate::predicates::edge_implication;
+use crate::predicates::{boxes_meet, edge_implication, side_of_line, Side};
 use rayon::prelude::*;
 
 /// What the boundary checks found.
@@ -57,12 +57,6 @@ impl JumpReport {
         self.suspects.extend(other.suspects);
         self
     }
-}
-
-fn orient_sign(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    let p = |q: [f64; 2]| robust::Coord { x: q[0], y: q[1] };
-    // exact: mesh and site coordinates are in spade's exact range
-    robust::orient2d(p(a), p(b), p(c))
 }
 
 struct Checker<'a> {
@@ -126,7 +120,7 @@ impl Checker<'_> {
         let lo = [px[0].min(py[0]), px[1].min(py[1])];
         let hi = [px[0].max(py[0]), px[1].max(py[1])];
         let (dlo, dhi) = (self.diagram.domain().min(), self.diagram.domain().max());
-        if (0..2).any(|k| hi[k] < dlo[k] || lo[k] > dhi[k]) {
+        if !boxes_meet(lo, hi, dlo, dhi) {
             return out;
         }
         let cl = self.candidates(&tl, lo, hi);
@@ -136,16 +130,15 @@ impl Checker<'_> {
         involved.dedup();
         for v in involved {
             let pv = self.diagram.sites()[v];
-            let side = orient_sign(px, py, pv);
-            let (near, far, c_near, c_far, far_t) = if side > 0.0 {
-                (tl, tr, &cl, &cr, right)
-            } else if side < 0.0 {
-                (tr, tl, &cr, &cl, left)
-            } else {
-                // a site on the edge's line: not handled
-                out.suspects.push(v);
-                out.undecided.push([lo, hi]);
-                continue;
+            let (near, far, c_near, c_far, far_t) = match side_of_line(px, py, pv) {
+                Side::Left => (tl, tr, &cl, &cr, right),
+                Side::Right => (tr, tl, &cr, &cl, left),
+                Side::On => {
+                    // a site on the edge's line: not handled
+                    out.suspects.push(v);
+                    out.undecided.push([lo, hi]);
+                    continue;
+                }
             };
             if !c_far.contains(&v) {
                 continue;
@@ -207,7 +200,7 @@ impl Checker<'_> {
                     .position(|&j| j == i)
                     .expect("x is a corner of t: this is a bug in orphanfree");
                 let (a, b) = (mesh.vertices()[c[(at + 1) % 3]], mesh.vertices()[c[(at + 2) % 3]]);
-                let is_near = orient_sign(x, a, pv) >= 0.0 && orient_sign(x, pv, b) >= 0.0;
+                let is_near = side_of_line(x, a, pv).is_left_or_on() && side_of_line(x, pv, b).is_left_or_on();
                 if is_near && !nearest[k].contains(&v) {
                     out.suspects.push(v);
                     let beyond = [x[0] + (x[0] - pv[0]), x[1] + (x[1] - pv[1])];

@@ -6,6 +6,8 @@
 //! point location (robust orientation tests) answers "which triangle" for us. Topology
 //! questions go through spade's handles; positions are read from `vertices`.
 
+use super::{lift2, orient};
+use crate::arith::{decide, Approx, Exact, Sign};
 use crate::error::{check_finite, InputError};
 use spade::handles::{FixedFaceHandle, InnerTag};
 use spade::{ConstrainedDelaunayTriangulation, Intersection, LineIntersectionIterator, Point2};
@@ -88,9 +90,20 @@ pub(crate) fn flush_to_mesh_range(p: [f64; 2]) -> [f64; 2] {
     p.map(|x| if x.abs() < spade::MIN_ALLOWED_VALUE { 0.0 } else { x })
 }
 
-fn orient(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
-    let p = |q: [f64; 2]| robust::Coord { x: q[0], y: q[1] };
-    robust::orient2d(p(a), p(b), p(c))
+/// The orientation of `(a, b, c)`, decided exactly: `Positive` when `c` lies strictly
+/// left of the directed line from `a` to `b` (a counter-clockwise turn), `Negative`
+/// strictly right, `Zero` on the line. Exact for every finite input (the cascade of
+/// [`crate::arith::decide`] on the polynomial [`orient`]), including magnitudes outside
+/// the range of mesh point location.
+///
+/// This is the one geometric decision below `predicates`: the mesh needs it to validate
+/// and orient its triangles, and `predicates::orientation` and `predicates::side_of_line`
+/// are this function.
+pub(crate) fn orientation(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> Sign {
+    decide(
+        || orient(&lift2::<Approx>(a), &lift2(b), &lift2(c)),
+        || orient(&lift2::<Exact>(a), &lift2(b), &lift2(c)),
+    )
 }
 
 impl Mesh {
@@ -126,13 +139,15 @@ impl Mesh {
                 ));
             }
             let [a, b, c] = *tri;
-            let o = orient(vertices[a], vertices[b], vertices[c]);
-            if o == 0.0 {
-                return bad(format!(
-                    "triangle {t} {tri:?} is degenerate (its vertices are collinear or repeated)"
-                ));
-            }
-            let ccw = if o > 0.0 { [a, b, c] } else { [a, c, b] };
+            let ccw = match orientation(vertices[a], vertices[b], vertices[c]) {
+                Sign::Positive => [a, b, c],
+                Sign::Negative => [a, c, b],
+                Sign::Zero => {
+                    return bad(format!(
+                        "triangle {t} {tri:?} is degenerate (its vertices are collinear or repeated)"
+                    ))
+                }
+            };
             oriented.push(ccw);
             let mut key = *tri;
             key.sort_unstable();

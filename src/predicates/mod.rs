@@ -8,8 +8,11 @@
 //! ([`TensorAt`], [`AlongTensor`]), so the exact stage recomputes every derived
 //! quantity from the inputs. Constructed points are never inputs.
 
+mod edge_cover;
 pub mod fixed;
 pub mod forms;
+
+pub use edge_cover::{edge_cover, EdgeCover};
 
 use crate::arith::{decide, decide_all, decide_staged, Approx, Exact, Scalar, Sign};
 use crate::metric::{interpolate, lift2, ScaledTensor, Tensor, TensorAt, TensorSource};
@@ -551,13 +554,48 @@ pub fn edge_implication(x: [f64; 2], y: [f64; 2], v: [f64; 2], w: [f64; 2], far:
 /// The orientation of `(a, b, p)`: `Positive` when `p` lies strictly left of the directed
 /// line from `a` to `b` (counter-clockwise turn), `Negative` strictly right, `Zero` on
 /// the line (exactly). Exact for every finite input, including magnitudes outside the
-/// range of mesh point location.
+/// range of mesh point location. The mesh validates its triangles with this same
+/// function (it lives in `metric`, below this layer; see `ARCHITECTURE.md`).
+#[inline]
 pub fn orientation(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> Sign {
-    use crate::metric::orient;
-    decide(
-        || orient(&lift2::<Approx>(a), &lift2(b), &lift2(p)),
-        || orient(&lift2::<Exact>(a), &lift2(b), &lift2(p)),
-    )
+    crate::metric::orientation(a, b, p)
+}
+
+/// Where a point lies relative to a directed line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Side {
+    /// Strictly to the left (a counter-clockwise turn from the line's direction).
+    Left,
+    /// Exactly on the line.
+    On,
+    /// Strictly to the right.
+    Right,
+}
+
+impl Side {
+    /// `true` for [`Side::Left`] and [`Side::On`]: in the closed left half-plane.
+    pub fn is_left_or_on(self) -> bool {
+        self != Side::Right
+    }
+}
+
+/// Which side of the directed line from `a` to `b` (`a != b`) the point `p` lies on,
+/// decided exactly ([`orientation`] as a named answer). A point on the line, between
+/// `a` and `b` or not, is [`Side::On`].
+#[inline]
+pub fn side_of_line(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> Side {
+    match orientation(a, b, p) {
+        Sign::Positive => Side::Left,
+        Sign::Zero => Side::On,
+        Sign::Negative => Side::Right,
+    }
+}
+
+/// Whether the closed boxes `[a_lo, a_hi]` and `[b_lo, b_hi]` share a point (touching
+/// counts). Exact: it compares input coordinates only.
+#[inline]
+pub fn boxes_meet(a_lo: [f64; 2], a_hi: [f64; 2], b_lo: [f64; 2], b_hi: [f64; 2]) -> bool {
+    (0..2).all(|k| a_lo[k] <= b_hi[k] && b_lo[k] <= a_hi[k])
 }
 
 /// Whether the closed counter-clockwise triangle `corners` and the closed box
@@ -566,18 +604,15 @@ pub fn orientation(a: [f64; 2], b: [f64; 2], p: [f64; 2]) -> Sign {
 /// that is a coordinate comparison, for a triangle edge it means that every box corner
 /// lies strictly on the outer side of the edge's line.
 pub fn triangle_meets_box(corners: &[[f64; 2]; 3], lo: [f64; 2], hi: [f64; 2]) -> bool {
-    let overlaps_box = (0..2).all(|k| {
-        let tmin = corners[0][k].min(corners[1][k]).min(corners[2][k]);
-        let tmax = corners[0][k].max(corners[1][k]).max(corners[2][k]);
-        tmin <= hi[k] && lo[k] <= tmax
-    });
-    if !overlaps_box {
+    let tmin = [0, 1].map(|k| corners[0][k].min(corners[1][k]).min(corners[2][k]));
+    let tmax = [0, 1].map(|k| corners[0][k].max(corners[1][k]).max(corners[2][k]));
+    if !boxes_meet(tmin, tmax, lo, hi) {
         return false;
     }
     let box_corners = [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]];
     (0..3).all(|k| {
         let (a, b) = (corners[k], corners[(k + 1) % 3]);
-        !box_corners.iter().all(|&p| orientation(a, b, p) == Sign::Negative)
+        !box_corners.iter().all(|&p| side_of_line(a, b, p) == Side::Right)
     })
 }
 
@@ -644,4 +679,54 @@ pub fn proven_farther_on_segment(tensors: &TensorBox, v: [f64; 2], q: [f64; 2], 
     let m = [fx.add(&ex.double()), fy.add(&ey.double())];
     let ma = [fa[0].add(&ea[0].double()), fa[1].add(&ea[1].double())];
     at_mid(&f, &m).sub(&spread(&fa, &ma)).certain_sign() == Some(Sign::Positive)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn side_of_line_names_the_three_cases_exactly() {
+        let (a, b) = ([0.0, 0.0], [1.0, 1.0]);
+        assert_eq!(side_of_line(a, b, [0.0, 1.0]), Side::Left);
+        assert_eq!(side_of_line(a, b, [1.0, 0.0]), Side::Right);
+        assert_eq!(side_of_line(a, b, [3.0, 3.0]), Side::On);
+        // 1 ulp off the line, and magnitudes far outside the mesh range
+        assert_eq!(side_of_line(a, b, [0.5, 0.5f64.next_up()]), Side::Left);
+        assert_eq!(side_of_line([0.0, 0.0], [1e-300, 1e-300], [1e-300, 2e-300]), Side::Left);
+        assert_eq!(side_of_line([1e300, 0.0], [0.0, 1e300], [5e299, 5e299]), Side::On);
+        assert!(Side::On.is_left_or_on() && Side::Left.is_left_or_on() && !Side::Right.is_left_or_on());
+    }
+
+    #[test]
+    fn side_of_line_agrees_with_robust_in_the_mesh_range() {
+        let mut state = 7u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            // few distinct values, so collinear triples are common
+            ((state >> 59) as f64) * 0.125 - 1.0
+        };
+        for _ in 0..2000 {
+            let [a, b, p] = [[next(), next()], [next(), next()], [next(), next()]];
+            let c = |q: [f64; 2]| robust::Coord { x: q[0], y: q[1] };
+            let o = robust::orient2d(c(a), c(b), c(p));
+            let expected = if o > 0.0 {
+                Side::Left
+            } else if o < 0.0 {
+                Side::Right
+            } else {
+                Side::On
+            };
+            assert_eq!(side_of_line(a, b, p), expected, "{a:?} {b:?} {p:?}");
+        }
+    }
+
+    #[test]
+    fn closed_boxes_meet_when_they_touch() {
+        assert!(boxes_meet([0.0, 0.0], [1.0, 1.0], [1.0, 1.0], [2.0, 2.0]));
+        assert!(!boxes_meet([0.0, 0.0], [1.0, 1.0], [1.0f64.next_up(), 0.0], [2.0, 2.0]));
+        assert!(boxes_meet([0.0, 0.0], [3.0, 3.0], [1.0, 1.0], [2.0, 2.0]));
+    }
 }

@@ -3,7 +3,7 @@
 use orphanfree::arith::{decide_traced, with_exact_only, Approx, Exact, Scalar, Sign, Stage};
 use orphanfree::metric::{ScaledTensor, TensorAt, TensorSource};
 use orphanfree::predicates::forms::{gap_per_site, gap_shared, ls_along, quad};
-use orphanfree::predicates::{clip_to_triangle, fixed, gap_sign, gap_sign_shared, ls_segment, Along};
+use orphanfree::predicates::{clip_to_triangle, gap_sign, gap_sign_shared, ls_segment, static_filter, Along};
 use orphanfree::Tensor;
 use proptest::prelude::*;
 use rug::Rational;
@@ -87,12 +87,12 @@ proptest! {
     #[test]
     fn static_filter_never_disagrees_with_exact(p in point(), v in point(), w in point(), tv in wide_tensor(), tw in wide_tensor()) {
         let e = gap_per_site(&lift::<Exact>(p), &lift(v), &ScaledTensor::plain(&tv), &lift(w), &ScaledTensor::plain(&tw)).sign();
-        if let (Some(mv), Some(mw)) = (fixed::static_magnitude(&tv), fixed::static_magnitude(&tw)) {
-            if let Some(s) = fixed::gap_per_site(p, v, &tv, mv, w, &tw, mw) {
+        if let (Some(mv), Some(mw)) = (static_filter::static_magnitude(&tv), static_filter::static_magnitude(&tw)) {
+            if let Some(s) = static_filter::gap_per_site(p, v, &tv, mv, w, &tw, mw) {
                 prop_assert_eq!(s, e);
             }
             let es = gap_shared(&lift::<Exact>(p), &lift(v), &lift(w), &ScaledTensor::plain(&tv)).sign();
-            if let Some(s) = fixed::gap_shared(p, v, w, &tv, mv) {
+            if let Some(s) = static_filter::gap_shared(p, v, w, &tv, mv) {
                 prop_assert_eq!(s, es);
             }
         }

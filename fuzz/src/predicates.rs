@@ -9,8 +9,8 @@ use orphanfree::arith::{with_exact_only, Approx, Exact, Scalar, Sign};
 use orphanfree::metric::{interpolate, lift2, orient, ScaledTensor, TensorAt, TensorSource};
 use orphanfree::predicates::forms::{dw_along, edge_side_along, gap_per_site, gap_shared, ls_along, Param, Quadratic};
 use orphanfree::predicates::{
-    clip_to_triangle, dw_piece, edge_implication, fixed, gap_sign, gap_sign_shared, ls_segment, param_exact,
-    point_on_segment_in_triangle, Along, AlongSource, AlongTensor, DipAt, ParamSource, ParamValue,
+    clip_to_triangle, dw_piece, edge_implication, gap_sign, gap_sign_shared, ls_segment, param_exact,
+    point_on_segment_in_triangle, static_filter, Along, AlongSource, AlongTensor, DipAt, ParamSource, ParamValue,
 };
 use orphanfree::Tensor;
 use rug::Rational;
@@ -294,7 +294,7 @@ fn check_gap_per_site(c: &PredicateCase, tv: &TensorAt, tw: &TensorAt) {
     if let (TensorSource::Plain(a), Some(ma), TensorSource::Plain(b), Some(mb)) =
         (&tv.source, tv.static_magnitude, &tw.source, tw.static_magnitude)
     {
-        if let Some(s) = fixed::gap_per_site(p, v, a, ma, w, b, mb) {
+        if let Some(s) = static_filter::gap_per_site(p, v, a, ma, w, b, mb) {
             assert_eq!(s, e, "static filter gap_per_site");
         }
     }
@@ -322,7 +322,7 @@ fn check_gap_shared(c: &PredicateCase, t: &TensorAt) {
     );
     assert_eq!(gap_sign_shared(p, w, v, t), e.flip(), "gap_sign_shared antisymmetry");
     if let (TensorSource::Plain(a), Some(m)) = (&t.source, t.static_magnitude) {
-        if let Some(s) = fixed::gap_shared(p, v, w, a, m) {
+        if let Some(s) = static_filter::gap_shared(p, v, w, a, m) {
             assert_eq!(s, e, "static filter gap_shared");
         }
     }

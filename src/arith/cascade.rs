@@ -6,7 +6,7 @@
 //! filter cannot certify the sign. The two hottest predicates (a distance comparison
 //! at a point) put a cheaper *static* filter in front: the formula evaluated in plain
 //! `f64` with an error bound derived by hand from its structure
-//! ([`crate::predicates`] documents each derivation and tests recompute them).
+//! ([`crate::predicates::static_filter`] documents the derivation and tests recompute it).
 //!
 //! Counters are per thread (no atomics on the hot path); [`stage_counts`] reads the
 //! current thread's totals and [`reset_stage_counts`] clears them.
@@ -136,16 +136,17 @@ fn count(stage: Stage) {
     });
 }
 
-/// [`decide_traced`] with a static filter in front: `fixed` returns a certain sign or
-/// `None` (never a guess).
+/// [`decide_traced`] with a static filter in front ([`Stage::Static`], e.g.
+/// `predicates::static_filter`): `static_filter` returns a certain sign or `None` (never a
+/// guess).
 #[inline]
 pub fn decide_staged(
-    fixed: impl FnOnce() -> Option<Sign>,
+    static_filter: impl FnOnce() -> Option<Sign>,
     fast: impl FnOnce() -> Approx,
     exact: impl FnOnce() -> Exact,
 ) -> (Sign, Stage) {
     if !EXACT_ONLY.with(|e| e.get()) {
-        if let Some(sign) = fixed() {
+        if let Some(sign) = static_filter() {
             count(Stage::Static);
             return (sign, Stage::Static);
         }

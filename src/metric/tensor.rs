@@ -84,7 +84,7 @@ impl Tensor {
 }
 
 /// Tensors whose entries are at most this large in magnitude admit the static filter of
-/// the distance predicates (`predicates::fixed` derives the bound; the tensor layer
+/// the distance predicates (`predicates::static_filter` derives the bound; the tensor layer
 /// only caches it, so that a prepared tensor carries it).
 pub const MAX_STATIC_ENTRY: f64 = f64::from_bits((1023 + 240) << 52);
 

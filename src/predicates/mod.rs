@@ -9,8 +9,8 @@
 //! quantity from the inputs. Constructed points are never inputs.
 
 mod edge_cover;
-pub mod fixed;
 pub mod forms;
+pub mod static_filter;
 
 pub use edge_cover::{edge_cover, EdgeCover};
 
@@ -111,14 +111,14 @@ pub fn gap_sign(p: [f64; 2], v: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &Tenso
     fn eval<T: Scalar>(p: [f64; 2], v: [f64; 2], tv: &ScaledTensor<T>, w: [f64; 2], tw: &ScaledTensor<T>) -> T {
         gap_per_site(&lift2(p), &lift2(v), tv, &lift2(w), tw)
     }
-    let fixed = || match (&tv.source, tv.static_magnitude, &tw.source, tw.static_magnitude) {
+    let static_stage = || match (&tv.source, tv.static_magnitude, &tw.source, tw.static_magnitude) {
         (TensorSource::Plain(a), Some(ma), TensorSource::Plain(b), Some(mb)) => {
-            fixed::gap_per_site(p, v, a, ma, w, b, mb)
+            static_filter::gap_per_site(p, v, a, ma, w, b, mb)
         }
         _ => None,
     };
     let fast = || eval(p, v, &tv.fast, w, &tw.fast);
-    decide_staged(fixed, fast, || eval::<Exact>(p, v, &tv.exact(), w, &tw.exact())).0
+    decide_staged(static_stage, fast, || eval::<Exact>(p, v, &tv.exact(), w, &tw.exact())).0
 }
 
 /// The sign of `g_vw(p)` when both distances use the tensor `t` (Du/Wang: the metric
@@ -129,11 +129,16 @@ pub fn gap_sign_shared(p: [f64; 2], v: [f64; 2], w: [f64; 2], t: &TensorAt) -> S
     fn eval<T: Scalar>(p: [f64; 2], v: [f64; 2], w: [f64; 2], t: &ScaledTensor<T>) -> T {
         gap_shared(&lift2(p), &lift2(v), &lift2(w), t)
     }
-    let fixed = || match (&t.source, t.static_magnitude) {
-        (TensorSource::Plain(a), Some(m)) => fixed::gap_shared(p, v, w, a, m),
+    let static_stage = || match (&t.source, t.static_magnitude) {
+        (TensorSource::Plain(a), Some(m)) => static_filter::gap_shared(p, v, w, a, m),
         _ => None,
     };
-    decide_staged(fixed, || eval(p, v, w, &t.fast), || eval::<Exact>(p, v, w, &t.exact())).0
+    decide_staged(
+        static_stage,
+        || eval(p, v, w, &t.fast),
+        || eval::<Exact>(p, v, w, &t.exact()),
+    )
+    .0
 }
 
 /// The sign of `d_v(p) - r2`: the squared distance from site `v` to `p` under tensor

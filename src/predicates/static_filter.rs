@@ -1,4 +1,5 @@
-//! Static filters for the distance comparison at a point, the hottest predicate.
+//! The static filter for the distance comparison at a point, the hottest predicate: the
+//! cascade's first stage, [`Stage::Static`](crate::arith::Stage::Static).
 //!
 //! # Derivation
 //!

@@ -515,8 +515,22 @@ impl Diagram {
     /// point on a boundary between piecewise-constant Du/Wang elements with different
     /// tensors the answer may differ per element: this returns the comparison under the
     /// first (lowest-index) element containing `p`.
+    ///
+    /// Errors when `p` is unusable (see [`Diagram::check_point`]), and with
+    /// [`InputError::NoSuchSite`] naming `v` or `w` when it is not a site index.
+    ///
+    /// ```
+    /// use orphanfree::{Diagram, Distance, Domain, InputError, MetricField, Tensor};
+    /// use std::cmp::Ordering;
+    /// let d = Diagram::new(Distance::DuWang, Domain::unit(), vec![[0.25, 0.5], [0.75, 0.5]], MetricField::Uniform(Tensor::new(1.0, 0.0, 1.0)?))?;
+    /// assert_eq!(d.compare([0.5, 0.9], 0, 1)?, Ordering::Equal);
+    /// assert_eq!(d.compare([0.5, 0.5], 0, 2), Err(InputError::NoSuchSite { index: 2, count: 2 }));
+    /// # Ok::<(), orphanfree::InputError>(())
+    /// ```
     pub fn compare(&self, p: [f64; 2], v: usize, w: usize) -> Result<Ordering, InputError> {
         self.check_point(|| "query point".into(), p)?;
+        self.site_index(v)?;
+        self.site_index(w)?;
         let view = &self.views_at(p)[0];
         Ok(self.gap_in_view(view, p, v, w).flip().as_ordering())
     }

@@ -34,7 +34,7 @@
 //! let metric = MetricField::PerSite(vec![Tensor::new(1.0, 0.0, 50.0)?, Tensor::new(50.0, 0.0, 1.0)?]);
 //! let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), vec![[0.45, 0.5], [0.55, 0.5]], metric)?;
 //! let report = walk(&d, &jittered_grid(d.domain(), 30, 1), |_| {})?;
-//! assert!(report.violations.iter().all(|v| verify_witness(&d, &v.witness)));
+//! assert!(report.violations.iter().all(|v| verify_witness(&d, &v.witness).is_ok()));
 //! assert!(!report.no_violation());
 //! # Ok::<(), orphanfree::InputError>(())
 //! ```
@@ -87,7 +87,7 @@ mod site_grid;
 pub use arith::Sign;
 pub use certify::{
     certify, verify_witness, walk, walk_stream, Certificate, CertifyOptions, SegmentVerdict, Verdict, Violation,
-    WalkReport, WalkSummary, Witness,
+    WalkReport, WalkSummary, Witness, WitnessRejected,
 };
 pub use diagram::{Diagram, Distance, Domain};
 pub use error::InputError;

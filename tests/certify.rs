@@ -72,7 +72,7 @@ fn crossing_anisotropy_has_an_orphan_and_the_witnesses_verify() {
     );
     assert!(!c.witnesses.is_empty());
     for w in &c.witnesses {
-        assert!(verify_witness(&d, w), "{w:?}");
+        assert!(verify_witness(&d, w).is_ok(), "{w:?}");
     }
 }
 
@@ -153,7 +153,7 @@ fn du_wang_piecewise_constant_with_a_strong_jump_has_orphans() {
     }
     assert!(!c.witnesses.is_empty());
     for w in &c.witnesses {
-        assert!(verify_witness(&d, w), "{w:?}");
+        assert!(verify_witness(&d, w).is_ok(), "{w:?}");
     }
 }
 
@@ -209,7 +209,7 @@ proptest! {
         let d = Diagram::new(distance, Domain::unit(), sites, metric).unwrap();
         let c = certify(&d, &CertifyOptions::default().max_depth(5), &|_, _| {}).unwrap();
         for w in &c.witnesses {
-            prop_assert!(verify_witness(&d, w));
+            prop_assert!(verify_witness(&d, w).is_ok());
         }
         let report = walk(&d, &jittered_grid(d.domain(), 20, seed), |_| {}).unwrap();
         if c.verdict == Verdict::Certified {
@@ -308,7 +308,7 @@ fn du_wang_with_a_steep_field_is_not_certified_when_the_walk_finds_violations() 
     let report = walk(&d, &jittered_grid(d.domain(), 40, 14), |_| {}).unwrap();
     let c = run(&d);
     for w in &c.witnesses {
-        assert!(verify_witness(&d, w), "{w:?}");
+        assert!(verify_witness(&d, w).is_ok(), "{w:?}");
     }
     if !report.no_violation() {
         assert_ne!(c.verdict, Verdict::Certified);

@@ -21,7 +21,7 @@ fn run(d: &Diagram) -> Certificate {
 /// the verdict agrees with them.
 fn assert_evidence_verifies(d: &Diagram, c: &Certificate) {
     for w in &c.witnesses {
-        assert!(verify_witness(d, w), "{w:?}");
+        assert!(verify_witness(d, w).is_ok(), "{w:?}");
     }
     for o in &c.orphans {
         assert!(d.nearest_sites(o.point).unwrap().contains(&o.site), "{o:?}");
@@ -70,7 +70,7 @@ fn tensors_near_the_top_of_the_f64_range_are_not_falsely_certified() {
         t_exact: None,
         competitor: 0,
     };
-    assert!(verify_witness(&d, &known));
+    assert!(verify_witness(&d, &known).is_ok());
     let c = run(&d);
     assert!(
         matches!(c.verdict, Verdict::NotStarShaped | Verdict::Orphans),
@@ -80,7 +80,7 @@ fn tensors_near_the_top_of_the_f64_range_are_not_falsely_certified() {
     assert_evidence_verifies(&d, &c);
     // the same regions with tensors divided by 2^1022: the same verdict
     let small = with_tensors_scaled(&d, -1022);
-    assert!(verify_witness(&small, &known));
+    assert!(verify_witness(&small, &known).is_ok());
     assert_eq!(run(&small).verdict, c.verdict);
 }
 
@@ -290,7 +290,7 @@ fn at_two_to_the_minus_1000_every_witness_has_an_f64_parameter() {
     assert!(report.violations.len() > 50, "{}", report.violations.len());
     for v in &report.violations {
         assert_eq!(v.witness.t_exact, None, "{v:?}");
-        assert!(verify_witness(&tiny, &v.witness));
+        assert!(verify_witness(&tiny, &v.witness).is_ok());
     }
     let at_one = walk(&base, &jittered_grid(base.domain(), 60, 3), |_| {}).unwrap();
     assert_eq!(at_one.violations.len(), report.violations.len());

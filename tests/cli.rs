@@ -87,7 +87,7 @@ fn check_violations(input: &Path, out: &Value) -> Vec<usize> {
             competitor: index(v, "competitor"),
         };
         assert_ne!(w.site, w.competitor);
-        assert!(verify_witness(&diagram, &w), "the witness re-verifies: {v}");
+        assert!(verify_witness(&diagram, &w).is_ok(), "the witness re-verifies: {v}");
         samples_seen.push(index(v, "sample"));
     }
     assert!(
@@ -558,7 +558,7 @@ fn certify_proves_the_orphan_of_the_crossing_pair_and_its_witnesses_verify() {
             t_exact: None,
             competitor: w["competitor"].as_u64().unwrap() as usize,
         };
-        assert!(verify_witness(&diagram, &witness), "{w}");
+        assert!(verify_witness(&diagram, &witness).is_ok(), "{w}");
     }
 }
 

@@ -104,7 +104,7 @@ proptest! {
         let samples = jittered_grid(d.domain(), 9, seed);
         let report = walk(&d, &samples, |_| {}).unwrap();
         for v in &report.violations {
-            prop_assert!(verify_witness(&d, &v.witness), "{:?}", v);
+            prop_assert!(verify_witness(&d, &v.witness).is_ok(), "{:?}", v);
             prop_assert_eq!(v.witness.point, samples[v.sample]);
         }
         let exact = with_exact_only(|| walk(&d, &samples, |_| {}).unwrap());

@@ -29,3 +29,81 @@ fn compare_names_a_bad_site_index_instead_of_panicking() {
         Err(InputError::OutsideDomain { .. })
     ));
 }
+
+#[test]
+fn rejected_witnesses_say_why() {
+    use orphanfree::{jittered_grid, verify_witness, walk, WitnessRejected};
+    let metric = MetricField::PerSite(vec![
+        Tensor::new(1.0, 0.0, 50.0).unwrap(),
+        Tensor::new(50.0, 0.0, 1.0).unwrap(),
+    ]);
+    let d = Diagram::new(
+        Distance::LabelleShewchuk,
+        Domain::unit(),
+        vec![[0.45, 0.5], [0.55, 0.5]],
+        metric,
+    )
+    .unwrap();
+    let report = walk(&d, &jittered_grid(d.domain(), 30, 1), |_| {}).unwrap();
+    let w = report.violations[0].witness.clone();
+    assert_eq!(verify_witness(&d, &w), Ok(()));
+    let with = |f: &dyn Fn(&mut orphanfree::Witness)| {
+        let mut x = w.clone();
+        f(&mut x);
+        verify_witness(&d, &x)
+    };
+    assert_eq!(
+        with(&|x| x.competitor = 5),
+        Err(WitnessRejected::NoSuchSite { index: 5, sites: 2 })
+    );
+    assert_eq!(with(&|x| x.competitor = x.site), Err(WitnessRejected::CompetitorIsSite));
+    let outside = with(&|x| x.point = [1.5, 0.5]);
+    assert!(
+        matches!(
+            outside,
+            Err(WitnessRejected::BadPoint(InputError::OutsideDomain { .. }))
+        ),
+        "{outside:?}"
+    );
+    assert!(outside.unwrap_err().to_string().contains("outside the domain"));
+    assert_eq!(
+        with(&|x| std::mem::swap(&mut x.site, &mut x.competitor)),
+        Err(WitnessRejected::NotOwned)
+    );
+    for t in [1.5, -0.25, f64::NAN] {
+        assert_eq!(with(&|x| x.t = t), Err(WitnessRejected::ParameterOutOfRange));
+    }
+    // the site itself is strictly inside its own region
+    assert_eq!(with(&|x| x.t = 0.0), Err(WitnessRejected::CompetitorNotCloser));
+}
+
+#[test]
+fn a_point_on_an_element_boundary_inside_the_region_under_one_tensor_is_no_violation() {
+    use orphanfree::{verify_witness, Mesh, PiecewiseConstant, Witness, WitnessRejected};
+    // two columns of two triangles; triangles 0 and 3 share the edge x = 0.5
+    let t = |b: f64| Tensor::new(1.0, b, 1.0).unwrap();
+    let diagram = |b0: f64, b3: f64| {
+        let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], 2, 1).unwrap();
+        let field = PiecewiseConstant::new(mesh, vec![t(b0), t(0.0), t(0.0), t(b3)]).unwrap();
+        let metric = MetricField::PiecewiseConstant(field);
+        Diagram::new(Distance::DuWang, Domain::unit(), vec![[0.25, 0.5], [0.75, 0.5]], metric).unwrap()
+    };
+    // at (0.5, 0.75), d_0 - d_1 = b / 4: site 1 is strictly closer under b > 0 only
+    let w = Witness {
+        site: 0,
+        point: [0.5, 0.75],
+        t: 1.0,
+        t_exact: None,
+        competitor: 1,
+    };
+    assert_eq!(
+        verify_witness(&diagram(0.5, -0.5), &w),
+        Err(WitnessRejected::InRegionUnder { triangle: 3 })
+    );
+    assert_eq!(
+        verify_witness(&diagram(-0.5, 0.5), &w),
+        Err(WitnessRejected::CompetitorNotCloser)
+    );
+    let e = verify_witness(&diagram(0.5, -0.5), &w).unwrap_err().to_string();
+    assert!(e.contains("triangle 3"), "{e}");
+}

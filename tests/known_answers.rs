@@ -26,7 +26,7 @@ fn crossing_anisotropy_under_ls_violates() {
     let report = walk(&d, &scattered(40, 3), |_| {}).unwrap();
     assert!(!report.violations.is_empty());
     for v in &report.violations {
-        assert!(verify_witness(&d, &v.witness), "{v:?}");
+        assert!(verify_witness(&d, &v.witness).is_ok(), "{v:?}");
         assert!(v.witness.t > 0.0 && v.witness.t < 1.0);
     }
 }
@@ -78,7 +78,7 @@ fn piecewise_constant_strong_jump_under_dw_violates() {
     let report = walk(&d, &scattered(40, 6), |_| {}).unwrap();
     assert!(!report.violations.is_empty());
     for v in &report.violations {
-        assert!(verify_witness(&d, &v.witness), "{v:?}");
+        assert!(verify_witness(&d, &v.witness).is_ok(), "{v:?}");
     }
 }
 
@@ -143,7 +143,7 @@ fn piecewise_linear_crossing_anisotropy_under_ls_violates_and_witnesses_verify()
         let d = Diagram::new(distance, Domain::unit(), sites, MetricField::PiecewiseLinear(field)).unwrap();
         let report = walk(&d, &scattered(40, 14), |_| {}).unwrap();
         for v in &report.violations {
-            assert!(verify_witness(&d, &v.witness), "{distance:?} {v:?}");
+            assert!(verify_witness(&d, &v.witness).is_ok(), "{distance:?} {v:?}");
         }
         if distance == Distance::LabelleShewchuk {
             assert!(!report.violations.is_empty());
@@ -160,11 +160,11 @@ fn tampered_witnesses_fail_verification() {
     let w = report.violations[0].witness.clone();
     let mut at_site = w.clone();
     at_site.t = 0.0; // the site itself is always strictly in its own region
-    assert!(!verify_witness(&d, &at_site));
+    assert!(verify_witness(&d, &at_site).is_err());
     let mut swapped = w.clone();
     std::mem::swap(&mut swapped.site, &mut swapped.competitor);
-    assert!(!verify_witness(&d, &swapped));
+    assert!(verify_witness(&d, &swapped).is_err());
     let mut outside = w.clone();
     outside.t = 1.5;
-    assert!(!verify_witness(&d, &outside));
+    assert!(verify_witness(&d, &outside).is_err());
 }

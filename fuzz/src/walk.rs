@@ -81,7 +81,7 @@ pub fn check_diagram(d: &Diagram, samples: &[[f64; 2]], uniform: bool) {
     assert_eq!(report.samples, samples.len());
     let mut last = None;
     for v in &report.violations {
-        assert!(verify_witness(d, &v.witness), "witness does not verify: {v:?}");
+        assert!(verify_witness(d, &v.witness).is_ok(), "witness does not verify: {v:?}");
         assert_eq!(v.witness.point, samples[v.sample], "witness point is the sample: {v:?}");
         assert!(
             d.nearest_sites(v.witness.point).unwrap().contains(&v.witness.site),

@@ -68,7 +68,7 @@ pub(crate) fn edge_pieces_leave(
         };
         for t in candidates(gap.to_f64(), gap.to_f64()) {
             witness.t = t;
-            if verify_witness(diagram, &witness) {
+            if verify_witness(diagram, &witness).is_ok() {
                 return Some(witness);
             }
         }

@@ -15,4 +15,4 @@ pub use budget::Exhausted;
 pub use certificate::{certify, Certificate, CertifyOptions, CertifyStats, Verdict};
 pub use orphans::Orphan;
 pub use walk::{walk, walk_stream, SegmentVerdict, Violation, WalkReport, WalkSummary};
-pub use witness::{verify_witness, Witness};
+pub use witness::{verify_witness, Witness, WitnessRejected};

@@ -50,10 +50,9 @@ impl Probe<'_> {
             point: self.scale.to_input(w.point),
             ..w
         };
-        assert!(
-            verify_witness(self.input, &w),
-            "a witness failed exact re-verification on the input diagram: this is a bug in orphanfree ({w:?})"
-        );
+        if let Err(why) = verify_witness(self.input, &w) {
+            panic!("a witness failed exact re-verification on the input diagram ({why}): this is a bug in orphanfree ({w:?})");
+        }
         w
     }
 }

@@ -122,7 +122,7 @@ fn walk_chunk(diagram: &Diagram, chunk: &[[f64; 2]], first: usize) -> ChunkRepor
 /// let report = walk(&diagram, &samples, |_| {})?;
 /// assert!(!report.no_violation());
 /// for v in &report.violations {
-///     assert!(orphanfree::verify_witness(&diagram, &v.witness));
+///     assert!(orphanfree::verify_witness(&diagram, &v.witness).is_ok());
 /// }
 /// # Ok::<(), orphanfree::InputError>(())
 /// ```
@@ -340,7 +340,7 @@ fn pieces_on_edges(pieces: &[Piece]) -> Vec<super::edge::EdgePiece> {
 
 fn checked(diagram: &Diagram, w: Witness) -> Witness {
     assert!(
-        verify_witness(diagram, &w),
+        verify_witness(diagram, &w).is_ok(),
         "a witness failed exact re-verification: this is a bug in orphanfree ({w:?})"
     );
     w

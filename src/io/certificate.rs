@@ -427,7 +427,7 @@ pub fn check_certificate(diagram: &Diagram, c: &Certificate) -> Result<(), Certi
         let item = || format!("witness {index}");
         in_range(&item, w.site)?;
         in_range(&item, w.competitor)?;
-        if !verify_witness(diagram, w) {
+        if verify_witness(diagram, w).is_err() {
             return Err(CertificateError::Witness {
                 index,
                 site: w.site,

@@ -359,6 +359,16 @@ pub enum ParamValue {
     Rational(rug::Rational),
 }
 
+impl ParamValue {
+    /// Whether the parameter lies in the closed interval `[0, 1]` (exact; NaN does not).
+    pub fn is_in_unit_interval(&self) -> bool {
+        match self {
+            ParamValue::Float(x) => (0.0..=1.0).contains(x),
+            ParamValue::Rational(r) => *r >= 0 && *r <= 1,
+        }
+    }
+}
+
 /// Evaluates the sign of `formula(t)` for a [`ParamValue`]: filter then exact for an
 /// `f64`, exact for a rational.
 fn sign_at_param<A, E>(t: &ParamValue, fast: A, exact: E) -> Sign

@@ -149,9 +149,7 @@ impl Diagram {
                 check_mesh_range(|| format!("domain corner {k}"), *c)?;
             }
             if !mesh.covers_box(domain.min, domain.max) {
-                return Err(InputError::BadMesh {
-                    reason: "the triangles do not cover the domain; the domain must lie inside the mesh".into(),
-                });
+                return Err(InputError::BadMesh(crate::error::MeshError::DomainNotCovered));
             }
             for (i, s) in sites.iter().enumerate() {
                 check_mesh_range(|| format!("site {i}"), *s)?;

@@ -63,11 +63,8 @@ pub enum InputError {
     PerSiteWithDuWang,
     /// The mesh is unusable (index out of range, degenerate or overlapping triangles,
     /// duplicate vertices, coordinates outside the exactly supported range, or it does
-    /// not cover the domain).
-    BadMesh {
-        /// The offending item and what is wrong with it.
-        reason: String,
-    },
+    /// not cover the domain); the [`MeshError`] names the item.
+    BadMesh(MeshError),
     /// Under Labelle/Shewchuk a site on an edge or vertex shared by piecewise-constant
     /// elements with different tensors has no well-defined metric.
     AmbiguousSiteMetric {
@@ -118,7 +115,7 @@ impl fmt::Display for InputError {
                  distance (\"ls\"); Du/Wang (\"dw\") evaluates the metric at the point: \
                  use a uniform, piecewise_constant or piecewise_linear metric"
             ),
-            InputError::BadMesh { reason } => write!(f, "mesh: {reason}"),
+            InputError::BadMesh(e) => write!(f, "mesh: {e}"),
             InputError::AmbiguousSiteMetric { site, triangles } => write!(
                 f,
                 "site {site}: lies on the boundary between piecewise-constant triangles \
@@ -130,6 +127,139 @@ impl fmt::Display for InputError {
 }
 
 impl std::error::Error for InputError {}
+
+/// What is wrong with a mesh ([`InputError::BadMesh`]), naming the vertex, triangle or
+/// edge. Vertex and triangle indices are 0-based, in input order.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MeshError {
+    /// A coordinate lies outside the range in which point location is exact: it must be
+    /// 0 or of magnitude between `spade::MIN_ALLOWED_VALUE` (2^-142) and
+    /// `spade::MAX_ALLOWED_VALUE` (2^201). Checked for mesh vertices and, with a mesh
+    /// field, for the domain corners, the sites and every query point.
+    OutsideExactRange {
+        /// The item, e.g. `"mesh vertex 3"` or `"site 2"`.
+        item: String,
+        /// The offending coordinate.
+        value: f64,
+    },
+    /// Two vertices are the same point.
+    DuplicateVertex {
+        /// The earlier index.
+        first: usize,
+        /// The later index.
+        second: usize,
+    },
+    /// No triangles were given.
+    NoTriangles,
+    /// A triangle names a vertex index that does not exist.
+    NoSuchVertex {
+        /// The triangle.
+        triangle: usize,
+        /// The index it names.
+        index: usize,
+        /// How many vertices there are.
+        vertices: usize,
+    },
+    /// A triangle's vertices are collinear or repeated (decided exactly).
+    DegenerateTriangle {
+        /// The triangle.
+        triangle: usize,
+        /// Its vertex indices as given.
+        vertices: [usize; 3],
+    },
+    /// Two triangles have the same three vertices.
+    DuplicateTriangle {
+        /// The earlier index.
+        first: usize,
+        /// The later index.
+        second: usize,
+    },
+    /// The edge between two vertices crosses another triangle edge: triangles overlap.
+    CrossingEdge {
+        /// The edge's vertex indices.
+        vertices: [usize; 2],
+    },
+    /// The triangles do not tile a convex region: these vertices span a triangle of
+    /// their convex hull that is not among the given triangles (a hole, a concavity,
+    /// overlapping triangles, or a vertex inside a triangle).
+    NotConvex {
+        /// The spanning vertices, in increasing order.
+        vertices: [usize; 3],
+    },
+    /// The triangles overlap: fewer non-overlapping triangles result than were given.
+    Overlapping {
+        /// How many triangles were given.
+        given: usize,
+        /// How many non-overlapping ones they form.
+        formed: usize,
+    },
+    /// [`crate::Mesh::grid`] was asked for no cells along an axis.
+    EmptyGrid {
+        /// Cells along x.
+        nx: usize,
+        /// Cells along y.
+        ny: usize,
+    },
+    /// The triangles do not cover the domain box.
+    DomainNotCovered,
+}
+
+impl fmt::Display for MeshError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            MeshError::OutsideExactRange { item, value } => write!(
+                f,
+                "{item}: coordinate {value:?} is outside the range where point location is exact \
+                 (0 or magnitude between {:e} and {:e}); rescale the input",
+                spade::MIN_ALLOWED_VALUE,
+                spade::MAX_ALLOWED_VALUE
+            ),
+            MeshError::DuplicateVertex { first, second } => {
+                write!(f, "vertex {second} coincides with vertex {first}")
+            }
+            MeshError::NoTriangles => write!(f, "no triangles"),
+            MeshError::NoSuchVertex {
+                triangle,
+                index,
+                vertices,
+            } => write!(
+                f,
+                "triangle {triangle} uses vertex index {index}, but there are only {vertices} vertices \
+                 (indices are 0-based)"
+            ),
+            MeshError::DegenerateTriangle { triangle, vertices } => write!(
+                f,
+                "triangle {triangle} {vertices:?} is degenerate (its vertices are collinear or repeated)"
+            ),
+            MeshError::DuplicateTriangle { first, second } => {
+                write!(f, "triangles {first} and {second} have the same vertices")
+            }
+            MeshError::CrossingEdge { vertices: [x, y] } => write!(
+                f,
+                "the edge between vertices {x} and {y} crosses another triangle edge: triangles overlap"
+            ),
+            MeshError::NotConvex { vertices } => write!(
+                f,
+                "the triangles do not tile a convex region: vertices {vertices:?} span a \
+                 triangle of their convex hull that is not among the given triangles \
+                 (a hole, a concavity, overlapping triangles, or a vertex inside a triangle)"
+            ),
+            MeshError::Overlapping { given, formed } => write!(
+                f,
+                "{given} triangles were given but they form {formed} non-overlapping ones: some overlap"
+            ),
+            MeshError::EmptyGrid { nx, ny } => {
+                write!(f, "a grid needs at least one cell per axis (got {nx} x {ny})")
+            }
+            MeshError::DomainNotCovered => write!(
+                f,
+                "the triangles do not cover the domain; the domain must lie inside the mesh"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for MeshError {}
 
 /// Checks that every coordinate of `p` is finite.
 pub(crate) fn check_finite(item: impl FnOnce() -> String, values: &[f64]) -> Result<(), InputError> {

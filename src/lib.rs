@@ -90,7 +90,7 @@ pub use certify::{
     WalkReport, WalkSummary, Witness, WitnessRejected,
 };
 pub use diagram::{Diagram, Distance, Domain};
-pub use error::InputError;
+pub use error::{InputError, MeshError};
 pub use metric::{Mesh, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor};
 pub use net::NetBuilder;
 pub use samples::{jittered_grid, jittered_grid_for};

@@ -107,3 +107,75 @@ fn a_point_on_an_element_boundary_inside_the_region_under_one_tensor_is_no_viola
     let e = verify_witness(&diagram(0.5, -0.5), &w).unwrap_err().to_string();
     assert!(e.contains("triangle 3"), "{e}");
 }
+
+#[test]
+fn mesh_errors_name_the_vertex_triangle_or_edge() {
+    use orphanfree::{Mesh, MeshError};
+    let square = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+    let bad = |vertices: Vec<[f64; 2]>, triangles: Vec<[usize; 3]>| match Mesh::new(vertices, triangles) {
+        Err(InputError::BadMesh(e)) => e,
+        other => panic!("expected a mesh error, got {other:?}"),
+    };
+    assert_eq!(bad(square.clone(), vec![]), MeshError::NoTriangles);
+    assert_eq!(
+        bad(square.clone(), vec![[0, 1, 2], [0, 2, 9]]),
+        MeshError::NoSuchVertex {
+            triangle: 1,
+            index: 9,
+            vertices: 4
+        }
+    );
+    let collinear = vec![[0.0, 0.0], [1.0, 1.0], [0.5, 0.5]];
+    assert_eq!(
+        bad(collinear, vec![[0, 1, 2]]),
+        MeshError::DegenerateTriangle {
+            triangle: 0,
+            vertices: [0, 1, 2]
+        }
+    );
+    assert_eq!(
+        bad(vec![[0.0, 0.0], [1.0, 0.0], [-0.0, 0.0]], vec![[0, 1, 2]]),
+        MeshError::DuplicateVertex { first: 0, second: 2 }
+    );
+    assert_eq!(
+        bad(square.clone(), vec![[0, 1, 2], [2, 1, 0]]),
+        MeshError::DuplicateTriangle { first: 0, second: 1 }
+    );
+    // both diagonals: the edges cross
+    assert!(matches!(
+        bad(square.clone(), vec![[0, 1, 2], [0, 2, 3], [0, 1, 3]]),
+        MeshError::CrossingEdge { .. }
+    ));
+    // three of the four triangles around the square's centre: a concavity
+    let with_centre = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.5, 0.5]];
+    let e = bad(with_centre, vec![[0, 1, 4], [1, 2, 4], [2, 3, 4]]);
+    assert!(matches!(e, MeshError::NotConvex { .. }), "{e:?}");
+    assert!(e.to_string().contains("do not tile a convex region"), "{e}");
+    let tiny = bad(vec![[0.0, 0.0], [1e-200, 0.0], [0.0, 1.0]], vec![[0, 1, 2]]);
+    assert_eq!(
+        tiny,
+        MeshError::OutsideExactRange {
+            item: "mesh vertex 1".into(),
+            value: 1e-200
+        }
+    );
+    assert!(matches!(
+        Mesh::grid([0.0, 0.0], [1.0, 1.0], 0, 3),
+        Err(InputError::BadMesh(MeshError::EmptyGrid { nx: 0, ny: 3 }))
+    ));
+    // a mesh that misses part of the domain
+    let half = Mesh::grid([0.0, 0.0], [0.5, 1.0], 1, 1).unwrap();
+    let field = orphanfree::PiecewiseConstant::new(half, vec![Tensor::new(1.0, 0.0, 1.0).unwrap(); 2]).unwrap();
+    let e = Diagram::new(
+        Distance::DuWang,
+        Domain::unit(),
+        vec![[0.25, 0.5]],
+        MetricField::PiecewiseConstant(field),
+    )
+    .unwrap_err();
+    assert_eq!(e, InputError::BadMesh(MeshError::DomainNotCovered));
+    assert_eq!(
+        e.to_string(),
+        "mesh: the triangles do not cover the domain; the domain must lie inside the mesh"
+    );
+}

@@ -8,7 +8,7 @@
 
 use super::{lift2, orient};
 use crate::arith::{decide, Approx, Exact, Sign};
-use crate::error::{check_finite, InputError};
+use crate::error::{check_finite, InputError, MeshError};
 use spade::handles::{FixedFaceHandle, InnerTag};
 use spade::{ConstrainedDelaunayTriangulation, Intersection, LineIntersectionIterator, Point2};
 use spade::{PositionInTriangulation, Triangulation};
@@ -66,15 +66,10 @@ pub(crate) fn check_mesh_range(item: impl Fn() -> String, p: [f64; 2]) -> Result
     check_finite(&item, &p)?;
     for v in p {
         if spade::validate_coordinate(v).is_err() {
-            return Err(InputError::BadMesh {
-                reason: format!(
-                    "{}: coordinate {v:?} is outside the range where point location is exact \
-                     (0 or magnitude between {:e} and {:e}); rescale the input",
-                    item(),
-                    spade::MIN_ALLOWED_VALUE,
-                    spade::MAX_ALLOWED_VALUE
-                ),
-            });
+            return Err(InputError::BadMesh(MeshError::OutsideExactRange {
+                item: item(),
+                value: v,
+            }));
         }
     }
     Ok(())
@@ -106,98 +101,133 @@ pub(crate) fn orientation(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> Sign {
     )
 }
 
+/// Every vertex in the exact range, and no two the same point.
+fn check_vertices(vertices: &[[f64; 2]]) -> Result<(), InputError> {
+    for (i, v) in vertices.iter().enumerate() {
+        check_mesh_range(|| format!("mesh vertex {i}"), *v)?;
+    }
+    let mut seen: HashMap<(u64, u64), usize> = HashMap::new();
+    for (i, v) in vertices.iter().enumerate() {
+        // +0.0 and -0.0 are the same point
+        let key = ((v[0] + 0.0).to_bits(), (v[1] + 0.0).to_bits());
+        if let Some(j) = seen.insert(key, i) {
+            return Err(InputError::BadMesh(MeshError::DuplicateVertex { first: j, second: i }));
+        }
+    }
+    Ok(())
+}
+
+/// The given triangles, checked and oriented.
+struct Oriented {
+    /// Counter-clockwise vertex indices, by triangle.
+    triangles: Vec<[usize; 3]>,
+    /// The triangle of each sorted vertex triple.
+    by_vertices: HashMap<[usize; 3], usize>,
+    /// Every edge once, as sorted vertex pairs, in increasing order.
+    edges: Vec<[usize; 2]>,
+}
+
+/// The triangles made counter-clockwise (decided exactly), after checking their vertex
+/// indices, degeneracy and duplicates.
+fn orient_triangles(vertices: &[[f64; 2]], triangles: &[[usize; 3]]) -> Result<Oriented, InputError> {
+    let bad = |e: MeshError| Err(InputError::BadMesh(e));
+    let mut oriented = Vec::with_capacity(triangles.len());
+    let mut by_vertices: HashMap<[usize; 3], usize> = HashMap::new();
+    let mut edges: Vec<[usize; 2]> = Vec::new();
+    for (t, tri) in triangles.iter().enumerate() {
+        if let Some(&index) = tri.iter().find(|&&i| i >= vertices.len()) {
+            let vertices = vertices.len();
+            return bad(MeshError::NoSuchVertex {
+                triangle: t,
+                index,
+                vertices,
+            });
+        }
+        let [a, b, c] = *tri;
+        let ccw = match orientation(vertices[a], vertices[b], vertices[c]) {
+            Sign::Positive => [a, b, c],
+            Sign::Negative => [a, c, b],
+            Sign::Zero => {
+                return bad(MeshError::DegenerateTriangle {
+                    triangle: t,
+                    vertices: *tri,
+                })
+            }
+        };
+        oriented.push(ccw);
+        let mut key = *tri;
+        key.sort_unstable();
+        if let Some(u) = by_vertices.insert(key, t) {
+            return bad(MeshError::DuplicateTriangle { first: u, second: t });
+        }
+        for k in 0..3 {
+            let (x, y) = (ccw[k], ccw[(k + 1) % 3]);
+            edges.push([x.min(y), x.max(y)]);
+        }
+    }
+    edges.sort_unstable();
+    edges.dedup();
+    Ok(Oriented {
+        triangles: oriented,
+        by_vertices,
+        edges,
+    })
+}
+
+/// The input triangle of each spade face; an error names a face of the triangulation
+/// that is not among the given triangles (the union is not a convex tiling).
+fn match_faces(
+    cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>,
+    by_vertices: &HashMap<[usize; 3], usize>,
+) -> Result<Vec<usize>, InputError> {
+    let mut face_triangle = vec![usize::MAX; cdt.num_all_faces()];
+    for face in cdt.inner_faces() {
+        let mut key = face.vertices().map(|v| v.fix().index());
+        key.sort_unstable();
+        match by_vertices.get(&key) {
+            Some(&t) => face_triangle[face.fix().index()] = t,
+            None => return Err(InputError::BadMesh(MeshError::NotConvex { vertices: key })),
+        }
+    }
+    Ok(face_triangle)
+}
+
 impl Mesh {
-    /// Builds and validates a mesh. Errors name the offending vertex or triangle:
-    /// non-finite or out-of-range coordinates, duplicate vertices, indices out of range,
-    /// degenerate triangles (decided exactly), overlapping triangles, and triangle sets
-    /// whose union is not convex (holes, concavities, a vertex inside a triangle).
+    /// Builds and validates a mesh. Errors name the offending vertex or triangle
+    /// ([`MeshError`]): non-finite or out-of-range coordinates, duplicate vertices,
+    /// indices out of range, degenerate triangles (decided exactly), overlapping
+    /// triangles, and triangle sets whose union is not convex (holes, concavities, a
+    /// vertex inside a triangle).
     pub fn new(vertices: Vec<[f64; 2]>, triangles: Vec<[usize; 3]>) -> Result<Mesh, InputError> {
-        let bad = |reason: String| Err(InputError::BadMesh { reason });
-        for (i, v) in vertices.iter().enumerate() {
-            check_mesh_range(|| format!("mesh vertex {i}"), *v)?;
-        }
-        let mut seen: HashMap<(u64, u64), usize> = HashMap::new();
-        for (i, v) in vertices.iter().enumerate() {
-            // +0.0 and -0.0 are the same point
-            let key = ((v[0] + 0.0).to_bits(), (v[1] + 0.0).to_bits());
-            if let Some(j) = seen.insert(key, i) {
-                return bad(format!("vertex {i} coincides with vertex {j}"));
-            }
-        }
+        check_vertices(&vertices)?;
         if triangles.is_empty() {
-            return bad("no triangles".into());
+            return Err(InputError::BadMesh(MeshError::NoTriangles));
         }
-        let mut oriented = Vec::with_capacity(triangles.len());
-        let mut by_vertices: HashMap<[usize; 3], usize> = HashMap::new();
-        let mut edges: Vec<[usize; 2]> = Vec::new();
-        for (t, tri) in triangles.iter().enumerate() {
-            if let Some(&i) = tri.iter().find(|&&i| i >= vertices.len()) {
-                return bad(format!(
-                    "triangle {t} uses vertex index {i}, but there are only {} vertices \
-                     (indices are 0-based)",
-                    vertices.len()
-                ));
-            }
-            let [a, b, c] = *tri;
-            let ccw = match orientation(vertices[a], vertices[b], vertices[c]) {
-                Sign::Positive => [a, b, c],
-                Sign::Negative => [a, c, b],
-                Sign::Zero => {
-                    return bad(format!(
-                        "triangle {t} {tri:?} is degenerate (its vertices are collinear or repeated)"
-                    ))
-                }
-            };
-            oriented.push(ccw);
-            let mut key = *tri;
-            key.sort_unstable();
-            if let Some(u) = by_vertices.insert(key, t) {
-                return bad(format!("triangles {u} and {t} have the same vertices"));
-            }
-            for k in 0..3 {
-                let (x, y) = (ccw[k], ccw[(k + 1) % 3]);
-                edges.push([x.min(y), x.max(y)]);
-            }
-        }
-        edges.sort_unstable();
-        edges.dedup();
+        let Oriented {
+            triangles: oriented,
+            by_vertices,
+            edges,
+        } = orient_triangles(&vertices, &triangles)?;
         let points: Vec<Point2<f64>> = vertices.iter().map(|v| Point2::new(v[0], v[1])).collect();
         let mut conflict = None;
         let cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::try_bulk_load_cdt(points, edges, |e| {
             conflict.get_or_insert(e);
         })
-        .map_err(|e| InputError::BadMesh {
-            reason: format!("spade rejected the vertices: {e:?}"),
-        })?;
+        .expect("spade rejects only coordinates, and check_vertices checked them as spade does: this is a bug in orphanfree");
         if let Some([x, y]) = conflict {
-            return bad(format!(
-                "the edge between vertices {x} and {y} crosses another triangle edge: triangles overlap"
-            ));
+            return Err(InputError::BadMesh(MeshError::CrossingEdge { vertices: [x, y] }));
         }
-        if cdt.num_vertices() != vertices.len() {
-            return bad("the triangulation lost vertices (duplicates)".into());
-        }
-        let mut face_triangle = vec![usize::MAX; cdt.num_all_faces()];
-        for face in cdt.inner_faces() {
-            let mut key = face.vertices().map(|v| v.fix().index());
-            key.sort_unstable();
-            match by_vertices.get(&key) {
-                Some(&t) => face_triangle[face.fix().index()] = t,
-                None => {
-                    return bad(format!(
-                        "the triangles do not tile a convex region: vertices {key:?} span a \
-                         triangle of their convex hull that is not among the given triangles \
-                         (a hole, a concavity, overlapping triangles, or a vertex inside a triangle)"
-                    ))
-                }
-            }
-        }
+        assert_eq!(
+            cdt.num_vertices(),
+            vertices.len(),
+            "spade merges only equal points, and check_vertices rejects them: this is a bug in orphanfree"
+        );
+        let face_triangle = match_faces(&cdt, &by_vertices)?;
         if cdt.num_inner_faces() != triangles.len() {
-            return bad(format!(
-                "{} triangles were given but they form {} non-overlapping ones: some overlap",
-                triangles.len(),
-                cdt.num_inner_faces()
-            ));
+            return Err(InputError::BadMesh(MeshError::Overlapping {
+                given: triangles.len(),
+                formed: cdt.num_inner_faces(),
+            }));
         }
         Ok(Mesh {
             vertices,
@@ -220,9 +250,7 @@ impl Mesh {
     /// ```
     pub fn grid(min: [f64; 2], max: [f64; 2], nx: usize, ny: usize) -> Result<Mesh, InputError> {
         if nx == 0 || ny == 0 {
-            return Err(InputError::BadMesh {
-                reason: format!("a grid needs at least one cell per axis (got {nx} x {ny})"),
-            });
+            return Err(InputError::BadMesh(MeshError::EmptyGrid { nx, ny }));
         }
         let at = |k: usize, i: usize, n: usize| {
             if i == n {

@@ -264,10 +264,7 @@ impl<'a> NetBuilder<'a> {
                 check_mesh_range(|| format!("domain corner {k}"), *c)?;
             }
             if !mesh.covers_box(self.domain.min(), self.domain.max()) {
-                return Err(InputError::BadMesh {
-                    reason: "the triangles do not cover the domain; the domain must lie inside the mesh".into(),
-                }
-                .into());
+                return Err(InputError::BadMesh(crate::error::MeshError::DomainNotCovered).into());
             }
         }
         Ok(())

@@ -36,7 +36,7 @@ fn main() {
                     .unwrap();
                 let d = Diagram::new(distance, Domain::unit(), net.sites, metric.clone()).unwrap();
                 let start = Instant::now();
-                let c = certify(&d, &CertifyOptions::default(), &|_, _| {}).unwrap();
+                let c = certify(&d, &CertifyOptions::default()).unwrap();
                 let secs = start.elapsed().as_secs_f64();
                 let side = ((100 * n) as f64).sqrt().round() as usize;
                 let start = Instant::now();

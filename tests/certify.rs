@@ -12,7 +12,7 @@ fn t(a: f64, b: f64, c: f64) -> Tensor {
 }
 
 fn run(d: &Diagram) -> orphanfree::certify::Certificate {
-    certify(d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap()
+    certify(d, &CertifyOptions::default().max_depth(8)).unwrap()
 }
 
 fn grid_mesh(k: usize) -> Mesh {
@@ -169,7 +169,7 @@ fn a_depth_limit_of_zero_leaves_undecided_cells_but_never_a_false_certificate() 
         metric,
     )
     .unwrap();
-    let c = certify(&d, &CertifyOptions::default().max_depth(0), &|_, _| {}).unwrap();
+    let c = certify(&d, &CertifyOptions::default().max_depth(0)).unwrap();
     assert_ne!(c.verdict, Verdict::Certified);
     assert_eq!(c.stats.deepest, 0);
 }
@@ -207,7 +207,7 @@ proptest! {
             }
         };
         let d = Diagram::new(distance, Domain::unit(), sites, metric).unwrap();
-        let c = certify(&d, &CertifyOptions::default().max_depth(5), &|_, _| {}).unwrap();
+        let c = certify(&d, &CertifyOptions::default().max_depth(5)).unwrap();
         for w in &c.witnesses {
             prop_assert!(verify_witness(&d, w).is_ok());
         }
@@ -331,11 +331,8 @@ fn cover_refinement_tightens_the_bound_and_keeps_it_above_samples() {
         MetricField::Uniform(t(3.0, 1.0, 1.0)),
     )
     .unwrap();
-    let coarse = certify(&d, &CertifyOptions::default(), &|_, _| {})
-        .unwrap()
-        .stats
-        .eps_upper;
-    let fine = certify(&d, &CertifyOptions::default().cover_depth(3), &|_, _| {})
+    let coarse = certify(&d, &CertifyOptions::default()).unwrap().stats.eps_upper;
+    let fine = certify(&d, &CertifyOptions::default().cover_depth(3))
         .unwrap()
         .stats
         .eps_upper;

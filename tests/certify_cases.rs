@@ -14,7 +14,7 @@ fn load(name: &str) -> Diagram {
 }
 
 fn run(d: &Diagram) -> Certificate {
-    certify(d, &CertifyOptions::default(), &|_, _| {}).unwrap()
+    certify(d, &CertifyOptions::default()).unwrap()
 }
 
 /// Every witness and orphan point of a certificate verifies exactly on the diagram, and
@@ -174,14 +174,14 @@ fn a_tiny_domain_and_huge_coordinates_get_verdicts() {
 #[test]
 fn the_budget_stops_a_run_with_what_is_proven() {
     let d = load("random_dw_pl_1.json");
-    let c = certify(&d, &CertifyOptions::default().max_cells(200), &|_, _| {}).unwrap();
+    let c = certify(&d, &CertifyOptions::default().max_cells(200)).unwrap();
     assert_eq!(c.stats.exhausted, Some(Exhausted::Cells));
     assert!(c.stats.cells <= 200);
     assert!(c.orphans.is_empty(), "a cut-short run proves no orphan");
     assert!(c.stats.eps_upper.is_infinite(), "unexamined cells bound nothing");
     assert_evidence_verifies(&d, &c);
     let net = load("rotating_dw_pl_net160.json");
-    let c = certify(&net, &CertifyOptions::default().time_limit(Duration::ZERO), &|_, _| {}).unwrap();
+    let c = certify(&net, &CertifyOptions::default().time_limit(Duration::ZERO)).unwrap();
     assert_eq!(c.stats.exhausted, Some(Exhausted::Time));
     assert_eq!(c.verdict, Verdict::Undecided);
     assert!(!c.undecided.is_empty());
@@ -232,7 +232,7 @@ fn random_du_wang_diagrams_on_coarse_meshes_are_certified_only_when_a_dense_walk
         };
         let sites = rng.sites(4 + case % 5);
         let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
-        let c = certify(&d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap();
+        let c = certify(&d, &CertifyOptions::default().max_depth(8)).unwrap();
         assert_evidence_verifies(&d, &c);
         match c.verdict {
             Verdict::Certified => {
@@ -266,9 +266,9 @@ proptest::proptest! {
         let metric = MetricField::PerSite((0..n).map(|_| rng.tensor(40.0)).collect());
         let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), rng.sites(n), metric).unwrap();
         let options = CertifyOptions::default().max_depth(6);
-        let c0 = certify(&d, &options, &|_, _| {}).unwrap();
+        let c0 = certify(&d, &options).unwrap();
         let scaled = with_tensors_scaled(&with_coordinates_scaled(&d, coords), tensors);
-        let c = certify(&scaled, &options, &|_, _| {}).unwrap();
+        let c = certify(&scaled, &options).unwrap();
         proptest::prop_assert_eq!(c.verdict, c0.verdict);
         proptest::prop_assert_eq!(c.stats.cells, c0.stats.cells);
         proptest::prop_assert_eq!(c.witnesses.len(), c0.witnesses.len());

@@ -106,7 +106,7 @@ fn theorem(input: &Path) -> Value {
 
 fn certificate(diagram: &Diagram) -> orphanfree::certify::Certificate {
     // the CLI refines final cells up to six more times for the cover bound
-    certify(diagram, &CertifyOptions::default().cover_depth(6), &|_, _| {}).unwrap()
+    certify(diagram, &CertifyOptions::default().cover_depth(6)).unwrap()
 }
 
 #[test]

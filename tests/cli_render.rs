@@ -29,7 +29,7 @@ fn crossing() -> (PathBuf, Diagram) {
 
 /// The certificate `render --certify` runs: `certify`'s defaults.
 fn default_certificate(d: &Diagram) -> Certificate {
-    certify(d, &CertifyOptions::default().max_depth(10).cover_depth(2), &|_, _| {}).unwrap()
+    certify(d, &CertifyOptions::default().max_depth(10).cover_depth(2)).unwrap()
 }
 
 /// Decoded 8-bit RGB: width, height, pixels.

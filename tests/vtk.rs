@@ -169,7 +169,7 @@ fn read_vtu(bytes: &[u8]) -> Vtu {
 }
 
 fn certificate(d: &Diagram) -> Certificate {
-    certify(d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap()
+    certify(d, &CertifyOptions::default().max_depth(8)).unwrap()
 }
 
 /// Every raster cell's owner and tie flag agree with `nearest_sites` at the cell's

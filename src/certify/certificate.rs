@@ -46,6 +46,7 @@ use crate::scaling::Scale;
 use rayon::prelude::*;
 use std::collections::HashSet;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
 use std::time::Duration;
 
 /// What the certificate proved.
@@ -110,31 +111,59 @@ pub struct Certificate {
     pub stats: CertifyStats,
 }
 
-/// Options of [`certify`].
-#[derive(Clone, Debug, PartialEq)]
-pub struct CertifyOptions {
+/// A progress callback, `progress(done, total)` in root cells.
+type Progress<'a> = Arc<dyn Fn(usize, usize) + Send + Sync + 'a>;
+
+/// Options of [`certify`], built from [`CertifyOptions::default`] with one method per
+/// setting. The lifetime is that of the [progress callback](CertifyOptions::progress),
+/// if any.
+#[derive(Clone)]
+pub struct CertifyOptions<'a> {
     max_depth: u32,
     cover_depth: u32,
     max_cells: Option<u64>,
     time_limit: Option<Duration>,
+    progress: Option<Progress<'a>>,
 }
 
-impl Default for CertifyOptions {
+impl Default for CertifyOptions<'_> {
     /// Depth limit 10 (a root cell may be refined into 4^10, about a million, pieces);
     /// no extra refinement for the cover bound; a budget of
     /// [`CertifyOptions::DEFAULT_CELLS_PER_SITE`] cells per site plus
-    /// [`CertifyOptions::DEFAULT_CELLS_BASE`]; no time limit.
+    /// [`CertifyOptions::DEFAULT_CELLS_BASE`]; no time limit; no progress callback.
     fn default() -> Self {
         CertifyOptions {
             max_depth: 10,
             cover_depth: 0,
             max_cells: None,
             time_limit: None,
+            progress: None,
         }
     }
 }
 
-impl CertifyOptions {
+impl std::fmt::Debug for CertifyOptions<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CertifyOptions")
+            .field("max_depth", &self.max_depth)
+            .field("cover_depth", &self.cover_depth)
+            .field("max_cells", &self.max_cells)
+            .field("time_limit", &self.time_limit)
+            .field("progress", &self.progress.as_ref().map(|_| "Fn(done, total)"))
+            .finish()
+    }
+}
+
+impl PartialEq for CertifyOptions<'_> {
+    /// Equal limits; the progress callback, which does not affect the result, is not
+    /// compared.
+    fn eq(&self, other: &Self) -> bool {
+        (self.max_depth, self.cover_depth, self.max_cells, self.time_limit)
+            == (other.max_depth, other.cover_depth, other.max_cells, other.time_limit)
+    }
+}
+
+impl<'a> CertifyOptions<'a> {
     /// How many times a root cell may be split in four (default 10).
     pub fn max_depth(mut self, depth: u32) -> Self {
         self.max_depth = depth;
@@ -173,6 +202,28 @@ impl CertifyOptions {
     /// by at most one cell's work per thread.
     pub fn time_limit(mut self, limit: Duration) -> Self {
         self.time_limit = Some(limit);
+        self
+    }
+
+    /// Calls `progress(done, total)` as root cells finish (default: no callback): `total`
+    /// is the number of root cells, and `done` counts up to it (the second pass, which
+    /// looks for orphans, does not report). It is called from worker threads, in no
+    /// particular order of `done`, and does not affect the result.
+    ///
+    /// ```
+    /// use orphanfree::{certify, CertifyOptions, Diagram, Distance, Domain, MetricField, Tensor};
+    /// use std::sync::atomic::{AtomicUsize, Ordering};
+    /// let d = Diagram::new(Distance::DuWang, Domain::unit(), vec![[0.25, 0.5], [0.75, 0.5]], MetricField::Uniform(Tensor::new(1.0, 0.0, 1.0)?))?;
+    /// let finished = AtomicUsize::new(0);
+    /// let options = CertifyOptions::default().progress(|_done, _total| {
+    ///     finished.fetch_add(1, Ordering::Relaxed);
+    /// });
+    /// certify(&d, &options)?;
+    /// assert!(finished.load(Ordering::Relaxed) > 0);
+    /// # Ok::<(), orphanfree::InputError>(())
+    /// ```
+    pub fn progress(mut self, progress: impl Fn(usize, usize) + Send + Sync + 'a) -> Self {
+        self.progress = Some(Arc::new(progress));
         self
     }
 
@@ -867,8 +918,7 @@ fn root_cells(diagram: &Diagram) -> Vec<Cell> {
 /// the continuous ones (Labelle/Shewchuk with every metric, Du/Wang with a uniform or
 /// piecewise-linear metric). Du/Wang with a piecewise-constant metric is decided on the
 /// element boundaries (module `certify::jumps`, private; see its docs in the source).
-/// `progress(done, total)` is called from worker threads as root cells finish.
-/// Cost: about O(1) cells per site when the regions are comfortably star-shaped; cells
+/// [`CertifyOptions::progress`] reports progress. Cost: about O(1) cells per site when the regions are comfortably star-shaped; cells
 /// are processed in parallel (rayon).
 ///
 /// ```
@@ -876,16 +926,12 @@ fn root_cells(diagram: &Diagram) -> Vec<Cell> {
 /// use orphanfree::{Diagram, Distance, Domain, MetricField, Tensor};
 /// let sites = vec![[0.2, 0.3], [0.7, 0.6], [0.4, 0.8]];
 /// let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, MetricField::Uniform(Tensor::new(2.0, 0.5, 1.0)?))?;
-/// let c = certify(&d, &CertifyOptions::default(), &|_, _| {})?;
+/// let c = certify(&d, &CertifyOptions::default())?;
 /// assert_eq!(c.verdict, Verdict::Certified);
 /// assert!(c.stats.eps_upper > 0.0);
 /// # Ok::<(), orphanfree::InputError>(())
 /// ```
-pub fn certify(
-    diagram: &Diagram,
-    options: &CertifyOptions,
-    progress: &(dyn Fn(usize, usize) + Sync),
-) -> Result<Certificate, InputError> {
+pub fn certify(diagram: &Diagram, options: &CertifyOptions<'_>) -> Result<Certificate, InputError> {
     // work on an exact power-of-two rescaling whose magnitudes are near 1, so that the
     // floating-point stages keep their precision at every scale (module `scaling`)
     let scale = Scale::normalizing(diagram);
@@ -903,7 +949,7 @@ pub fn certify(
         input: diagram,
         scale,
     };
-    let mut certificate = certify_work(probe, options, progress);
+    let mut certificate = certify_work(probe, options);
     certificate.undecided = certificate
         .undecided
         .into_iter()
@@ -936,7 +982,7 @@ fn model(diagram: &Diagram) -> Model {
 
 /// [`certify`] on `probe.work`; witnesses and orphans come out in the input's
 /// coordinates, undecided boxes and the cover bound in the work diagram's.
-fn certify_work(probe: Probe<'_>, options: &CertifyOptions, progress: &(dyn Fn(usize, usize) + Sync)) -> Certificate {
+fn certify_work(probe: Probe<'_>, options: &CertifyOptions<'_>) -> Certificate {
     let diagram = probe.work;
     let lambda_lo = match diagram.distance() {
         Distance::LabelleShewchuk => diagram.site_lambda_lo(),
@@ -954,7 +1000,12 @@ fn certify_work(probe: Probe<'_>, options: &CertifyOptions, progress: &(dyn Fn(u
         budget: Budget::new(options.cells_for(diagram.sites().len()), options.time_limit),
     };
     let roots = root_cells(diagram);
-    let mut partials = run.all(&roots, progress);
+    let progress = |done: usize, total: usize| {
+        if let Some(p) = &options.progress {
+            p(done, total)
+        }
+    };
+    let mut partials = run.all(&roots, &progress);
     if let MetricField::PiecewiseConstant(f) = diagram.metric() {
         if diagram.distance() == Distance::DuWang {
             let jumps = check_boundaries(&run.probe, f, lambda_lo);

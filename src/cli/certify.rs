@@ -101,10 +101,11 @@ pub fn run(diagram: &Diagram, args: &CertifyArgs) -> Result<(Certificate, f64), 
     if let Some(t) = args.time_limit {
         options = options.time_limit(t);
     }
-    let result = certify(diagram, &options, &|done, total| {
+    let options = options.progress(|done, total| {
         bar.set_length(total as u64);
         bar.set_position(done as u64);
     });
+    let result = certify(diagram, &options);
     bar.finish_and_clear();
 
     result.map(|c| (c, start.elapsed().as_secs_f64()))

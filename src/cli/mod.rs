@@ -24,7 +24,6 @@ pub fn certify_quietly(diagram: &Diagram, max_depth: u32) -> Result<Certificate,
     certify(
         diagram,
         &CertifyOptions::default().max_depth(max_depth).cover_depth(COVER_DEPTH),
-        &|_, _| {},
     )
 }
 

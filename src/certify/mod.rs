@@ -1,18 +1,26 @@
 //! Orphan tests: the exact segment walk, the whole-domain certificate, and witnesses.
 
 mod budget;
+mod candidates;
+mod cell;
 mod centered;
 mod certificate;
+mod cover;
 mod edge;
 mod jumps;
 mod linear;
+mod model;
+mod options;
 mod orphans;
+mod pairs;
 mod probe;
+mod refine;
 mod walk;
 mod witness;
 
 pub use budget::Exhausted;
-pub use certificate::{certify, Certificate, CertifyOptions, CertifyStats, Verdict};
+pub use certificate::{certify, Certificate, CertifyStats, Verdict};
+pub use options::CertifyOptions;
 pub use orphans::Orphan;
 pub use walk::{walk, walk_stream, SegmentVerdict, Violation, WalkReport, WalkSummary};
 pub use witness::{verify_witness, Witness, WitnessRejected};

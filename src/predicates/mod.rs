@@ -1,4 +1,6 @@
-//! The only place where geometry is decided.
+//! The only place where geometry is decided. (One decision sits below this layer: the
+//! orientation sign, which the mesh needs to validate its triangles; it lives in
+//! `metric` and is this module's [`orientation`] and [`side_of_line`].)
 //!
 //! Every function here returns a [`Sign`] or an enum named for the answer, computed
 //! through [`crate::arith::decide`] / [`crate::arith::decide_all`]: the polynomial of

@@ -1,0 +1,140 @@
+//! Candidates: the sites that can be nearest somewhere in a cell, from rigorous
+//! enclosures of every `d_s` over it (`docs/certificate.md`, section 3). Every other site
+//! is proven strictly farther than some candidate on the whole cell.
+
+use super::cell::Cell;
+use super::centered::Centered;
+use super::linear::LocalMetric;
+use super::model::{Enclosures, Model};
+use crate::arith::{Interval, Scalar};
+
+/// A site that can be nearest in a cell, with `d_s` over the cell as a centred form
+/// when the model has one tensor per site (`None` for piecewise-linear models).
+pub(super) struct Candidate {
+    /// The site.
+    pub site: usize,
+    /// `d_s` over the cell as a centred form, if the model has one tensor per site.
+    pub form: Option<Centered>,
+    /// Encloses `d_s` over the cell.
+    pub range: Interval,
+}
+
+/// `c - s` as intervals.
+pub(super) fn offset(c: [f64; 2], s: [f64; 2]) -> [Interval; 2] {
+    [
+        Interval::from_f64(c[0]).sub(&Interval::from_f64(s[0])),
+        Interval::from_f64(c[1]).sub(&Interval::from_f64(s[1])),
+    ]
+}
+
+impl Enclosures<'_> {
+    /// Encloses `d_s` over the box `c ± h`.
+    pub fn distance_range(&self, s: usize, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> Interval {
+        self.candidate(s, c, h, local).1
+    }
+
+    /// A candidate of the box `c ± h` with the enclosure of its distance, and (for the
+    /// models with one tensor per site) `d_s` as a centred form, which the pair tests
+    /// reuse.
+    pub fn candidate(&self, s: usize, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> (Candidate, Interval) {
+        let b = offset(c, self.site(s));
+        match &self.model {
+            Model::Linear(_) | Model::Constant(_) => {
+                // every point of the cell lies in a triangle meeting it, whose tensor
+                // enclosure covers the metric there: the union of those encloses the
+                // metric on the whole cell, and one centred form uses it
+                let q = local
+                    .iter()
+                    .map(|l| l.q)
+                    .reduce(|x, y| [0, 1, 2].map(|k| x[k].union(&y[k])));
+                let range = q.map_or(Interval::ENTIRE, |q| Centered::quadratic(&q, &b).range(h));
+                (
+                    Candidate {
+                        site: s,
+                        form: None,
+                        range,
+                    },
+                    range,
+                )
+            }
+            _ => {
+                let form = Centered::quadratic(self.model.tensor(s), &b);
+                let range = form.range(h);
+                (
+                    Candidate {
+                        site: s,
+                        form: Some(form),
+                        range,
+                    },
+                    range,
+                )
+            }
+        }
+    }
+
+    /// Every site that can be nearest somewhere in `cell`.
+    pub fn root_candidates(&self, cell: &Cell) -> Vec<usize> {
+        let (c, h) = cell.centre();
+        let local = self.local(cell, c, h);
+        crate::site_grid::sites_near_box(
+            self.diagram.grid(),
+            self.diagram.sites().len(),
+            cell.lo,
+            cell.hi,
+            c,
+            self.lambda_lo,
+            |s| self.distance_range(s, c, h, &local).hi(),
+        )
+    }
+
+    /// The candidates of the box `c ± h` among `cands`, sorted by upper bound, and the
+    /// smallest upper bound of `min_s d_s` over the box.
+    pub fn cell_candidates(&self, cands: &[usize], cell: &Cell, local: &[LocalMetric]) -> (Vec<Candidate>, f64) {
+        let (c, h) = cell.centre();
+        // a first upper bound from the candidate nearest the centre (Euclidean; any
+        // candidate gives a valid bound), then a cheap lower bound prunes before the
+        // centred forms are built: d_s >= lambda_lo |p - s|^2 on the whole cell
+        let euclid = |s: usize| {
+            let p = self.site(s);
+            (p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1])
+        };
+        let u0 = cands
+            .iter()
+            .copied()
+            .min_by(|&a, &b| euclid(a).total_cmp(&euclid(b)))
+            .map_or(f64::INFINITY, |s| self.distance_range(s, c, h, local).hi());
+        let ranges: Vec<(Candidate, Interval)> = cands
+            .iter()
+            .filter(|&&s| self.lower_bound(s, cell) <= u0 || u0.is_nan())
+            .map(|&s| self.candidate(s, c, h, local))
+            .collect();
+        let u = ranges.iter().map(|(_, r)| r.hi()).fold(u0, f64::min);
+        let mut by_bound: Vec<(f64, Candidate)> = ranges
+            .into_iter()
+            .filter(|(_, r)| r.lo() <= u)
+            .map(|(s, r)| (r.hi(), s))
+            .collect();
+        by_bound.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.site.cmp(&b.1.site)));
+        (by_bound.into_iter().map(|(_, s)| s).collect(), u)
+    }
+
+    /// A rigorous lower bound of `d_s` on the cell: `lambda_lo` times the squared
+    /// Euclidean distance from the site to the box, every step rounded down (0 when no
+    /// positive `lambda_lo` is known).
+    fn lower_bound(&self, s: usize, cell: &Cell) -> f64 {
+        if self.lambda_lo.is_nan() || self.lambda_lo <= 0.0 {
+            return 0.0;
+        }
+        let p = self.site(s);
+        // a rounded difference is within half an ulp of the exact one, so one step down
+        // bounds it from below (an overflowed +inf steps down to f64::MAX, still below)
+        let gap = |k: usize| {
+            let below = (cell.lo[k] - p[k]).next_down();
+            let above = (p[k] - cell.hi[k]).next_down();
+            below.max(above).max(0.0)
+        };
+        let (gx, gy) = (gap(0), gap(1));
+        let e2 = ((gx * gx).next_down() + (gy * gy).next_down()).next_down();
+        (self.lambda_lo * e2.max(0.0)).next_down().max(0.0)
+    }
+}

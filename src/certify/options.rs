@@ -1,0 +1,137 @@
+//! The options of [`certify`](fn@super::certify): limits, the budget and the progress callback.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+/// A progress callback, `progress(done, total)` in root cells.
+type Progress<'a> = Arc<dyn Fn(usize, usize) + Send + Sync + 'a>;
+
+/// Options of [`certify`](fn@super::certify), built from [`CertifyOptions::default`] with one method per
+/// setting. The lifetime is that of the [progress callback](CertifyOptions::progress),
+/// if any.
+#[derive(Clone)]
+pub struct CertifyOptions<'a> {
+    pub(super) max_depth: u32,
+    pub(super) cover_depth: u32,
+    max_cells: Option<u64>,
+    pub(super) time_limit: Option<Duration>,
+    progress: Option<Progress<'a>>,
+}
+
+impl Default for CertifyOptions<'_> {
+    /// Depth limit 10 (a root cell may be refined into 4^10, about a million, pieces);
+    /// no extra refinement for the cover bound; a budget of
+    /// [`CertifyOptions::DEFAULT_CELLS_PER_SITE`] cells per site plus
+    /// [`CertifyOptions::DEFAULT_CELLS_BASE`]; no time limit; no progress callback.
+    fn default() -> Self {
+        CertifyOptions {
+            max_depth: 10,
+            cover_depth: 0,
+            max_cells: None,
+            time_limit: None,
+            progress: None,
+        }
+    }
+}
+
+impl std::fmt::Debug for CertifyOptions<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CertifyOptions")
+            .field("max_depth", &self.max_depth)
+            .field("cover_depth", &self.cover_depth)
+            .field("max_cells", &self.max_cells)
+            .field("time_limit", &self.time_limit)
+            .field("progress", &self.progress.as_ref().map(|_| "Fn(done, total)"))
+            .finish()
+    }
+}
+
+impl PartialEq for CertifyOptions<'_> {
+    /// Equal limits; the progress callback, which does not affect the result, is not
+    /// compared.
+    fn eq(&self, other: &Self) -> bool {
+        (self.max_depth, self.cover_depth, self.max_cells, self.time_limit)
+            == (other.max_depth, other.cover_depth, other.max_cells, other.time_limit)
+    }
+}
+
+impl<'a> CertifyOptions<'a> {
+    /// How many times a root cell may be split in four (default 10).
+    pub fn max_depth(mut self, depth: u32) -> Self {
+        self.max_depth = depth;
+        self
+    }
+
+    /// How many extra times a final cell may be split in four only to tighten the cover
+    /// radius bound `eps_upper` (default 0). The result is the bound that splitting every
+    /// final cell that many times would give, but only the cells that hold the maximum
+    /// are split (branch and bound), so each level costs little; it typically halves the
+    /// bound's excess.
+    pub fn cover_depth(mut self, depth: u32) -> Self {
+        self.cover_depth = depth;
+        self
+    }
+
+    /// Cells per site in the default cell budget. Certificates of orphan-free diagrams
+    /// typically examine 20 to 100 cells per site; the budget is a safety net against
+    /// inputs that would refine whole areas to the depth limit.
+    pub const DEFAULT_CELLS_PER_SITE: u64 = 1000;
+
+    /// The fixed part of the default cell budget.
+    pub const DEFAULT_CELLS_BASE: u64 = 1_000_000;
+
+    /// The most cells the run may examine (both passes together; default
+    /// `DEFAULT_CELLS_PER_SITE * sites + DEFAULT_CELLS_BASE`; `u64::MAX` for no limit).
+    /// When it is reached, every cell not yet examined is reported undecided and
+    /// [`CertifyStats::exhausted`](super::CertifyStats::exhausted) says so.
+    pub fn max_cells(mut self, cells: u64) -> Self {
+        self.max_cells = Some(cells);
+        self
+    }
+
+    /// The longest the run may take (default: no limit), with the same effect as the
+    /// cell limit when it is reached. Checked before each cell, so a run overshoots it
+    /// by at most one cell's work per thread.
+    pub fn time_limit(mut self, limit: Duration) -> Self {
+        self.time_limit = Some(limit);
+        self
+    }
+
+    /// Calls `progress(done, total)` as root cells finish (default: no callback): `total`
+    /// is the number of root cells, and `done` counts up to it (the second pass, which
+    /// looks for orphans, does not report). It is called from worker threads, in no
+    /// particular order of `done`, and does not affect the result.
+    ///
+    /// ```
+    /// use orphanfree::{certify, CertifyOptions, Diagram, Distance, Domain, MetricField, Tensor};
+    /// use std::sync::atomic::{AtomicUsize, Ordering};
+    /// let d = Diagram::new(Distance::DuWang, Domain::unit(), vec![[0.25, 0.5], [0.75, 0.5]], MetricField::Uniform(Tensor::new(1.0, 0.0, 1.0)?))?;
+    /// let finished = AtomicUsize::new(0);
+    /// let options = CertifyOptions::default().progress(|_done, _total| {
+    ///     finished.fetch_add(1, Ordering::Relaxed);
+    /// });
+    /// certify(&d, &options)?;
+    /// assert!(finished.load(Ordering::Relaxed) > 0);
+    /// # Ok::<(), orphanfree::InputError>(())
+    /// ```
+    pub fn progress(mut self, progress: impl Fn(usize, usize) + Send + Sync + 'a) -> Self {
+        self.progress = Some(Arc::new(progress));
+        self
+    }
+
+    /// Reports `(done, total)` to the callback, if there is one.
+    pub(super) fn report(&self, done: usize, total: usize) {
+        if let Some(p) = &self.progress {
+            p(done, total)
+        }
+    }
+
+    /// The cell budget for a diagram of `sites` sites.
+    pub(super) fn cells_for(&self, sites: usize) -> u64 {
+        self.max_cells.unwrap_or_else(|| {
+            (sites as u64)
+                .saturating_mul(Self::DEFAULT_CELLS_PER_SITE)
+                .saturating_add(Self::DEFAULT_CELLS_BASE)
+        })
+    }
+}

@@ -1,0 +1,231 @@
+//! The adaptive refinement of one root cell: candidates, pairs, and what becomes of
+//! each cell (split, leaf, witness, undecided), within the budget.
+
+use super::budget::Budget;
+use super::cell::Cell;
+use super::cover::{CoverCell, COVER_DEPTH};
+use super::model::{Enclosures, Model};
+use super::orphans::Leaf;
+use super::probe::Probe;
+use super::witness::Witness;
+use rayon::prelude::*;
+use std::collections::HashSet;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// What one root cell contributed (or the boundary checks, for piecewise-constant
+/// Du/Wang).
+#[derive(Default)]
+pub(super) struct Partial {
+    /// Cells examined.
+    pub cells: u64,
+    /// Final cells.
+    pub leaves: u64,
+    /// The largest upper bound of `min_s d_s` over a final cell.
+    pub eps2: f64,
+    /// The deepest level reached.
+    pub deepest: u32,
+    /// Verified witnesses.
+    pub witnesses: Vec<Witness>,
+    /// Boxes of the undecided cells.
+    pub undecided: Vec<[[f64; 2]; 2]>,
+    /// Sites of pairs the criterion could not clear at the depth limit.
+    pub suspects: Vec<usize>,
+    /// Leaves whose candidates include a recorded site (second pass only).
+    pub recorded: Vec<Leaf>,
+    /// The budget ran out before this root cell was finished.
+    pub stopped: bool,
+    /// Final cells with their candidates and cover bound, for the cover refinement
+    /// (first pass, with a positive cover depth).
+    pub cover: Vec<CoverCell>,
+}
+
+impl Partial {
+    /// A cell left unexamined because the budget ran out: undecided, and with no bound
+    /// on the cover radius.
+    pub fn open(&mut self, cell: &Cell) {
+        self.undecided.push([cell.lo, cell.hi]);
+        self.eps2 = f64::INFINITY;
+    }
+}
+
+/// What happens to a cell after its candidates are sifted.
+enum Step {
+    /// Refine it into quarters.
+    Split,
+    /// Keep it as a final cell.
+    Leaf,
+}
+
+/// A pass of the certificate over the root cells.
+pub(super) struct Run<'a> {
+    /// The diagram worked on (`probe.work`: the input rescaled by `probe.scale`) and its
+    /// enclosures.
+    pub enc: Enclosures<'a>,
+    /// Finds witnesses and reports them in the input's coordinates.
+    pub probe: Probe<'a>,
+    /// How many times a root cell may be split.
+    pub max_depth: u32,
+    /// Extra splits of final cells for the cover bound.
+    pub cover_depth: u32,
+    /// Second pass: record the leaves of these sites.
+    pub record: Option<&'a HashSet<usize>>,
+    /// Cells and time left.
+    pub budget: Budget,
+}
+
+impl Run<'_> {
+    /// Whether a cleared cell is still split, only to tighten the cover bound (for the
+    /// piecewise-constant Du/Wang model, whose cells are otherwise never refined).
+    fn refine_for_cover(&self, cell: &Cell, kept: &[usize]) -> bool {
+        matches!(self.enc.model, Model::Constant(_)) && kept.len() > 1 && cell.depth < self.max_depth.min(COVER_DEPTH)
+    }
+
+    /// A witness for either site of `pair` from the cell's centre or corners.
+    fn witness_in(&self, cell: &Cell, pair: (usize, usize)) -> Option<Witness> {
+        cell.points()
+            .into_iter()
+            .find_map(|q| self.probe.witness(pair.0, q).or_else(|| self.probe.witness(pair.1, q)))
+    }
+
+    /// Refines one root cell depth first.
+    fn root(&self, root: Cell) -> Partial {
+        let mut out = Partial::default();
+        let candidates = self.enc.root_candidates(&root);
+        if self.record.is_some_and(|r| !candidates.iter().any(|s| r.contains(s))) {
+            // second pass: only roots where a recorded site can be nearest matter
+            return out;
+        }
+        // pairs of this root cell with a witness already: their cells are not refined
+        // further (first pass only; the set is per root cell, so the result does not
+        // depend on the order in which threads finish)
+        let mut explained: HashSet<(usize, usize)> = HashSet::new();
+        let mut stack = vec![(root, candidates)];
+        while let Some((cell, cands)) = stack.pop() {
+            if !self.budget.charge() {
+                out.stopped = true;
+                out.open(&cell);
+                for (rest, _) in stack.drain(..) {
+                    out.open(&rest);
+                }
+                break;
+            }
+            out.cells += 1;
+            out.deepest = out.deepest.max(cell.depth);
+            let (c, h) = cell.centre();
+            let local = self.enc.local(&cell, c, h);
+            let (kept, u) = self.enc.cell_candidates(&cands, &cell, &local);
+            let (kept, failing) = self.enc.sift(kept, c, h, &local);
+            match self.step(&cell, &kept, failing, &mut explained, &mut out) {
+                Step::Split => {
+                    for child in cell.split() {
+                        stack.push((child, kept.clone()));
+                    }
+                }
+                Step::Leaf => self.leaf(&cell, kept, u, &mut out),
+            }
+        }
+        out
+    }
+
+    /// Whether a cell is split or becomes a leaf, recording witnesses, suspects and
+    /// undecided cells on the way.
+    fn step(
+        &self,
+        cell: &Cell,
+        kept: &[usize],
+        failing: Option<(usize, usize)>,
+        explained: &mut HashSet<(usize, usize)>,
+        out: &mut Partial,
+    ) -> Step {
+        if let Some(record) = self.record {
+            return self.second_pass_step(record, cell, kept, failing.is_some());
+        }
+        let Some(pair) = failing else {
+            // piecewise-constant Du/Wang: nothing to prove inside cells, but shared
+            // cells are refined a little to tighten the cover-radius bound
+            return if self.refine_for_cover(cell, kept) {
+                Step::Split
+            } else {
+                Step::Leaf
+            };
+        };
+        if explained.contains(&pair) {
+            // the region is already proven not star-shaped here: refining this pair
+            // further would prove nothing new
+            out.suspects.extend([pair.0, pair.1]);
+            return Step::Leaf;
+        }
+        if cell.depth >= self.max_depth {
+            out.suspects.extend([pair.0, pair.1]);
+            match self.witness_in(cell, pair) {
+                Some(w) => {
+                    explained.insert(pair);
+                    out.witnesses.push(w);
+                }
+                None => out.undecided.push([cell.lo, cell.hi]),
+            }
+            return Step::Leaf;
+        }
+        // probe the centre at every level: a region that is not star-shaped is usually
+        // refuted long before the depth limit
+        let (c, _) = cell.centre();
+        match self.probe.witness(pair.0, c).or_else(|| self.probe.witness(pair.1, c)) {
+            Some(w) => {
+                out.suspects.extend([pair.0, pair.1]);
+                explained.insert(pair);
+                out.witnesses.push(w);
+                Step::Leaf
+            }
+            None => Step::Split,
+        }
+    }
+
+    /// [`Run::step`] in the second pass: refine only where a recorded site competes, as
+    /// deep as the first pass could, so its pieces are separated as finely as possible.
+    fn second_pass_step(&self, record: &HashSet<usize>, cell: &Cell, kept: &[usize], failing: bool) -> Step {
+        let competes = kept.len() > 1 && kept.iter().any(|s| record.contains(s));
+        let refine = competes && (failing || self.refine_for_cover(cell, kept));
+        if refine && cell.depth < self.max_depth {
+            Step::Split
+        } else {
+            Step::Leaf
+        }
+    }
+
+    /// Records a final cell: the cover bound, and its candidates in the second pass.
+    fn leaf(&self, cell: &Cell, kept: Vec<usize>, u: f64, out: &mut Partial) {
+        out.leaves += 1;
+        out.eps2 = out.eps2.max(u);
+        if self.record.is_none() && self.cover_depth > 0 {
+            out.cover.push(CoverCell {
+                bound: u,
+                cell: *cell,
+                kept: kept.iter().copied().collect(),
+                extra: 0,
+            });
+        }
+        if let Some(record) = self.record {
+            if kept.iter().any(|s| record.contains(s)) {
+                out.recorded.push(Leaf {
+                    lo: cell.lo,
+                    hi: cell.hi,
+                    kept,
+                });
+            }
+        }
+    }
+
+    /// Processes every root cell in parallel.
+    pub fn all(&self, roots: &[Cell], progress: &(dyn Fn(usize, usize) + Sync)) -> Vec<Partial> {
+        let total = roots.len();
+        let done = AtomicUsize::new(0);
+        roots
+            .par_iter()
+            .map(|&cell| {
+                let p = self.root(cell);
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                p
+            })
+            .collect()
+    }
+}

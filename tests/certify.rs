@@ -13,7 +13,7 @@ use common::build::{between, crossing_pair, grid_mesh, strong_jump, t, unit_diag
 use common::strategies::{runner, tensor, unit_point};
 
 fn run(d: &Diagram) -> orphanfree::certify::Certificate {
-    certify(d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap()
+    certify(d, &CertifyOptions::default().max_depth(8)).unwrap()
 }
 
 /// The largest sampled `min_v D(v, q)`: a lower estimate of the cover radius.
@@ -61,7 +61,7 @@ fn crossing_anisotropy_has_an_orphan_and_the_witnesses_verify() {
     );
     assert!(!c.witnesses.is_empty());
     for w in &c.witnesses {
-        assert!(verify_witness(&d, w), "{w:?}");
+        assert!(verify_witness(&d, w).is_ok(), "{w:?}");
     }
 }
 
@@ -113,7 +113,7 @@ fn du_wang_piecewise_constant_with_a_strong_jump_has_orphans() {
     }
     assert!(!c.witnesses.is_empty());
     for w in &c.witnesses {
-        assert!(verify_witness(&d, w), "{w:?}");
+        assert!(verify_witness(&d, w).is_ok(), "{w:?}");
     }
 }
 
@@ -122,7 +122,7 @@ fn a_depth_limit_of_zero_leaves_undecided_cells_but_never_a_false_certificate() 
     // the crossing pair again, with no refinement allowed: either a witness is found at a
     // root cell or the cells are undecided; never certified
     let d = crossing_pair();
-    let c = certify(&d, &CertifyOptions::default().max_depth(0), &|_, _| {}).unwrap();
+    let c = certify(&d, &CertifyOptions::default().max_depth(0)).unwrap();
     assert_ne!(c.verdict, Verdict::Certified);
     assert_eq!(c.stats.deepest, 0);
 }
@@ -170,9 +170,9 @@ fn certified_diagrams_never_have_walk_violations() {
                 }
             };
             let d = unit_diagram(distance, sites, metric);
-            let c = certify(&d, &CertifyOptions::default().max_depth(5), &|_, _| {}).unwrap();
+            let c = certify(&d, &CertifyOptions::default().max_depth(5)).unwrap();
             for w in &c.witnesses {
-                prop_assert!(verify_witness(&d, w));
+                prop_assert!(verify_witness(&d, w).is_ok());
             }
             let report = walk(&d, &jittered_grid(d.domain(), 20, seed), |_| {}).unwrap();
             if c.verdict == Verdict::Certified {
@@ -267,7 +267,7 @@ fn du_wang_with_a_steep_field_is_not_certified_when_the_walk_finds_violations() 
     let report = walk(&d, &jittered_grid(d.domain(), 40, 14), |_| {}).unwrap();
     let c = run(&d);
     for w in &c.witnesses {
-        assert!(verify_witness(&d, w), "{w:?}");
+        assert!(verify_witness(&d, w).is_ok(), "{w:?}");
     }
     if !report.no_violation() {
         assert_ne!(c.verdict, Verdict::Certified);
@@ -284,11 +284,8 @@ fn du_wang_with_a_steep_field_is_not_certified_when_the_walk_finds_violations() 
 fn cover_refinement_tightens_the_bound_and_keeps_it_above_samples() {
     let sites = jittered_grid(&Domain::unit(), 8, 3);
     let d = unit_diagram(Distance::DuWang, sites, MetricField::Uniform(t(3.0, 1.0, 1.0)));
-    let coarse = certify(&d, &CertifyOptions::default(), &|_, _| {})
-        .unwrap()
-        .stats
-        .eps_upper;
-    let fine = certify(&d, &CertifyOptions::default().cover_depth(3), &|_, _| {})
+    let coarse = certify(&d, &CertifyOptions::default()).unwrap().stats.eps_upper;
+    let fine = certify(&d, &CertifyOptions::default().cover_depth(3))
         .unwrap()
         .stats
         .eps_upper;

@@ -17,14 +17,14 @@ fn load(name: &str) -> Diagram {
 }
 
 fn run(d: &Diagram) -> Certificate {
-    certify(d, &CertifyOptions::default(), &|_, _| {}).unwrap()
+    certify(d, &CertifyOptions::default()).unwrap()
 }
 
 /// Every witness and orphan point of a certificate verifies exactly on the diagram, and
 /// the verdict agrees with them.
 fn assert_evidence_verifies(d: &Diagram, c: &Certificate) {
     for w in &c.witnesses {
-        assert!(verify_witness(d, w), "{w:?}");
+        assert!(verify_witness(d, w).is_ok(), "{w:?}");
     }
     for o in &c.orphans {
         assert!(d.nearest_sites(o.point).unwrap().contains(&o.site), "{o:?}");
@@ -73,7 +73,7 @@ fn tensors_near_the_top_of_the_f64_range_are_not_falsely_certified() {
         t_exact: None,
         competitor: 0,
     };
-    assert!(verify_witness(&d, &known));
+    assert!(verify_witness(&d, &known).is_ok());
     let c = run(&d);
     assert!(
         matches!(c.verdict, Verdict::NotStarShaped | Verdict::Orphans),
@@ -83,7 +83,7 @@ fn tensors_near_the_top_of_the_f64_range_are_not_falsely_certified() {
     assert_evidence_verifies(&d, &c);
     // the same regions with tensors divided by 2^1022: the same verdict
     let small = with_tensors_scaled(&d, -1022);
-    assert!(verify_witness(&small, &known));
+    assert!(verify_witness(&small, &known).is_ok());
     assert_eq!(run(&small).verdict, c.verdict);
 }
 
@@ -177,14 +177,14 @@ fn a_tiny_domain_and_huge_coordinates_get_verdicts() {
 #[test]
 fn the_budget_stops_a_run_with_what_is_proven() {
     let d = load("random_dw_pl_1.json");
-    let c = certify(&d, &CertifyOptions::default().max_cells(200), &|_, _| {}).unwrap();
+    let c = certify(&d, &CertifyOptions::default().max_cells(200)).unwrap();
     assert_eq!(c.stats.exhausted, Some(Exhausted::Cells));
     assert!(c.stats.cells <= 200);
     assert!(c.orphans.is_empty(), "a cut-short run proves no orphan");
     assert!(c.stats.eps_upper.is_infinite(), "unexamined cells bound nothing");
     assert_evidence_verifies(&d, &c);
     let net = load("rotating_dw_pl_net160.json");
-    let c = certify(&net, &CertifyOptions::default().time_limit(Duration::ZERO), &|_, _| {}).unwrap();
+    let c = certify(&net, &CertifyOptions::default().time_limit(Duration::ZERO)).unwrap();
     assert_eq!(c.stats.exhausted, Some(Exhausted::Time));
     assert_eq!(c.verdict, Verdict::Undecided);
     assert!(!c.undecided.is_empty());
@@ -233,7 +233,7 @@ fn random_du_wang_diagrams_on_coarse_meshes_are_certified_only_when_a_dense_walk
         };
         let sites = rng.sites(4 + case % 5);
         let d = unit_diagram(Distance::DuWang, sites, metric);
-        let c = certify(&d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap();
+        let c = certify(&d, &CertifyOptions::default().max_depth(8)).unwrap();
         assert_evidence_verifies(&d, &c);
         match c.verdict {
             Verdict::Certified => {
@@ -267,9 +267,9 @@ proptest::proptest! {
         let metric = MetricField::PerSite((0..n).map(|_| rng.tensor(40.0)).collect());
         let d = unit_diagram(Distance::LabelleShewchuk, rng.sites(n), metric);
         let options = CertifyOptions::default().max_depth(6);
-        let c0 = certify(&d, &options, &|_, _| {}).unwrap();
+        let c0 = certify(&d, &options).unwrap();
         let scaled = with_tensors_scaled(&with_coordinates_scaled(&d, coords), tensors);
-        let c = certify(&scaled, &options, &|_, _| {}).unwrap();
+        let c = certify(&scaled, &options).unwrap();
         proptest::prop_assert_eq!(c.verdict, c0.verdict);
         proptest::prop_assert_eq!(c.stats.cells, c0.stats.cells);
         proptest::prop_assert_eq!(c.witnesses.len(), c0.witnesses.len());
@@ -291,7 +291,7 @@ fn at_two_to_the_minus_1000_every_witness_has_an_f64_parameter() {
     assert!(report.violations.len() > 50, "{}", report.violations.len());
     for v in &report.violations {
         assert_eq!(v.witness.t_exact, None, "{v:?}");
-        assert!(verify_witness(&tiny, &v.witness));
+        assert!(verify_witness(&tiny, &v.witness).is_ok());
     }
     let at_one = walk(&base, &jittered_grid(base.domain(), 60, 3), |_| {}).unwrap();
     assert_eq!(at_one.violations.len(), report.violations.len());
@@ -336,7 +336,7 @@ fn mildly_varying_du_wang_fields_on_coarse_meshes_are_certified_only_when_a_dens
         };
         let sites = rng.sites(3 + case % 4);
         let d = unit_diagram(Distance::DuWang, sites, metric);
-        let c = certify(&d, &CertifyOptions::default().max_depth(8), &|_, _| {}).unwrap();
+        let c = certify(&d, &CertifyOptions::default().max_depth(8)).unwrap();
         assert_evidence_verifies(&d, &c);
         if c.verdict == Verdict::Certified {
             *if pl { &mut linear } else { &mut constant } += 1;

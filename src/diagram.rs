@@ -109,6 +109,9 @@ pub struct Diagram {
     metric: MetricField,
     /// Labelle/Shewchuk: the tensor of each site. Empty for Du/Wang.
     site_tensors: Vec<TensorAt>,
+    /// Labelle/Shewchuk: each site tensor's entries as filter leaves
+    /// ([`site_entries`]). Empty for Du/Wang.
+    site_entries: Vec<[Approx; 3]>,
     /// Rigorous bounds over every tensor the field takes (so over the site tensors too).
     field_lambda: (f64, f64),
     /// Per tensor reference, a rigorous lower bound of `lambda_min` (Du/Wang views).
@@ -152,6 +155,7 @@ impl Diagram {
             (Distance::DuWang, _) => Vec::new(),
             (Distance::LabelleShewchuk, _) => ls_site_tensors(&sites, &metric)?,
         };
+        let site_entries = site_tensors.iter().map(site_entries).collect();
         let field_lambda = metric.eigenvalue_bounds();
         let ref_lambda = RefLambda::new(&metric);
         let grid = SiteGrid::new(domain.min, domain.max, &sites);
@@ -161,6 +165,7 @@ impl Diagram {
             sites,
             metric,
             site_tensors,
+            site_entries,
             field_lambda,
             ref_lambda,
             grid,
@@ -199,6 +204,11 @@ impl Diagram {
 
     pub(crate) fn grid(&self) -> &SiteGrid {
         &self.grid
+    }
+
+    /// Labelle/Shewchuk: the entries of site `v`'s tensor as filter leaves.
+    pub(crate) fn site_entries(&self, v: usize) -> &[Approx; 3] {
+        &self.site_entries[v]
     }
 
     /// The Labelle/Shewchuk tensor of site `v`.
@@ -640,4 +650,24 @@ fn ls_site_tensors(sites: &[[f64; 2]], metric: &MetricField) -> Result<Vec<Tenso
         .enumerate()
         .map(|(i, &s)| metric.site_source(i, s).map(TensorAt::new))
         .collect()
+}
+
+/// A tensor's entries `[a, b, c]` as filter leaves: exact for a plain input tensor, and
+/// for an interpolated one the `f64` nearest the exact rational entry, within one ulp
+/// ([`Approx::within_one_ulp`]). Lets filters skip the interpolation's denominator.
+fn site_entries(t: &TensorAt) -> [Approx; 3] {
+    match &t.source {
+        crate::metric::TensorSource::Plain(t) => t.entries().map(|x| <Approx as crate::arith::Scalar>::from_f64(x)),
+        crate::metric::TensorSource::Interpolated { .. } => {
+            let e = t.exact();
+            e.n.map(|n| {
+                let value = match &e.den {
+                    Some(d) => rug::Rational::from(&n.0 / &d.0),
+                    None => n.0,
+                };
+                let x = value.to_f64();
+                Approx::within_one_ulp(x, value == x)
+            })
+        }
+    }
 }

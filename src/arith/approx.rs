@@ -134,6 +134,30 @@ impl Approx {
     }
 }
 
+impl Approx {
+    /// A leaf standing for an exact value `X` of which `x` is an approximation: `x`
+    /// itself when `exact` (`x = X`, error count 0); otherwise `x` must be within one
+    /// ulp of `X`, so `x = X (1 + theta)` with `|theta| <= 2u` when `x` is normal, which
+    /// three rounding factors cover (`(1 - u)^3 <= 1 - 2u`, `(1 + u)^3 >= 1 + 2u`); error
+    /// count 3. When `x` is zero, subnormal or infinite and not exact, the bound is
+    /// unavailable (every sign built on it is uncertain).
+    pub(crate) fn within_one_ulp(x: f64, exact: bool) -> Approx {
+        if exact {
+            Approx::from_f64(x)
+        } else if x.is_normal() && x.abs() >= 2.0 * f64::MIN_POSITIVE {
+            Approx {
+                vm: [x, x.abs()],
+                count: 3,
+            }
+        } else {
+            Approx {
+                vm: [x, f64::INFINITY],
+                count: 3,
+            }
+        }
+    }
+}
+
 /// The permanent of a product below [`MIN_PRODUCT_PERMANENT`]: exactly zero when a
 /// factor is exactly zero, otherwise infinite (the bound is unavailable).
 #[cold]

@@ -12,8 +12,8 @@ use crate::error::InputError;
 use crate::metric::MetricField;
 use crate::predicates::{
     clip_to_triangle, compare_param_value, dw_piece, dw_quadratic_approx, dw_quadratic_exact, dw_sign_at,
-    ls_quadratic_approx, ls_segment_owned, ls_sign_at, ls_vertex_exact, param_approx, param_exact,
-    proven_farther_on_segment, Along, AlongSource, AlongTensor, DipAt, ParamSource, ParamValue, TensorBox,
+    ls_quadratic_approx, ls_sign_at, ls_vertex_exact, param_approx, param_exact, proven_farther_on_segment, Along,
+    AlongSource, AlongTensor, DipAt, LsOwned, ParamSource, ParamValue, TensorBox,
 };
 use crate::site_grid::pruning_radius;
 use rayon::prelude::*;
@@ -305,12 +305,12 @@ fn segment_verdict_with(
                 .map_or(f64::INFINITY, |u| pruning_radius(u, diagram.site_lambda_lo()));
             competitors_into(diagram, v, q, radius, &mut scratch.competitors);
             let competitors = &scratch.competitors;
-            let tv = diagram.site_tensor(v);
             *tested += competitors.len() as u64;
+            // v owns q (the walk's precondition), which LsOwned relies on
+            let segment = LsOwned::new(vp, q, diagram.site_tensor(v), diagram.site_entries(v));
             for &w in competitors {
-                let tw = diagram.site_tensor(w);
-                // v owns q (the walk's precondition), which ls_segment_owned relies on
-                if let Along::Dips(_) = ls_segment_owned(vp, q, tv, diagram.sites()[w], tw) {
+                let (tw, mw) = (diagram.site_tensor(w), diagram.site_entries(w));
+                if let Along::Dips(_) = segment.along(diagram.sites()[w], tw, mw) {
                     let witness = ls_witness(diagram, v, q, w);
                     return SegmentVerdict::Leaves(checked(diagram, witness));
                 }

@@ -17,7 +17,7 @@ pub mod static_filter;
 pub use edge_cover::{edge_cover, EdgeCover};
 mod owned;
 
-pub(crate) use owned::ls_segment_owned;
+pub(crate) use owned::LsOwned;
 
 use crate::arith::{decide, decide_all, decide_staged, Approx, Exact, Scalar, Sign};
 use crate::metric::{interpolate, lift2, ScaledTensor, Tensor, TensorAt, TensorSource};

@@ -8,45 +8,88 @@
 //! are settled by one or two filter signs instead of the six that [`super::ls_segment`]
 //! decides for an arbitrary segment.
 
-use super::forms::{ls_along, Quadratic};
 use super::{ls_segment, same_plain, Along};
 use crate::arith::{filter_sign, is_exact_only, Approx, Scalar, Sign};
-use crate::metric::{lift2, TensorAt};
+use crate::metric::TensorAt;
 
-/// Labelle/Shewchuk: [`ls_segment`] for a sample `q` owned by `v`, that is
-/// `d_v(q) <= d_w(q)` (the caller has proven it exactly).
+/// Labelle/Shewchuk segments `[v, q]` from one site `v` to a sample `q` it owns, that
+/// is `d_v(q) <= d_w(q)` for every competitor `w` (the caller has proven it exactly).
 ///
-/// With `h(t) = a t^2 + b t + c` a positive multiple of `g_vw(v + t (q - v))`
-/// ([`super::forms::ls_along`]), `h(0) = c >= 0` and `h(1) >= 0`. Then `h < 0` somewhere
-/// on `[0, 1]` only if all of these hold: `a > 0` (otherwise `h` is concave and its
-/// minimum is at an end), `b < 0` (otherwise `h` does not decrease from `t = 0` while
-/// `a >= 0`), `2a + b > 0` (otherwise the vertex `-b / (2a)` is at or after `1` and the
-/// minimum on `[0, 1]` is `h(1)`) and `b^2 - 4ac > 0` (otherwise the minimum `h` takes
-/// is `(4ac - b^2) / (4a) >= 0`). The filter tries to refute them one by one; if it
-/// refutes one, the segment stays. Otherwise, and always under
-/// [`crate::arith::with_exact_only`], the answer is [`ls_segment`]'s, so the result is
-/// the same in every case. When both tensors are the same plain input tensor, `a = 0`
-/// identically and the segment stays without any sign.
-///
-/// Ties stay (regions are closed), as in [`ls_segment`]. If `q` is not owned by `v`
-/// the answer may be `Stays` where [`ls_segment`] would say `Dips(DipAt::Upper)`.
-pub(crate) fn ls_segment_owned(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> Along {
-    if is_exact_only() {
-        return ls_segment(v, q, tv, w, tw);
+/// Along the segment `g_vw(v + t e) = a t^2 + b t + c` with `e = q - v`, `f = v - w`,
+/// `a = e^T (Q_w - Q_v) e`, `b = 2 f^T Q_w e` and `c = f^T Q_w f`; `c >= 0` (a squared
+/// distance) and `a + b + c >= 0` (the ownership). Such a quadratic is negative
+/// somewhere on `[0, 1]` only if all of these hold: `a > 0` (otherwise it is concave
+/// and its minimum on `[0, 1]` is at an end), `b < 0` (otherwise it does not decrease
+/// from `t = 0` while `a >= 0`), `2a + b > 0` (otherwise the vertex `-b / (2a)` is at
+/// or after `1` and the minimum is at `t = 1`) and `b^2 - 4ac > 0` (otherwise the
+/// minimum value `(4ac - b^2) / (4a)` is nonnegative). [`LsOwned::along`] tries to
+/// refute them one by one with the filter, on the entries of the site tensors as filter
+/// leaves (exact, or within one ulp of an interpolated tensor's exact entries, see
+/// `Diagram`'s site entries). If it refutes one, the segment stays; otherwise, and
+/// always under [`crate::arith::with_exact_only`], the answer is [`ls_segment`]'s, so
+/// the result is the same in every case. When both tensors are the same plain input
+/// tensor, `a = 0` identically and the segment stays without any sign. Ties stay
+/// (regions are closed), as in [`ls_segment`].
+pub(crate) struct LsOwned<'a> {
+    v: [f64; 2],
+    q: [f64; 2],
+    tv: &'a TensorAt,
+    /// `e = q - v`.
+    e: [Approx; 2],
+    /// `e^T Q_v e`.
+    ev: Approx,
+}
+
+/// `x^T Q y` for a tensor `[a, b, c]`.
+#[inline(always)]
+fn bilinear(m: &[Approx; 3], x: &[Approx; 2], y: &[Approx; 2]) -> Approx {
+    let qy = [
+        m[0].mul(&y[0]).add(&m[1].mul(&y[1])),
+        m[1].mul(&y[0]).add(&m[2].mul(&y[1])),
+    ];
+    x[0].mul(&qy[0]).add(&x[1].mul(&qy[1]))
+}
+
+#[inline(always)]
+fn diff(x: [f64; 2], y: [f64; 2]) -> [Approx; 2] {
+    [0, 1].map(|k| Approx::from_f64(x[k]).sub(&Approx::from_f64(y[k])))
+}
+
+impl<'a> LsOwned<'a> {
+    /// The segment from site `v` (tensor `tv`, entries `mv`) to the sample `q`.
+    pub(crate) fn new(v: [f64; 2], q: [f64; 2], tv: &'a TensorAt, mv: &[Approx; 3]) -> LsOwned<'a> {
+        let e = diff(q, v);
+        let ev = bilinear(mv, &e, &e);
+        LsOwned { v, q, tv, e, ev }
     }
-    if same_plain(tv, tw) {
-        return Along::Stays;
-    }
-    let h: Quadratic<Approx> = ls_along(&lift2(v), &lift2(q), &tv.fast, &lift2(w), &tw.fast, false);
-    let at_most_zero = |x: Approx| matches!(filter_sign(|| x), Some(Sign::Negative | Sign::Zero));
-    let refuted = at_most_zero(h.b.neg())
-        || at_most_zero(h.a)
-        || at_most_zero(h.a.double().add(&h.b))
-        || at_most_zero(h.discriminant());
-    if refuted {
-        Along::Stays
-    } else {
-        ls_segment(v, q, tv, w, tw)
+
+    /// [`ls_segment`] for competitor `w` (tensor `tw`, entries `mw`), given that `v`
+    /// owns `q`. If `v` does not own `q` the answer may be `Stays` where
+    /// [`ls_segment`] would say `Dips(DipAt::Upper)`.
+    pub(crate) fn along(&self, w: [f64; 2], tw: &TensorAt, mw: &[Approx; 3]) -> Along {
+        if is_exact_only() {
+            return ls_segment(self.v, self.q, self.tv, w, tw);
+        }
+        if same_plain(self.tv, tw) {
+            return Along::Stays;
+        }
+        let at_most_zero = |x: Approx| matches!(filter_sign(|| x), Some(Sign::Negative | Sign::Zero));
+        let f = diff(self.v, w);
+        // b / 2 = f^T Q_w e
+        let half_b = bilinear(mw, &f, &self.e);
+        if at_most_zero(half_b.neg()) {
+            return Along::Stays;
+        }
+        let a = bilinear(mw, &self.e, &self.e).sub(&self.ev);
+        // (2a + b) / 2 = a + b / 2, and (b^2 - 4ac) / 4 = (b / 2)^2 - ac
+        if at_most_zero(a) || at_most_zero(a.add(&half_b)) {
+            return Along::Stays;
+        }
+        let c = bilinear(mw, &f, &f);
+        if at_most_zero(half_b.square().sub(&a.mul(&c))) {
+            return Along::Stays;
+        }
+        ls_segment(self.v, self.q, self.tv, w, tw)
     }
 }
 
@@ -56,6 +99,12 @@ mod tests {
     use crate::metric::{Tensor, TensorSource};
     use crate::predicates::gap_sign;
     use crate::samples::SplitMix64;
+
+    /// The entries as exact leaves, or (`rounded`) as leaves within one ulp, as an
+    /// interpolated tensor's are (exact values are trivially within one ulp).
+    fn entries(t: &TensorAt, rounded: bool) -> [Approx; 3] {
+        t.exact().n.map(|x| Approx::within_one_ulp(x.to_f64(), !rounded))
+    }
 
     fn tensor(rng: &mut SplitMix64, ratio: f64) -> TensorAt {
         let (l1, l2, th) = (
@@ -90,7 +139,9 @@ mod tests {
                 continue;
             }
             let general = ls_segment(v, q, &tv, w, &tw);
-            assert_eq!(ls_segment_owned(v, q, &tv, w, &tw), general, "case {case}");
+            let owned =
+                LsOwned::new(v, q, &tv, &entries(&tv, case % 2 == 1)).along(w, &tw, &entries(&tw, case % 2 == 1));
+            assert_eq!(owned, general, "case {case}");
             match general {
                 Along::Stays => stays += 1,
                 Along::Dips(_) => dips += 1,

@@ -135,24 +135,23 @@ impl Approx {
 }
 
 impl Approx {
-    /// A leaf standing for an exact value `X` of which `x` is an approximation: `x`
-    /// itself when `exact` (`x = X`, error count 0); otherwise `x` must be within one
-    /// ulp of `X`, so `x = X (1 + theta)` with `|theta| <= 2u` when `x` is normal, which
-    /// three rounding factors cover (`(1 - u)^3 <= 1 - 2u`, `(1 + u)^3 >= 1 + 2u`); error
-    /// count 3. When `x` is zero, subnormal or infinite and not exact, the bound is
-    /// unavailable (every sign built on it is uncertain).
-    pub(crate) fn within_one_ulp(x: f64, exact: bool) -> Approx {
-        if exact {
+    /// A leaf standing for an exact value `X` within `ulps` ulps of `x`:
+    /// `|X - x| <= ulps * ulp(x)`, with `ulp(x)` the spacing of `f64`s at `|x|`. With
+    /// `ulps = 0` it is `x` itself (error count 0). Otherwise `x` must be normal; then
+    /// `|X - x| <= 2 k u |x| <= 2 k u (|X| + |X - x|)` for `k = ulps`, so
+    /// `|X - x| <= (2k + 1) u |X|` while `2ku <= 1/(2k + 1)`, which `2k + 2` rounding
+    /// factors cover (`(1 - u)^(2k+2) <= 1 - (2k + 1) u` there): error count `2k + 2`.
+    /// When `x` is not exact and is infinite or below [`MIN_PRODUCT_PERMANENT`] in
+    /// magnitude (where bounds are unavailable anyway), or `ulps` exceeds 2^20, the bound
+    /// is unavailable (every sign built on it is uncertain).
+    pub(crate) fn within_ulps(x: f64, ulps: u32) -> Approx {
+        if ulps == 0 {
             Approx::from_f64(x)
-        } else if x.is_normal() && x.abs() >= 2.0 * f64::MIN_POSITIVE {
-            Approx {
-                vm: [x, x.abs()],
-                count: 3,
-            }
         } else {
+            let usable = x.is_normal() && x.abs() >= MIN_PRODUCT_PERMANENT && ulps <= 1 << 20;
             Approx {
-                vm: [x, f64::INFINITY],
-                count: 3,
+                vm: [x, if usable { x.abs() } else { f64::INFINITY }],
+                count: 2 * ulps + 2,
             }
         }
     }
@@ -252,6 +251,43 @@ mod tests {
             2f64.powi(-1074) / 2.0,
             UNIT_ROUNDOFF * UNIT_ROUNDOFF * MIN_PRODUCT_PERMANENT
         );
+    }
+
+    /// A leaf within `k` ulps encloses its exact value, alone and in products and sums,
+    /// at the worst place: `X` exactly `k` ulps from `x`, at binade edges too.
+    #[test]
+    fn leaves_within_ulps_enclose_their_exact_values() {
+        use crate::arith::Exact;
+        use rug::Rational;
+        // an unavailable bound (an underflowed product) claims nothing
+        let encloses = |a: &Approx, exact: &Rational| {
+            a.error_bound().is_none_or(|e| {
+                let diff = Rational::from(exact - Exact::from_f64(a.value()).0).abs();
+                diff <= Exact::from_f64(e).0
+            })
+        };
+        for x in [1.0, 1.5, 2.0f64.next_down(), 3.0e-290, -7.25e200, 1.0 / 3.0] {
+            for k in [1u32, 2, 7, 1000] {
+                let ulp = x.abs().next_up() - x.abs();
+                for sign in [-1.0, 1.0] {
+                    // X = x + sign k ulp, exactly
+                    let exact = Exact::from_f64(x).0 + Exact::from_f64(sign * ulp).0 * k;
+                    let leaf = Approx::within_ulps(x, k);
+                    assert!(
+                        leaf.error_bound().is_some() && encloses(&leaf, &exact),
+                        "{x} {k} {sign}"
+                    );
+                    let y = Approx::from_f64(0.75);
+                    let prod = leaf.mul(&leaf).add(&y);
+                    let exact_prod = Rational::from(&exact * &exact) + Exact::from_f64(0.75).0;
+                    assert!(encloses(&prod, &exact_prod), "{x} {k} {sign}");
+                }
+            }
+        }
+        assert!(Approx::within_ulps(1e-310, 1).error_bound().is_none());
+        assert!(Approx::within_ulps(3e-300, 1).error_bound().is_none());
+        assert!(Approx::within_ulps(0.0, 1).error_bound().is_none());
+        assert_eq!(Approx::within_ulps(0.0, 0).certain_sign(), Some(Sign::Zero));
     }
 
     #[test]

@@ -262,7 +262,7 @@ mod tests {
         // an unavailable bound (an underflowed product) claims nothing
         let encloses = |a: &Approx, exact: &Rational| {
             a.error_bound().is_none_or(|e| {
-                let diff = Rational::from(exact - Exact::from_f64(a.value()).0).abs();
+                let diff = (exact - Exact::from_f64(a.value()).0).abs();
                 diff <= Exact::from_f64(e).0
             })
         };

@@ -12,8 +12,8 @@ use crate::error::InputError;
 use crate::metric::MetricField;
 use crate::predicates::{
     clip_to_triangle, compare_param_value, dw_piece, dw_quadratic_approx, dw_quadratic_exact, dw_sign_at,
-    ls_quadratic_approx, ls_sign_at, ls_vertex_exact, param_approx, param_exact, proven_farther_on_segment, Along,
-    AlongSource, AlongTensor, DipAt, LsOwned, ParamSource, ParamValue, TensorBox,
+    ls_quadratic_approx, ls_sign_at, ls_vertex_exact, param_approx, param_exact, Along, AlongSource, AlongTensor,
+    DipAt, FartherOnSegment, LsOwned, ParamSource, ParamValue, TensorBox,
 };
 use crate::site_grid::pruning_radius;
 use rayon::prelude::*;
@@ -318,21 +318,29 @@ fn segment_verdict_with(
             SegmentVerdict::Inside
         }
         Distance::DuWang => {
-            let (pieces, bounds) = pieces(diagram, vp, q);
+            let (triangles, bounds) = triangles_met(diagram, vp, q);
             competitors_into(diagram, v, q, dw_radius(vp, q, bounds), &mut scratch.competitors);
             let competitors = &scratch.competitors;
             let edge_union = matches!(diagram.metric(), MetricField::PiecewiseConstant(_));
             // a piecewise-linear field: prune competitors proven farther on the whole
             // segment, whose pieces would each cost a quadratic's signs (under a constant
             // tensor a piece costs one or two signs, less than the filter)
-            let competitors: Vec<usize> = match tensor_hull(diagram, &pieces).and_then(|h| TensorBox::new(&h)) {
-                Some(hull) => competitors
-                    .iter()
-                    .copied()
-                    .filter(|&w| !proven_farther_on_segment(&hull, vp, q, diagram.sites()[w]))
-                    .collect(),
+            let competitors: Vec<usize> = match tensor_hull(diagram, &triangles).and_then(|h| TensorBox::new(&h)) {
+                Some(hull) => {
+                    let farther = FartherOnSegment::new(&hull, vp, q);
+                    competitors
+                        .iter()
+                        .copied()
+                        .filter(|&w| !farther.proven(diagram.sites()[w]))
+                        .collect()
+                }
                 None => competitors.clone(),
             };
+            if competitors.is_empty() {
+                // every site is proven farther at every point of the segment
+                return SegmentVerdict::Inside;
+            }
+            let pieces = pieces(diagram, vp, q, triangles);
             *tested += competitors.len() as u64;
             for &w in &competitors {
                 let wp = diagram.sites()[w];
@@ -392,7 +400,7 @@ fn competitors(diagram: &Diagram, v: usize, q: [f64; 2]) -> Vec<usize> {
         Distance::LabelleShewchuk => diagram
             .distance_upper(&crate::diagram::View::PerSite, q, v)
             .map_or(f64::INFINITY, |u| pruning_radius(u, diagram.site_lambda_lo())),
-        Distance::DuWang => dw_radius(vp, q, pieces(diagram, vp, q).1),
+        Distance::DuWang => dw_radius(vp, q, triangles_met(diagram, vp, q).1),
     };
     competitors_into(diagram, v, q, radius, &mut out);
     out
@@ -432,52 +440,60 @@ fn competitors_into(diagram: &Diagram, v: usize, q: [f64; 2], radius: f64, out: 
 /// An entrywise interval enclosure of every tensor a piecewise-linear field takes on
 /// the segment: the hull of the corner tensors of the triangles it crosses (each tensor
 /// on a triangle is a convex combination of its corners'). `None` for other fields.
-fn tensor_hull(diagram: &Diagram, pieces: &[Piece]) -> Option<[Interval; 3]> {
+fn tensor_hull(diagram: &Diagram, triangles: &[usize]) -> Option<[Interval; 3]> {
     let union = |a: [Interval; 3], b: [Interval; 3]| [0, 1, 2].map(|k| a[k].union(&b[k]));
     match diagram.metric() {
-        MetricField::PiecewiseLinear(f) => pieces
+        MetricField::PiecewiseLinear(f) => triangles
             .iter()
-            .filter_map(|p| p.triangle)
-            .flat_map(|t| f.corner_tensors(t))
+            .flat_map(|&t| f.corner_tensors(t))
             .map(|t| t.lift::<Interval>())
             .reduce(union),
         _ => None,
     }
 }
 
-/// The pieces of `[v, q]` on which the Du/Wang metric is a single polynomial, and
+/// The mesh triangles whose closure meets `[v, q]` (none for a uniform field), and
 /// rigorous bounds `(lo, hi)` on the eigenvalues of every tensor that applies somewhere
-/// on the segment (over every triangle whose closure meets it, so the closure
-/// semantics at edges and vertices are covered).
-fn pieces(diagram: &Diagram, v: [f64; 2], q: [f64; 2]) -> (Vec<Piece>, (f64, f64)) {
-    let (mesh, constant) = match diagram.metric() {
-        MetricField::Uniform(t) => {
-            let piece = Piece {
-                tensor: AlongTensor::new(AlongSource::Constant(*t)),
-                lo: ParamSource::Zero,
-                hi: ParamSource::One,
-                triangle: None,
-                on_edge: false,
-            };
-            return (vec![piece], diagram.triangle_eigenvalue_bounds(None));
-        }
-        MetricField::PiecewiseConstant(f) => (f.mesh(), true),
-        MetricField::PiecewiseLinear(f) => (f.mesh(), false),
-        MetricField::PerSite(_) => {
-            unreachable!("per-site metrics are rejected for Du/Wang: this is a bug in orphanfree")
-        }
+/// on the segment: over those triangles, so the closure semantics at edges and
+/// vertices are covered.
+fn triangles_met(diagram: &Diagram, v: [f64; 2], q: [f64; 2]) -> (Vec<usize>, (f64, f64)) {
+    let Some(mesh) = diagram.metric().mesh() else {
+        return (Vec::new(), diagram.triangle_eigenvalue_bounds(None));
     };
     let triangles = mesh.triangles_along(v, q);
     let bounds = triangles
         .iter()
         .map(|&t| diagram.triangle_eigenvalue_bounds(Some(t)))
         .fold((f64::INFINITY, 0.0f64), |(lo, hi), (l, h)| (lo.min(l), hi.max(h)));
-    let pieces = triangles
+    (triangles, bounds)
+}
+
+/// The pieces of `[v, q]` on which the Du/Wang metric is a single polynomial, given
+/// the triangles that meet it ([`triangles_met`]).
+fn pieces(diagram: &Diagram, v: [f64; 2], q: [f64; 2], triangles: Vec<usize>) -> Vec<Piece> {
+    let mesh = match diagram.metric() {
+        MetricField::Uniform(t) => {
+            return vec![Piece {
+                tensor: AlongTensor::new(AlongSource::Constant(*t)),
+                lo: ParamSource::Zero,
+                hi: ParamSource::One,
+                triangle: None,
+                on_edge: false,
+            }];
+        }
+        MetricField::PiecewiseConstant(f) => f.mesh(),
+        MetricField::PiecewiseLinear(f) => f.mesh(),
+        MetricField::PerSite(_) => {
+            unreachable!("per-site metrics are rejected for Du/Wang: this is a bug in orphanfree")
+        }
+    };
+    triangles
         .into_iter()
         .filter_map(|t| {
             let corners = mesh.triangle_corners(t);
+            let c = clip_to_triangle(v, q, &corners)?;
             let source = match diagram.metric() {
-                MetricField::PiecewiseConstant(f) if constant => AlongSource::Constant(*f.tensor(t)),
+                MetricField::PiecewiseConstant(f) => AlongSource::Constant(*f.tensor(t)),
                 MetricField::PiecewiseLinear(f) => AlongSource::Linear {
                     corners,
                     tensors: f.corner_tensors(t),
@@ -486,7 +502,7 @@ fn pieces(diagram: &Diagram, v: [f64; 2], q: [f64; 2]) -> (Vec<Piece>, (f64, f64
                 },
                 _ => unreachable!("a mesh field: this is a bug in orphanfree"),
             };
-            clip_to_triangle(v, q, &corners).map(|c| Piece {
+            Some(Piece {
                 tensor: AlongTensor::new(source),
                 lo: c.lo,
                 hi: c.hi,
@@ -494,8 +510,7 @@ fn pieces(diagram: &Diagram, v: [f64; 2], q: [f64; 2]) -> (Vec<Piece>, (f64, f64
                 on_edge: c.on_edge,
             })
         })
-        .collect();
-    (pieces, bounds)
+        .collect()
 }
 
 fn ls_witness(diagram: &Diagram, v: usize, q: [f64; 2], w: usize) -> Witness {
@@ -598,6 +613,7 @@ fn dw_witness(v: usize, q: [f64; 2], w: usize, wp: [f64; 2], vp: [f64; 2], piece
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::predicates::proven_farther_on_segment;
     use crate::{Domain, Mesh, PiecewiseLinear, Tensor};
 
     fn rng(state: &mut u64) -> f64 {
@@ -634,8 +650,9 @@ mod tests {
                 if vp == q {
                     continue;
                 }
-                let (pieces, _) = pieces(&d, vp, q);
-                let hull = tensor_hull(&d, &pieces).expect("a piecewise-linear field has a hull");
+                let triangles = triangles_met(&d, vp, q).0;
+                let hull = tensor_hull(&d, &triangles).expect("a piecewise-linear field has a hull");
+                let pieces = pieces(&d, vp, q, triangles);
                 let hull = TensorBox::new(&hull).expect("finite tensors");
                 for w in competitors(&d, v, q) {
                     let wp = d.sites()[w];

@@ -17,7 +17,7 @@ pub mod static_filter;
 pub use edge_cover::{edge_cover, EdgeCover};
 mod owned;
 
-pub(crate) use owned::LsOwned;
+pub(crate) use owned::{FartherOnSegment, LsOwned};
 
 use crate::arith::{decide, decide_all, decide_staged, Approx, Exact, Scalar, Sign};
 use crate::metric::{interpolate, lift2, ScaledTensor, Tensor, TensorAt, TensorSource};
@@ -671,34 +671,7 @@ impl TensorBox {
 /// exact one). Both lower bounds are evaluated with the rigorous `f64` filter
 /// ([`Approx`]); an uncertain sign proves nothing.
 pub fn proven_farther_on_segment(tensors: &TensorBox, v: [f64; 2], q: [f64; 2], w: [f64; 2]) -> bool {
-    let a = Approx::from_f64;
-    let diff = |x: f64, y: f64| (a(x).sub(&a(y)), x >= y);
-    let [(fx, fxp), (fy, fyp)] = [diff(v[0], w[0]), diff(v[1], w[1])];
-    let [(ex, exp), (ey, eyp)] = [diff(q[0], v[0]), diff(q[1], v[1])];
-    let abs = |x: &Approx, nonnegative: bool| if nonnegative { *x } else { x.neg() };
-    let (fa, ea) = ([abs(&fx, fxp), abs(&fy, fyp)], [abs(&ex, exp), abs(&ey, eyp)]);
-    let [q0, q1, q2] = tensors.mid.map(a);
-    let [r0, r1, r2] = tensors.rad.map(a);
-    // x^T Q y at the midpoint, and sum_k rad_k |coefficient_k| from upper bounds xa, ya
-    let at_mid = |x: &[Approx; 2], y: &[Approx; 2]| {
-        q0.mul(&x[0].mul(&y[0]))
-            .add(&q1.mul(&x[0].mul(&y[1]).add(&x[1].mul(&y[0]))))
-            .add(&q2.mul(&x[1].mul(&y[1])))
-    };
-    let spread = |xa: &[Approx; 2], ya: &[Approx; 2]| {
-        r0.mul(&xa[0].mul(&ya[0]))
-            .add(&r1.mul(&xa[0].mul(&ya[1]).add(&xa[1].mul(&ya[0]))))
-            .add(&r2.mul(&xa[1].mul(&ya[1])))
-    };
-    let f = [fx, fy];
-    let c = at_mid(&f, &f).sub(&spread(&fa, &fa));
-    if c.certain_sign() != Some(Sign::Positive) {
-        return false;
-    }
-    // m = f + 2 e, and |m_k| <= |f_k| + 2 |e_k|
-    let m = [fx.add(&ex.double()), fy.add(&ey.double())];
-    let ma = [fa[0].add(&ea[0].double()), fa[1].add(&ea[1].double())];
-    at_mid(&f, &m).sub(&spread(&fa, &ma)).certain_sign() == Some(Sign::Positive)
+    FartherOnSegment::new(tensors, v, q).proven(w)
 }
 
 #[cfg(test)]

@@ -93,6 +93,63 @@ impl<'a> LsOwned<'a> {
     }
 }
 
+/// [`super::proven_farther_on_segment`] for many competitors of one segment: the
+/// segment's terms (`e`, `|e|`, the box's midpoint and radii) are formed once.
+pub(crate) struct FartherOnSegment {
+    v: [f64; 2],
+    /// `2e` and its absolute value `2|e|` (exact doublings of the rounded `e = q - v`;
+    /// the sign of a rounded difference is the exact one's).
+    e2: [Approx; 2],
+    e2_abs: [Approx; 2],
+    mid: [Approx; 3],
+    rad: [Approx; 3],
+}
+
+/// `x^T Q y` at the box's midpoint, and `sum_k rad_k |coefficient_k|` from upper bounds
+/// `xa`, `ya` of `|x|`, `|y|`.
+#[inline(always)]
+fn form(m: &[Approx; 3], x: &[Approx; 2], y: &[Approx; 2]) -> Approx {
+    m[0].mul(&x[0].mul(&y[0]))
+        .add(&m[1].mul(&x[0].mul(&y[1]).add(&x[1].mul(&y[0]))))
+        .add(&m[2].mul(&x[1].mul(&y[1])))
+}
+
+/// A rounded difference and its absolute value (exact: a negation).
+#[inline(always)]
+fn signed_diff(x: f64, y: f64) -> (Approx, Approx) {
+    let d = Approx::from_f64(x).sub(&Approx::from_f64(y));
+    (d, if x >= y { d } else { d.neg() })
+}
+
+impl FartherOnSegment {
+    /// The segment `[v, q]` under the tensors of `tensors`.
+    pub(crate) fn new(tensors: &super::TensorBox, v: [f64; 2], q: [f64; 2]) -> FartherOnSegment {
+        let [(ex, exa), (ey, eya)] = [signed_diff(q[0], v[0]), signed_diff(q[1], v[1])];
+        FartherOnSegment {
+            v,
+            e2: [ex.double(), ey.double()],
+            e2_abs: [exa.double(), eya.double()],
+            mid: tensors.mid.map(Approx::from_f64),
+            rad: tensors.rad.map(Approx::from_f64),
+        }
+    }
+
+    /// Whether `w` is proven strictly farther than `v` on the whole segment (see
+    /// [`super::proven_farther_on_segment`]).
+    pub(crate) fn proven(&self, w: [f64; 2]) -> bool {
+        let [(fx, fxa), (fy, fya)] = [signed_diff(self.v[0], w[0]), signed_diff(self.v[1], w[1])];
+        let (f, fa) = ([fx, fy], [fxa, fya]);
+        let c = form(&self.mid, &f, &f).sub(&form(&self.rad, &fa, &fa));
+        if c.certain_sign() != Some(Sign::Positive) {
+            return false;
+        }
+        // m = f + 2 e, and |m_k| <= |f_k| + 2 |e_k|
+        let m = [fx.add(&self.e2[0]), fy.add(&self.e2[1])];
+        let ma = [fxa.add(&self.e2_abs[0]), fya.add(&self.e2_abs[1])];
+        form(&self.mid, &f, &m).sub(&form(&self.rad, &fa, &ma)).certain_sign() == Some(Sign::Positive)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

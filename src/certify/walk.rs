@@ -322,9 +322,8 @@ fn segment_verdict_with(
             competitors_into(diagram, v, q, dw_radius(vp, q, bounds), &mut scratch.competitors);
             let competitors = &scratch.competitors;
             let edge_union = matches!(diagram.metric(), MetricField::PiecewiseConstant(_));
-            // a piecewise-linear field: prune competitors proven farther on the whole
-            // segment, whose pieces would each cost a quadratic's signs (under a constant
-            // tensor a piece costs one or two signs, less than the filter)
+            // prune competitors proven farther on the whole segment under the hull of
+            // the tensors met, before any piece is built
             let competitors: Vec<usize> = match tensor_hull(diagram, &triangles).and_then(|h| TensorBox::new(&h)) {
                 Some(hull) => {
                     let farther = FartherOnSegment::new(&hull, vp, q);
@@ -437,9 +436,13 @@ fn competitors_into(diagram: &Diagram, v: usize, q: [f64; 2], radius: f64, out: 
     }
 }
 
-/// An entrywise interval enclosure of every tensor a piecewise-linear field takes on
-/// the segment: the hull of the corner tensors of the triangles it crosses (each tensor
-/// on a triangle is a convex combination of its corners'). `None` for other fields.
+/// An entrywise interval enclosure of every tensor a mesh field takes on the segment:
+/// the hull of the tensors of the triangles it meets (piecewise-linear: their corner
+/// tensors, since each tensor on a triangle is a convex combination of its corners').
+/// `None` for a uniform field. Under closure semantics (several tensors at an edge
+/// point) pruning stays sound: if `w` is farther than `v` under every tensor at `p`, it
+/// is under the one that minimises `d_w(p)`, and `d_v(p)` is at most `v`'s distance
+/// under that tensor.
 fn tensor_hull(diagram: &Diagram, triangles: &[usize]) -> Option<[Interval; 3]> {
     let union = |a: [Interval; 3], b: [Interval; 3]| [0, 1, 2].map(|k| a[k].union(&b[k]));
     match diagram.metric() {
@@ -448,6 +451,7 @@ fn tensor_hull(diagram: &Diagram, triangles: &[usize]) -> Option<[Interval; 3]> 
             .flat_map(|&t| f.corner_tensors(t))
             .map(|t| t.lift::<Interval>())
             .reduce(union),
+        MetricField::PiecewiseConstant(f) => triangles.iter().map(|&t| f.tensor(t).lift::<Interval>()).reduce(union),
         _ => None,
     }
 }
@@ -624,8 +628,9 @@ mod tests {
     }
 
     /// Pruning never drops a competitor the brute-force walk needs: every competitor
-    /// that `farther_on_segment` drops stays farther on every piece of the segment, as
-    /// the exact piece predicate decides, on random anisotropic fields.
+    /// that `proven_farther_on_segment` drops stays farther on every piece of the
+    /// segment, as the exact piece predicate decides, on random anisotropic
+    /// piecewise-linear and piecewise-constant fields.
     #[test]
     fn pruned_competitors_never_dip_on_any_piece() {
         let mut s = 7u64;
@@ -633,14 +638,22 @@ mod tests {
         for case in 0..12 {
             let k = 1 + case % 3;
             let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], k, k).unwrap();
-            let tensors = (0..mesh.vertices().len())
+            let tensors: Vec<Tensor> = (0..mesh.vertices().len())
                 .map(|_| {
                     let (l1, l2, th) = (1.0 + 30.0 * rng(&mut s), 1.0 + 3.0 * rng(&mut s), 3.2 * rng(&mut s));
                     let (c, n) = (th.cos(), th.sin());
                     Tensor::new(l1 * c * c + l2 * n * n, (l1 - l2) * c * n, l1 * n * n + l2 * c * c).unwrap()
                 })
                 .collect();
-            let metric = MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap());
+            let metric = if case % 2 == 0 {
+                MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap())
+            } else {
+                // a piecewise-constant field: each triangle takes its first corner's tensor
+                let per_triangle = (0..mesh.num_triangles())
+                    .map(|t| tensors[mesh.triangle(t)[0]])
+                    .collect();
+                MetricField::PiecewiseConstant(crate::PiecewiseConstant::new(mesh, per_triangle).unwrap())
+            };
             let sites: Vec<[f64; 2]> = (0..20).map(|_| [rng(&mut s), rng(&mut s)]).collect();
             let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
             for _ in 0..200 {
@@ -651,7 +664,7 @@ mod tests {
                     continue;
                 }
                 let triangles = triangles_met(&d, vp, q).0;
-                let hull = tensor_hull(&d, &triangles).expect("a piecewise-linear field has a hull");
+                let hull = tensor_hull(&d, &triangles).expect("a mesh field has a hull");
                 let pieces = pieces(&d, vp, q, triangles);
                 let hull = TensorBox::new(&hull).expect("finite tensors");
                 for w in competitors(&d, v, q) {

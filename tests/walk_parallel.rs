@@ -445,3 +445,49 @@ fn pruning_never_drops_a_competitor_the_unpruned_walk_needs() {
         "{violations} violating samples; piecewise-linear Du/Wang: {closer} closer competitors, {pruned} pruned"
     );
 }
+
+/// The walk's own switch for pruning (`certify::with_no_pruning`: every site a
+/// competitor, no bound, no shortcut) gives the same report, witnesses included, on
+/// every metric kind and both distances, on one thread and on several.
+#[test]
+fn the_walk_equals_its_unpruned_run_witness_for_witness() {
+    let mut s = 5u64;
+    let mut all = diagrams();
+    let mesh = grid_mesh(3);
+    let ls = Distance::LabelleShewchuk;
+    let sites = |s: &mut u64| (0..25).map(|_| [rng(s), rng(s)]).collect::<Vec<_>>();
+    let pl: Vec<Tensor> = (0..mesh.vertices().len()).map(|_| tensor(&mut s, 40.0)).collect();
+    let pc: Vec<Tensor> = (0..mesh.num_triangles()).map(|_| tensor(&mut s, 40.0)).collect();
+    all.push(unit_diagram(
+        ls,
+        sites(&mut s),
+        MetricField::Uniform(tensor(&mut s, 40.0)),
+    ));
+    all.push(unit_diagram(
+        ls,
+        sites(&mut s),
+        MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh.clone(), pl).unwrap()),
+    ));
+    all.push(unit_diagram(
+        Distance::DuWang,
+        sites(&mut s),
+        MetricField::PiecewiseConstant(PiecewiseConstant::new(mesh, pc).unwrap()),
+    ));
+    let mut violated = 0;
+    for d in &all {
+        let samples = jittered_grid(d.domain(), 24, 3);
+        let pruned = walk_on(2, d, &samples);
+        // the switch is read on the thread that calls walk, so it goes inside install
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        let unpruned = pool.install(|| orphanfree::certify::with_no_pruning(|| walk(d, &samples, |_| {}).unwrap()));
+        assert_eq!(pruned.violations, unpruned.violations);
+        assert_eq!(pruned.segments, unpruned.segments);
+        // every other site was decided as a competitor of every segment
+        assert!(unpruned.competitors > pruned.competitors);
+        violated += usize::from(!pruned.no_violation());
+    }
+    assert!(
+        violated >= 3,
+        "the test must see violations: {violated} diagrams had some"
+    );
+}

@@ -22,5 +22,5 @@ pub use budget::Exhausted;
 pub use certificate::{certify, Certificate, CertifyStats, Verdict};
 pub use options::CertifyOptions;
 pub use orphans::Orphan;
-pub use walk::{walk, walk_stream, SegmentVerdict, Violation, WalkReport, WalkSummary};
+pub use walk::{walk, walk_stream, with_no_pruning, SegmentVerdict, Violation, WalkReport, WalkSummary};
 pub use witness::{verify_witness, Witness, WitnessRejected};

@@ -12,8 +12,8 @@ use crate::error::InputError;
 use crate::metric::MetricField;
 use crate::predicates::{
     clip_to_triangle, compare_param_value, dw_piece, dw_quadratic_approx, dw_quadratic_exact, dw_sign_at,
-    ls_quadratic_approx, ls_sign_at, ls_vertex_exact, param_approx, param_exact, Along, AlongSource, AlongTensor,
-    DipAt, FartherOnSegment, LsOwned, ParamSource, ParamValue, TensorBox,
+    ls_quadratic_approx, ls_segment, ls_sign_at, ls_vertex_exact, param_approx, param_exact, Along, AlongSource,
+    AlongTensor, DipAt, FartherOnSegment, LsOwned, ParamSource, ParamValue, TensorBox,
 };
 use crate::site_grid::pruning_radius;
 use rayon::prelude::*;
@@ -61,6 +61,35 @@ struct Piece {
     /// Closed triangle containing the piece (`None` for a uniform metric).
     triangle: Option<usize>,
     on_edge: bool,
+}
+
+thread_local! {
+    static NO_PRUNING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f` with the walk's pruning switched off on this thread and on the walk's
+/// worker threads: every other site is a competitor of every segment, no competitor is
+/// dropped by a bound, and no shortcut (uniform fields, one-sided tests) is taken; the
+/// same exact predicates then decide. A test oracle for the pruning: the report must be
+/// the same (the test of it is in `tests/walk_parallel.rs`).
+#[doc(hidden)]
+pub fn with_no_pruning<R>(f: impl FnOnce() -> R) -> R {
+    let before = NO_PRUNING.with(|c| c.replace(true));
+    let out = f();
+    NO_PRUNING.with(|c| c.set(before));
+    out
+}
+
+fn no_pruning() -> bool {
+    NO_PRUNING.with(|c| c.get())
+}
+
+fn with_no_pruning_if<R>(on: bool, f: impl FnOnce() -> R) -> R {
+    if on {
+        with_no_pruning(f)
+    } else {
+        f()
+    }
 }
 
 /// Samples per parallel task of [`walk`].
@@ -208,7 +237,7 @@ where
     B: AsRef<[[f64; 2]]>,
     E: From<InputError>,
 {
-    let exact_only = is_exact_only();
+    let (exact_only, unpruned) = (is_exact_only(), no_pruning());
     let mut summary = WalkSummary {
         samples: 0,
         segments: 0,
@@ -235,7 +264,11 @@ where
         let parts: Vec<ChunkReport> = batch
             .par_chunks(CHUNK)
             .enumerate()
-            .map(|(c, chunk)| with_exact_only_if(exact_only, || walk_chunk(diagram, chunk, first + c * CHUNK)))
+            .map(|(c, chunk)| {
+                with_exact_only_if(exact_only, || {
+                    with_no_pruning_if(unpruned, || walk_chunk(diagram, chunk, first + c * CHUNK))
+                })
+            })
             .collect();
         for part in parts {
             summary.segments += part.segments;
@@ -290,7 +323,8 @@ fn segment_verdict_with(
     if vp == q {
         return SegmentVerdict::Inside;
     }
-    if matches!(diagram.metric(), MetricField::Uniform(_)) && !is_exact_only() {
+    let unpruned = no_pruning();
+    if matches!(diagram.metric(), MetricField::Uniform(_)) && !is_exact_only() && !unpruned {
         // one tensor everywhere, for both distances: every gap g_vw is affine in p, so
         // each region is an intersection of closed half-planes, convex, and holds its
         // site; with q in it, so is [v, q] (the exact-only walk decides every
@@ -303,14 +337,26 @@ fn segment_verdict_with(
             let radius = diagram
                 .distance_upper(&crate::diagram::View::PerSite, q, v)
                 .map_or(f64::INFINITY, |u| pruning_radius(u, diagram.site_lambda_lo()));
-            competitors_into(diagram, v, q, radius, &mut scratch.competitors);
+            competitors_into(
+                diagram,
+                v,
+                q,
+                if unpruned { f64::INFINITY } else { radius },
+                &mut scratch.competitors,
+            );
             let competitors = &scratch.competitors;
             *tested += competitors.len() as u64;
             // v owns q (the walk's precondition), which LsOwned relies on
             let segment = LsOwned::new(vp, q, diagram.site_tensor(v), diagram.site_entries(v));
             for &w in competitors {
                 let (tw, mw) = (diagram.site_tensor(w), diagram.site_entries(w));
-                if let Along::Dips(_) = segment.along(diagram.sites()[w], tw, mw) {
+                let wp = diagram.sites()[w];
+                let along = if unpruned {
+                    ls_segment(vp, q, diagram.site_tensor(v), wp, tw)
+                } else {
+                    segment.along(wp, tw, mw)
+                };
+                if let Along::Dips(_) = along {
                     let witness = ls_witness(diagram, v, q, w);
                     return SegmentVerdict::Leaves(checked(diagram, witness));
                 }
@@ -319,12 +365,18 @@ fn segment_verdict_with(
         }
         Distance::DuWang => {
             let (triangles, bounds) = triangles_met(diagram, vp, q);
-            competitors_into(diagram, v, q, dw_radius(vp, q, bounds), &mut scratch.competitors);
+            let radius = if unpruned {
+                f64::INFINITY
+            } else {
+                dw_radius(vp, q, bounds)
+            };
+            competitors_into(diagram, v, q, radius, &mut scratch.competitors);
             let competitors = &scratch.competitors;
             let edge_union = matches!(diagram.metric(), MetricField::PiecewiseConstant(_));
             // prune competitors proven farther on the whole segment under the hull of
             // the tensors met, before any piece is built
-            let competitors: Vec<usize> = match tensor_hull(diagram, &triangles).and_then(|h| TensorBox::new(&h)) {
+            let hull = tensor_hull(diagram, &triangles).filter(|_| !unpruned);
+            let competitors: Vec<usize> = match hull.and_then(|h| TensorBox::new(&h)) {
                 Some(hull) => {
                     let farther = FartherOnSegment::new(&hull, vp, q);
                     competitors

@@ -7,12 +7,8 @@
 
 mod cli;
 
-use clap::{Args, Parser, Subcommand};
-use orphanfree::io::{IoError, Reader, MAX_INPUT_BYTES};
-use orphanfree::WalkReport;
-use serde::Serialize;
-use std::io::{IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use clap::{Parser, Subcommand};
+use orphanfree::io::{Reader, MAX_INPUT_BYTES};
 use std::process::ExitCode;
 
 /// Exact-predicate anisotropic Voronoi diagrams: rigorous orphan tests.
@@ -35,7 +31,7 @@ enum Command {
     /// For each sample q and each nearest site v of q, decide exactly whether the segment
     /// [v, q] stays in the closed region of v. A violation proves that region is not
     /// star-shaped from its site; no violation proves nothing about other points.
-    Walk(WalkArgs),
+    Walk(cli::walk::WalkArgs),
     /// Prove every region star-shaped over the whole domain, or find a witness.
     ///
     /// Exit 0 certified, 1 orphans or not star-shaped (with witnesses), 3 undecided
@@ -84,32 +80,6 @@ enum Command {
     Render(cli::render::RenderArgs),
 }
 
-#[derive(Args)]
-struct WalkArgs {
-    /// The diagram: INPUT.json, or --mesh, --sol, --distance, --sites [--domain].
-    #[command(flatten)]
-    source: cli::source::Source,
-    /// Walk the samples of this file ({"samples": [[x, y], ...]}) instead of a grid.
-    #[arg(long, value_name = "SAMPLES.json", conflicts_with = "grid")]
-    samples: Option<PathBuf>,
-    /// Walk a jittered N x N grid over the domain [default: 64].
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_GRID))]
-    grid: Option<u32>,
-    /// Seed of the jittered grid.
-    #[arg(long, value_name = "S", default_value_t = 1, conflicts_with = "samples")]
-    seed: u64,
-    /// Print one JSON object on stdout instead of a summary.
-    #[arg(long)]
-    json: bool,
-}
-
-/// Default grid size: 64 x 64 = 4096 samples.
-const DEFAULT_GRID: u32 = 64;
-/// Largest grid accepted (16.7 million samples); larger sets belong in a file.
-const MAX_GRID: i64 = 4096;
-/// How many violations the summary lists.
-const LISTED: usize = 10;
-
 /// Exit status for bad input or usage (clap uses it for usage errors too).
 const EXIT_BAD_INPUT: u8 = 2;
 
@@ -120,8 +90,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let reader = Reader::new().max_bytes(cli.max_input_bytes);
     let outcome = match &cli.command {
-        Command::Walk(args) => run_walk(args, &reader),
-        Command::Certify(args) => run_certify(args, &reader),
+        Command::Walk(args) => cli::walk::run(args, &reader),
+        Command::Certify(args) => cli::certify::run(args, &reader),
         Command::Net(args) => cli::net::run(args, &reader),
         Command::CheckNet(args) => cli::check_net::run(args, &reader),
         Command::Theorem(args) => cli::theorem::run(args, &reader),
@@ -135,213 +105,4 @@ fn main() -> ExitCode {
             ExitCode::from(EXIT_BAD_INPUT)
         }
     }
-}
-
-fn run_walk(args: &WalkArgs, reader: &Reader) -> Result<ExitCode, Failure> {
-    let diagram = args.source.diagram(reader)?;
-    let show = !args.json && std::io::stderr().is_terminal();
-    let report = match &args.samples {
-        // read in batches: the samples are never all in memory, the violations are
-        Some(path) => {
-            let stream = reader.sample_stream(path).map_err(|e| io_failure(path, e))?;
-            let mut violations = Vec::new();
-            let summary = orphanfree::walk_stream(&diagram, stream, |v| violations.push(v), progress(show, None))
-                .map_err(|e| io_failure(path, e));
-            end_progress(show);
-            summary?.with_violations(violations)
-        }
-        None => {
-            let n = args.grid.unwrap_or(DEFAULT_GRID) as usize;
-            let samples = orphanfree::jittered_grid_for(diagram.domain(), diagram.metric(), n, args.seed);
-            let report = orphanfree::walk(&diagram, &samples, progress(show, Some(samples.len())));
-            end_progress(show);
-            // the grid is valid by construction (`jittered_grid_for`): never the user's input
-            report.unwrap_or_else(|e| panic!("the generated grid was rejected ({e}): this is a bug in orphanfree"))
-        }
-    };
-    let written = if args.json {
-        write_json(&report)
-    } else {
-        write_summary(&report)
-    };
-    match written {
-        Ok(()) => {}
-        // a closed pipe (`| head`) is the reader's choice, not an error
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
-        Err(e) => return Err(Failure(format!("cannot write to stdout: {e}"))),
-    }
-    Ok(ExitCode::from(if report.no_violation() { 0 } else { 1 }))
-}
-
-fn run_certify(args: &cli::certify::CertifyArgs, reader: &Reader) -> Result<ExitCode, Failure> {
-    if let Some(path) = &args.vtk {
-        cli::render::check_vtu_name(path)?;
-    }
-    let diagram = args.source.diagram(reader)?;
-    let (certificate, seconds) = cli::certify::run(&diagram, args).map_err(|e| args.source.named(&e))?;
-    cli::certify::write_vtk(&diagram, &certificate, args)?;
-    match cli::certify::write(&certificate, seconds, args.json) {
-        Ok(()) => {}
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
-        Err(e) => return Err(Failure(format!("cannot write to stdout: {e}"))),
-    }
-    Ok(cli::certify::exit_code(certificate.verdict))
-}
-
-/// The message for a file error; library errors get the file name in front.
-fn io_failure(path: &Path, e: IoError) -> Failure {
-    match e {
-        IoError::Input(e) => Failure(format!("{}: {e}", path.display())),
-        other => Failure(other.to_string()),
-    }
-}
-
-/// A progress callback showing `\r`-updated progress on stderr when `show` is set (out
-/// of `total` samples when known).
-fn progress(show: bool, total: Option<usize>) -> impl FnMut(usize) {
-    let mut stderr = std::io::stderr();
-    move |done| {
-        if show {
-            // progress is a courtesy: a failed write must not stop the walk
-            let _ = match total {
-                Some(total) => {
-                    let percent = (done * 100).checked_div(total).unwrap_or(100);
-                    write!(stderr, "\rwalking: {done}/{total} samples ({percent}%)")
-                }
-                None => write!(stderr, "\rwalking: {done} samples"),
-            };
-            let _ = stderr.flush();
-        }
-    }
-}
-
-/// Clears the progress line.
-fn end_progress(show: bool) {
-    if show {
-        let mut stderr = std::io::stderr();
-        let _ = write!(stderr, "\r{:60}\r", "");
-        let _ = stderr.flush();
-    }
-}
-
-#[derive(Serialize)]
-struct ViolationJson {
-    sample: usize,
-    point: [f64; 2],
-    site: usize,
-    competitor: usize,
-    t: f64,
-    /// `"num/den"`, only when no `f64` parameter works.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    t_exact: Option<String>,
-}
-
-fn verdict(report: &WalkReport) -> &'static str {
-    if report.no_violation() {
-        "no_violation"
-    } else {
-        "violated"
-    }
-}
-
-/// The `--json` output, `{"verdict": ..., "samples": n, "violations": [...]}` on one line
-/// (these keys in this order), written element by element.
-fn write_json(report: &WalkReport) -> std::io::Result<()> {
-    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-    out.write_all(b"{\"verdict\":")?;
-    json_value(&mut out, &verdict(report))?;
-    out.write_all(b",\"samples\":")?;
-    json_value(&mut out, &report.samples)?;
-    out.write_all(b",\"violations\":[")?;
-    for (k, v) in report.violations.iter().enumerate() {
-        if k > 0 {
-            out.write_all(b",")?;
-        }
-        let element = ViolationJson {
-            sample: v.sample,
-            point: v.witness.point,
-            site: v.witness.site,
-            competitor: v.witness.competitor,
-            t: v.witness.t,
-            t_exact: v
-                .witness
-                .t_exact
-                .as_ref()
-                .map(|r| format!("{}/{}", r.numer(), r.denom())),
-        };
-        json_value(&mut out, &element)?;
-    }
-    out.write_all(b"]}\n")?;
-    out.flush()
-}
-
-/// Writes `value` as compact JSON, as serde_json writes it inside a larger value.
-fn json_value<T: Serialize>(out: &mut impl Write, value: &T) -> std::io::Result<()> {
-    serde_json::to_writer(out, value).map_err(std::io::Error::from)
-}
-
-fn write_summary(report: &WalkReport) -> std::io::Result<()> {
-    let mut out = std::io::stdout().lock();
-    if report.no_violation() {
-        writeln!(
-            out,
-            "verdict: no violation (every segment [site, sample] stays in its closed region; \
-             other points are not covered)"
-        )?;
-    } else {
-        writeln!(
-            out,
-            "verdict: violated (some regions are not star-shaped from their sites)"
-        )?;
-    }
-    writeln!(out, "samples: {}", report.samples)?;
-    writeln!(out, "segments: {}", report.segments)?;
-    writeln!(out, "violations: {}", report.violations.len())?;
-    if report.segments > 0 {
-        writeln!(
-            out,
-            "competitors decided: {} ({:.2} per segment, after rigorous pruning)",
-            report.competitors,
-            report.competitors as f64 / report.segments as f64
-        )?;
-    }
-    for v in report.violations.iter().take(LISTED) {
-        let w = &v.witness;
-        let exact = match &w.t_exact {
-            Some(r) => format!(" (exactly {}/{})", r.numer(), r.denom()),
-            None => String::new(),
-        };
-        let [x, y] = w.point.map(cli::number);
-        writeln!(
-            out,
-            "  sample {}: point ({x}, {y}), site {}, competitor {}, t = {}{exact}",
-            v.sample,
-            w.site,
-            w.competitor,
-            cli::number(w.t)
-        )?;
-    }
-    if report.violations.len() > LISTED {
-        writeln!(out, "  ... and {} more", report.violations.len() - LISTED)?;
-    }
-    let stages = &report.stages;
-    let total = stages.total();
-    let percent = |n: u64| {
-        if total == 0 {
-            0.0
-        } else {
-            100.0 * n as f64 / total as f64
-        }
-    };
-    writeln!(
-        out,
-        "signs decided: {total} (static filter {} = {:.2}%, dynamic filter {} = {:.2}%, exact {} = {:.2}%)",
-        stages.static_filter,
-        percent(stages.static_filter),
-        stages.filter,
-        percent(stages.filter),
-        stages.exact,
-        percent(stages.exact)
-    )?;
-    out.flush()
 }

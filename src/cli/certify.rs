@@ -4,8 +4,11 @@
 //! SOURCE is `INPUT.json` or `--mesh M --sol S --distance ls|dw --sites F [--domain B]`
 //! ([`super::source::Source`]).
 
+use super::stdout_written;
+use crate::Failure;
 use clap::Args;
 use orphanfree::certify::{certify, Certificate, CertifyOptions, Verdict};
+use orphanfree::io::Reader;
 use orphanfree::Diagram;
 use std::io::{IsTerminal, Write};
 use std::process::ExitCode;
@@ -47,9 +50,23 @@ pub struct CertifyArgs {
 /// The default `--max-depth`, also used by `render --certify`.
 pub const DEFAULT_MAX_DEPTH: u32 = 10;
 
+/// Runs `certify`: exit 0 certified, 1 orphans or not star-shaped, 3 undecided
+/// ([`exit_code`]), 2 for bad input (checked, `--vtk`'s file name included, before the
+/// certificate runs).
+pub fn run(args: &CertifyArgs, reader: &Reader) -> Result<ExitCode, Failure> {
+    if let Some(path) = &args.vtk {
+        super::render::check_vtu_name(path)?;
+    }
+    let diagram = args.source.diagram(reader)?;
+    let (certificate, seconds) = certify_with_bar(&diagram, args).map_err(|e| args.source.named(&e))?;
+    write_vtk(&diagram, &certificate, args)?;
+    stdout_written(write(&certificate, seconds, args.json))?;
+    Ok(exit_code(certificate.verdict))
+}
+
 /// Writes `--vtk OUT.vtu` when asked: the raster of `--vtk-size`, the sites and the
 /// certificate's evidence.
-pub fn write_vtk(diagram: &Diagram, certificate: &Certificate, args: &CertifyArgs) -> Result<(), crate::Failure> {
+fn write_vtk(diagram: &Diagram, certificate: &Certificate, args: &CertifyArgs) -> Result<(), Failure> {
     let Some(path) = &args.vtk else {
         return Ok(());
     };
@@ -66,7 +83,7 @@ fn parse_seconds(text: &str) -> Result<std::time::Duration, String> {
 }
 
 /// Exit status of a verdict: 0 certified, 1 orphans or not star-shaped, 3 undecided.
-pub fn exit_code(v: Verdict) -> ExitCode {
+fn exit_code(v: Verdict) -> ExitCode {
     ExitCode::from(match v {
         Verdict::Certified => 0,
         Verdict::Orphans | Verdict::NotStarShaped => 1,
@@ -75,7 +92,7 @@ pub fn exit_code(v: Verdict) -> ExitCode {
 }
 
 /// Runs the certificate with an indicatif bar on stderr when `show` is set.
-pub fn run(diagram: &Diagram, args: &CertifyArgs) -> Result<(Certificate, f64), orphanfree::InputError> {
+fn certify_with_bar(diagram: &Diagram, args: &CertifyArgs) -> Result<(Certificate, f64), orphanfree::InputError> {
     let show = !args.json && std::io::stderr().is_terminal();
     let bar = indicatif::ProgressBar::hidden();
     if show {
@@ -112,7 +129,7 @@ pub fn run(diagram: &Diagram, args: &CertifyArgs) -> Result<(Certificate, f64), 
 }
 
 /// Writes the certificate as one JSON object or as a summary.
-pub fn write(c: &Certificate, seconds: f64, json: bool) -> std::io::Result<()> {
+fn write(c: &Certificate, seconds: f64, json: bool) -> std::io::Result<()> {
     let mut out = std::io::stdout().lock();
     if json {
         writeln!(out, "{}", orphanfree::io::certificate::format_certificate(c, seconds))?;

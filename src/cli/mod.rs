@@ -1,4 +1,4 @@
-//! Subcommands of the `orphanfree` binary beyond the walk, and what they share.
+//! The subcommands of the `orphanfree` binary, one module each, and what they share.
 
 pub mod certify;
 pub mod check_net;
@@ -6,12 +6,15 @@ pub mod net;
 pub mod render;
 pub mod source;
 pub mod theorem;
+pub mod walk;
 
 use crate::Failure;
 use orphanfree::certify::{certify, Certificate, CertifyOptions};
+use orphanfree::io::IoError;
 use orphanfree::Diagram;
 use serde::Serialize;
 use std::io::{IsTerminal, Write};
+use std::path::Path;
 
 /// Extra refinement of the certificate's final cells for the cover bound `eps_upper`
 /// that every command reports (see `CertifyOptions::cover_depth`); `certify --cover-depth`
@@ -50,13 +53,27 @@ pub fn print_json<T: Serialize>(value: &T) -> Result<(), Failure> {
     print_text(&format!("{text}\n"))
 }
 
-/// Prints `text` on stdout; a closed pipe (`| head`) is the reader's choice, not an error.
+/// Prints `text` on stdout ([`stdout_written`]).
 pub fn print_text(text: &str) -> Result<(), Failure> {
     let mut stdout = std::io::stdout().lock();
-    match stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
+    stdout_written(stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()))
+}
+
+/// The outcome of writing to stdout: a closed pipe (`| head`) is the reader's choice,
+/// not an error.
+pub fn stdout_written(written: std::io::Result<()>) -> Result<(), Failure> {
+    match written {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         Err(e) => Err(Failure(format!("cannot write to stdout: {e}"))),
+    }
+}
+
+/// The message for a file error; library errors get the file name in front.
+pub fn io_failure(path: &Path, e: IoError) -> Failure {
+    match e {
+        IoError::Input(e) => Failure(format!("{}: {e}", path.display())),
+        other => Failure(other.to_string()),
     }
 }
 
@@ -73,8 +90,13 @@ const STATUS_WIDTH: usize = 100;
 impl Progress {
     /// Enabled when stderr is a terminal.
     pub fn on_terminal() -> Progress {
+        Progress::on_terminal_if(true)
+    }
+
+    /// Enabled when `wanted` and stderr is a terminal.
+    pub fn on_terminal_if(wanted: bool) -> Progress {
         Progress {
-            enabled: std::io::stderr().is_terminal(),
+            enabled: wanted && std::io::stderr().is_terminal(),
             shown: false,
         }
     }

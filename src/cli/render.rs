@@ -19,8 +19,9 @@
 //! of `certify --json` or does not hold for the diagram (the item named), a size out of
 //! range.
 
+use super::io_failure;
 use super::source::Source;
-use crate::{io_failure, Failure};
+use crate::Failure;
 use clap::Args;
 use orphanfree::certify::Certificate;
 use orphanfree::io::Reader;

@@ -12,7 +12,8 @@
 //! every error names the file it concerns: the sites file for a bad site, the mesh for
 //! a mesh that does not cover the domain, the solution for a bad tensor.
 
-use crate::{io_failure, Failure};
+use super::io_failure;
+use crate::Failure;
 use clap::{ArgGroup, Args, ValueEnum};
 use orphanfree::io::{InputParts, Reader};
 use orphanfree::{Diagram, Distance, Domain, InputError};

@@ -60,24 +60,78 @@ use super::IoError;
 use crate::certify::{verify_witness, Certificate, CertifyStats, Exhausted, Orphan, Verdict, Witness};
 use crate::{Diagram, InputError};
 use rug::Rational;
+use serde::ser::SerializeStruct;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use std::fmt;
 use std::path::Path;
 
-#[derive(Serialize, Deserialize)]
+/// A witness in JSON, both ways. A certificate lists it as `{"site", "point", "t",
+/// "competitor", "t_exact"}`; `walk --json` lists a violation as the witness with its
+/// sample first, `{"sample", "point", "site", "competitor", "t", "t_exact"}` (each
+/// format's key order is its own). `t_exact` is `"num/den"`, present only when no `f64`
+/// parameter works. A certificate's witness has no `sample`: reading one is refused.
+#[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct WitnessJson {
+pub(super) struct WitnessJson {
+    /// The violating sample of a walk (`None` in a certificate).
+    #[serde(skip)]
+    sample: Option<usize>,
     site: usize,
     point: [f64; 2],
     t: f64,
     competitor: usize,
-    #[serde(
-        default,
-        skip_serializing_if = "Option::is_none",
-        serialize_with = "write_rational",
-        deserialize_with = "read_rational"
-    )]
+    #[serde(default, deserialize_with = "read_rational")]
     t_exact: Option<Rational>,
+}
+
+impl WitnessJson {
+    /// The JSON of `w`, as a certificate lists it (`sample: None`) or as a walk lists
+    /// the violation of `sample`.
+    pub(super) fn new(w: &Witness, sample: Option<usize>) -> WitnessJson {
+        WitnessJson {
+            sample,
+            site: w.site,
+            point: w.point,
+            t: w.t,
+            competitor: w.competitor,
+            t_exact: w.t_exact.clone(),
+        }
+    }
+
+    fn into_witness(self) -> Witness {
+        Witness {
+            site: self.site,
+            point: self.point,
+            t: self.t,
+            t_exact: self.t_exact,
+            competitor: self.competitor,
+        }
+    }
+}
+
+impl Serialize for WitnessJson {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_struct("WitnessJson", 6)?;
+        match self.sample {
+            Some(sample) => {
+                m.serialize_field("sample", &sample)?;
+                m.serialize_field("point", &self.point)?;
+                m.serialize_field("site", &self.site)?;
+                m.serialize_field("competitor", &self.competitor)?;
+                m.serialize_field("t", &self.t)?;
+            }
+            None => {
+                m.serialize_field("site", &self.site)?;
+                m.serialize_field("point", &self.point)?;
+                m.serialize_field("t", &self.t)?;
+                m.serialize_field("competitor", &self.competitor)?;
+            }
+        }
+        if let Some(r) = &self.t_exact {
+            m.serialize_field("t_exact", &format!("{}/{}", r.numer(), r.denom()))?;
+        }
+        m.end()
+    }
 }
 
 #[derive(Serialize, Deserialize)]
@@ -131,13 +185,6 @@ struct CertificateJson {
     stats: StatsJson,
 }
 
-fn write_rational<S: Serializer>(r: &Option<Rational>, s: S) -> Result<S::Ok, S::Error> {
-    match r {
-        Some(r) => s.serialize_str(&format!("{}/{}", r.numer(), r.denom())),
-        None => s.serialize_none(),
-    }
-}
-
 /// `"num/den"`: two decimal integers, the denominator positive.
 fn read_rational<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Rational>, D::Error> {
     let text = String::deserialize(d)?;
@@ -168,17 +215,7 @@ pub fn format_certificate(c: &Certificate, seconds: f64) -> String {
             Verdict::NotStarShaped => VerdictName::NotStarShaped,
             Verdict::Undecided => VerdictName::Undecided,
         },
-        witnesses: c
-            .witnesses
-            .iter()
-            .map(|w| WitnessJson {
-                site: w.site,
-                point: w.point,
-                t: w.t,
-                competitor: w.competitor,
-                t_exact: w.t_exact.clone(),
-            })
-            .collect(),
+        witnesses: c.witnesses.iter().map(|w| WitnessJson::new(w, None)).collect(),
         orphans: c
             .orphans
             .iter()
@@ -264,17 +301,7 @@ impl CertificateJson {
                 VerdictName::NotStarShaped => Verdict::NotStarShaped,
                 VerdictName::Undecided => Verdict::Undecided,
             },
-            witnesses: self
-                .witnesses
-                .into_iter()
-                .map(|w| Witness {
-                    site: w.site,
-                    point: w.point,
-                    t: w.t,
-                    t_exact: w.t_exact,
-                    competitor: w.competitor,
-                })
-                .collect(),
+            witnesses: self.witnesses.into_iter().map(WitnessJson::into_witness).collect(),
             orphans: self
                 .orphans
                 .into_iter()

@@ -2,7 +2,7 @@
 //! reading and writing Medit meshes and solutions ([`medit`]); writing a raster of owner
 //! labels with a certificate's evidence as a VTK `.vtu` file ([`write_vtu`]); the
 //! certificate's JSON both ways, and its re-verification against a diagram
-//! ([`certificate`]).
+//! ([`certificate`]); the walk's JSON ([`write_walk_json`]).
 //!
 //! This layer only translates text into the library's types. Every geometric check
 //! (positive definite tensors, a conforming mesh that covers the domain, distinct sites
@@ -50,6 +50,7 @@ pub mod medit;
 mod read;
 mod samples_stream;
 pub mod vtk;
+mod walk_report;
 
 pub use json::{
     format_input, parse_input, parse_parts, parse_samples, read_input, read_parts, read_samples, write_input, Input,
@@ -58,6 +59,7 @@ pub use json::{
 pub use read::{Reader, MAX_INPUT_BYTES};
 pub use samples_stream::{SampleStream, SamplesSyntax};
 pub use vtk::{vtu_bytes, vtu_model, write_vtu, VtkCellKind};
+pub use walk_report::write_walk_json;
 
 use crate::InputError;
 use std::fmt;

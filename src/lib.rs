@@ -65,9 +65,43 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
+//! The paper's theorems, a priori: whether the sites are an asymmetric eps-net at the
+//! certificate's rigorous cover bound, and `eps` times a rigorous bound of the metric's
+//! variation sigma is below the theorem's threshold ([`net::TheoremCheck`]):
+//!
+//! ```
+//! use orphanfree::net::{sigma_upper, Candidates, StopAt, TheoremCheck};
+//! use orphanfree::{certify, CertifyOptions, Diagram, Distance, Domain, MetricField, NetBuilder, Tensor};
+//! let metric = MetricField::Uniform(Tensor::identity());
+//! let net = NetBuilder::new(Distance::LabelleShewchuk, Domain::unit(), &metric)
+//!     .candidates(Candidates::PerAxis(40)).stop(StopAt::Count(30)).build()?;
+//! let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), net.sites, metric)?;
+//! let eps = certify(&d, &CertifyOptions::default())?.stats.eps_upper;
+//! let check = TheoremCheck::new(&d, eps, 0.0, sigma_upper(d.metric()))?;
+//! // a uniform metric does not vary (sigma = 0): the theorem applies exactly when the
+//! // packing holds at the certified eps, which a greedy net may miss by one insertion
+//! assert_eq!(check.sigma_upper, Some(0.0));
+//! assert_eq!(check.theorem_applies, check.is_net);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! File formats (JSON, Medit `.mesh`/`.sol`, VTK) are in `io` and pictures in `render`,
-//! behind the default features `cli` and `render`. The README describes the command-line
-//! tool and the measured performance.
+//! behind the default features `cli` and `render`:
+//!
+//! ```
+//! # #[cfg(feature = "cli")] {
+//! use orphanfree::render::{Picture, RenderOptions};
+//! let input = orphanfree::io::parse_input(
+//!     r#"{"distance": "ls", "domain": [[0, 0], [1, 1]], "sites": [[0.25, 0.5], [0.75, 0.5]],
+//!         "metric": {"type": "uniform", "tensor": [4, 1, 1]}}"#,
+//! )?;
+//! let picture = Picture::new(&input.diagram, &RenderOptions::default().size_px(64))?;
+//! assert!(picture.to_svg().ends_with("</svg>\n") && picture.to_png().starts_with(b"\x89PNG"));
+//! # }
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! The README describes the command-line tool and the measured performance.
 
 pub mod arith;
 pub mod certify;
@@ -86,8 +120,8 @@ mod site_grid;
 
 pub use arith::Sign;
 pub use certify::{
-    certify, verify_witness, walk, walk_stream, Certificate, CertifyOptions, SegmentVerdict, Verdict, Violation,
-    WalkReport, WalkSummary, Witness, WitnessRejected,
+    certify, verify_witness, walk, walk_stream, Certificate, CertifyOptions, Verdict, Violation, WalkReport,
+    WalkSummary, Witness, WitnessRejected,
 };
 pub use diagram::{Diagram, Distance, Domain};
 pub use error::{InputError, MeshError};

@@ -254,6 +254,7 @@ where
 }
 
 /// Whether a segment from a site stays in its closed region.
+#[doc(hidden)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum SegmentVerdict {
     /// `[v, q]` lies in `R_v` (proven).

@@ -10,24 +10,14 @@ use crate::{Diagram, MetricField};
 /// How many vertices an ellipse's polygon has.
 const ELLIPSE_VERTICES: usize = 64;
 
-/// The site's metric tensor `[a, b, c]` in plain `f64`, for drawing only: the per-site,
-/// uniform or piecewise-constant tensor (the lowest-index triangle containing the site),
-/// or the piecewise-linear interpolation at the site.
+/// The site's metric tensor `[a, b, c]` in plain `f64`, for drawing only: the per-site
+/// tensor, or the first tensor the field takes at the site ([`MetricField::approx_at`]:
+/// the uniform tensor, the lowest-index piecewise-constant triangle containing the
+/// site, or the piecewise-linear interpolation there).
 pub(crate) fn site_tensor(diagram: &Diagram, v: usize) -> Option<[f64; 3]> {
-    let s = diagram.sites()[v];
     match diagram.metric() {
-        MetricField::Uniform(t) => Some(t.entries()),
         MetricField::PerSite(ts) => Some(ts[v].entries()),
-        MetricField::PiecewiseConstant(f) => {
-            let t = *f.mesh().locate(s).triangles().first()?;
-            Some(f.tensor(t).entries())
-        }
-        MetricField::PiecewiseLinear(f) => {
-            let t = *f.mesh().locate(s).triangles().first()?;
-            let q = f.at::<f64>(t, &s);
-            let den = q.den.unwrap_or(1.0);
-            Some(q.n.map(|x| x / den))
-        }
+        field => field.approx_at(diagram.sites()[v]),
     }
 }
 

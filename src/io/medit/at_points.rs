@@ -6,7 +6,7 @@ use super::error::{MeditError, MeditProblem};
 use super::keywords::SolLocation;
 use super::model::{nearest, MeditSol};
 use crate::arith::Exact;
-use crate::metric::{check_mesh_range, lift2};
+use crate::metric::{check_mesh_range, TensorSource};
 use crate::{MetricField, Tensor};
 use rug::Rational;
 
@@ -46,52 +46,49 @@ use rug::Rational;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn sol_at_points(field: &MetricField, points: &[[f64; 2]]) -> Result<MeditSol, MeditError> {
-    let keyword = SolLocation::Vertices.keyword();
-    let fail = |problem| MeditError::new(None, Some(keyword), problem);
-    let mut tensors = Vec::with_capacity(points.len());
-    for (i, &p) in points.iter().enumerate() {
-        let item = || format!("tensor at vertex {} (site {i})", i + 1);
-        let tensor = match field {
-            MetricField::Uniform(t) => *t,
-            MetricField::PerSite(_) => {
-                return Err(fail(MeditProblem::Unsupported {
-                    what: "a per-site metric has no tensor away from its sites; nothing to write".into(),
-                }))
-            }
-            MetricField::PiecewiseConstant(f) => f.tensors()[lowest_triangle(field, p, i).map_err(fail)?],
-            MetricField::PiecewiseLinear(f) => {
-                let t = lowest_triangle(field, p, i).map_err(fail)?;
-                let q = f.at::<Exact>(t, &lift2(p));
-                let den = q.den.map_or_else(|| Rational::from(1), |d| d.0);
-                let [a, b, c] = q.n.map(|n| nearest(&Rational::from(&n.0 / &den)));
-                Tensor::new(a, b, c).map_err(|_| {
-                    fail(MeditProblem::NotPositiveDefinite {
-                        item: format!("{} (rounded to the nearest f64)", item()),
-                        entries: [a, b, c],
-                    })
-                })?
-            }
-        };
-        tensors.push(tensor);
-    }
+    let fail = |problem| MeditError::new(None, Some(SolLocation::Vertices.keyword()), problem);
+    let tensors = points
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| tensor_at(field, p, i).map_err(fail))
+        .collect::<Result<_, _>>()?;
     Ok(MeditSol::from_tensors(SolLocation::Vertices, tensors))
 }
 
-/// The lowest-indexed triangle of the field's mesh whose closure contains `p` (point `i`).
-fn lowest_triangle(field: &MetricField, p: [f64; 2], i: usize) -> Result<usize, MeditProblem> {
+/// The tensor of `field` at `p`, point `i`: the first tensor that applies there
+/// ([`MetricField::refs_at`]), an input tensor exactly or an interpolation rounded once
+/// per entry.
+fn tensor_at(field: &MetricField, p: [f64; 2], i: usize) -> Result<Tensor, MeditProblem> {
+    let vertex = || format!("vertex {} (site {i})", i + 1);
     let unsupported = |what| MeditProblem::Unsupported { what };
-    check_mesh_range(|| format!("vertex {} (site {i})", i + 1), p).map_err(|e| unsupported(e.to_string()))?;
-    let location = field
-        .locate(p)
-        .expect("a mesh-based field has a mesh: this is a bug in orphanfree");
-    location.triangles().first().copied().ok_or_else(|| {
-        unsupported(format!(
-            "vertex {} (site {i}) at ({:?}, {:?}) lies outside the mesh: the metric has no value there",
-            i + 1,
+    if let MetricField::PerSite(_) = field {
+        return Err(unsupported(
+            "a per-site metric has no tensor away from its sites; nothing to write".into(),
+        ));
+    }
+    if field.mesh().is_some() {
+        check_mesh_range(vertex, p).map_err(|e| unsupported(e.to_string()))?;
+    }
+    let Some(&r) = field.refs_at(p).first() else {
+        return Err(unsupported(format!(
+            "{} at ({:?}, {:?}) lies outside the mesh: the metric has no value there",
+            vertex(),
             p[0],
             p[1]
-        ))
-    })
+        )));
+    };
+    match field.source_at(r, p) {
+        TensorSource::Plain(t) => Ok(t),
+        interpolated => {
+            let q = interpolated.lift::<Exact>();
+            let den = q.den.map_or_else(|| Rational::from(1), |d| d.0);
+            let [a, b, c] = q.n.map(|n| nearest(&Rational::from(&n.0 / &den)));
+            Tensor::new(a, b, c).map_err(|_| MeditProblem::NotPositiveDefinite {
+                item: format!("tensor at {} (rounded to the nearest f64)", vertex()),
+                entries: [a, b, c],
+            })
+        }
+    }
 }
 
 #[cfg(test)]

@@ -92,12 +92,28 @@ const MAX_CANDIDATES: u64 = 1 << 24;
 /// for bad input.
 pub fn run(args: &NetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
     let parts = args.source.parts(reader)?;
-    let named = |e: &dyn std::fmt::Display| args.source.named(e);
     let seeds = parts.sites.clone().unwrap_or_default();
     if !seeds.is_empty() {
         // the sites as a diagram: errors name "site i", as every other command's do
         args.source.diagram_of(parts.clone())?;
     }
+    let max_count = checked_limits(args, seeds.len())?;
+    let setting = Setting {
+        parts: &parts,
+        seeds,
+        seed: args.seed,
+        max_depth: args.max_depth,
+        max_sites: max_count as usize,
+    };
+    match build_and_certify(&setting, args) {
+        Ok((net, certificate)) => write_net(&parts, net, certificate.as_ref(), args),
+        Err(failed) => gave_up(failed, args),
+    }
+}
+
+/// The site limit `--max-count` (or its default), after refusing an `--eps` that is not
+/// a radius and a `--count` or a seed set beyond the limit.
+fn checked_limits(args: &NetArgs, seeds: usize) -> Result<u64, Failure> {
     if let Some(e) = args.eps {
         if !(e.is_finite() && e >= 0.0) {
             return Err(Failure(format!("--eps: {e} is not a finite radius >= 0")));
@@ -114,25 +130,18 @@ pub fn run(args: &NetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
             }
         )));
     }
-    if args.until_certified && seeds.len() as u64 > max_count {
+    if args.until_certified && seeds as u64 > max_count {
         return Err(Failure(format!(
-            "--max-count: {max_count} is less than the {} sites of {} that seed the net",
-            seeds.len(),
+            "--max-count: {max_count} is less than the {seeds} sites of {} that seed the net",
             args.source.label()
         )));
     }
-    let setting = Setting {
-        parts: &parts,
-        seeds,
-        seed: args.seed,
-        max_depth: args.max_depth,
-        max_sites: max_count as usize,
-    };
-    let failed = match build_and_certify(&setting, args) {
-        Ok((net, certificate)) => return write_net(&parts, net, certificate.as_ref(), args),
-        Err(e) => e,
-    };
-    // a limit of the request or a search that gave up, not bad input: say why, write nothing
+    Ok(max_count)
+}
+
+/// A limit of the request or a search that gave up, not bad input: says why on stderr,
+/// writes nothing, exit 1. Bad input (a net or judge error) is exit 2.
+fn gave_up(failed: SearchError<InputError>, args: &NetArgs) -> Result<ExitCode, Failure> {
     match failed {
         SearchError::Net(limit @ NetError::TooManySites { .. }) => {
             let larger_eps = if args.eps.is_some() {
@@ -158,8 +167,8 @@ pub fn run(args: &NetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
              {last_verdict})",
             runs(judged)
         ),
-        SearchError::Net(e) => return Err(named(&e)),
-        SearchError::Judge(e) => return Err(named(&e)),
+        SearchError::Net(e) => return Err(args.source.named(&e)),
+        SearchError::Judge(e) => return Err(args.source.named(&e)),
     }
     Ok(ExitCode::from(1))
 }

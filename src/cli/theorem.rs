@@ -93,6 +93,7 @@ pub fn run(args: &TheoremArgs, reader: &Reader) -> Result<ExitCode, Failure> {
     Ok(ExitCode::from(if check.theorem_applies { 0 } else { 1 }))
 }
 
+/// The text output: the theorem, eps, the packing, sigma, the product and the answer.
 fn summary(c: &TheoremCheck, metric: &MetricField) -> String {
     let (theorem, name) = match c.distance {
         Distance::DuWang => (1, "Du/Wang"),
@@ -115,7 +116,25 @@ fn summary(c: &TheoremCheck, metric: &MetricField) -> String {
             format!("net: no: sites {i} and {j} have D({i}, {j}) <= eps and D({j}, {i}) <= eps (decided exactly)\n")
         }
     };
-    out += &match (sigma_lower(c, metric), c.sigma_upper.filter(|s| s.is_finite())) {
+    out += &sigma_line(c, metric);
+    if let Some(p) = c.product.filter(|p| p.is_finite()) {
+        out += &format!("eps * sigma <= {} (threshold {})\n", number(p), number(c.threshold));
+    }
+    if c.theorem_applies {
+        out +=
+            &format!("applies: yes: by Theorem {theorem} every region is star-shaped from its site, so no orphans\n");
+    } else {
+        out += &format!(
+            "applies: no: {}; this proves nothing against the diagram (`orphanfree certify` decides it)\n",
+            why_not(c)
+        );
+    }
+    out
+}
+
+/// The sigma line: the sampled estimate and the rigorous bound, or why there is none.
+fn sigma_line(c: &TheoremCheck, metric: &MetricField) -> String {
+    match (sigma_lower(c, metric), c.sigma_upper.filter(|s| s.is_finite())) {
         (Some(lower), Some(upper)) => format!(
             "sigma: >= {} (sampled estimate), <= {} (rigorous)\n",
             number(lower),
@@ -127,10 +146,11 @@ fn summary(c: &TheoremCheck, metric: &MetricField) -> String {
             no_sigma(metric)
         ),
         (None, _) => format!("sigma: {}\n", no_sigma(metric)),
-    };
-    if let Some(p) = c.product.filter(|p| p.is_finite()) {
-        out += &format!("eps * sigma <= {} (threshold {})\n", number(p), number(c.threshold));
     }
+}
+
+/// Why the theorem does not apply: every reason, joined with ", and ".
+fn why_not(c: &TheoremCheck) -> String {
     let mut why_not = Vec::new();
     if !c.is_net {
         why_not.push("the sites are not an asymmetric eps-net at the certified eps".to_string());
@@ -150,16 +170,7 @@ fn summary(c: &TheoremCheck, metric: &MetricField) -> String {
         }
         None => why_not.push("sigma has no finite rigorous bound".to_string()),
     }
-    let why_not = why_not.join(", and ");
-    if c.theorem_applies {
-        out +=
-            &format!("applies: yes: by Theorem {theorem} every region is star-shaped from its site, so no orphans\n");
-    } else {
-        out += &format!(
-            "applies: no: {why_not}; this proves nothing against the diagram (`orphanfree certify` decides it)\n"
-        );
-    }
-    out
+    why_not.join(", and ")
 }
 
 /// Why a metric has no finite rigorous sigma bound.

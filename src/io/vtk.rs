@@ -190,70 +190,83 @@ impl Grid {
 /// Errors: [`InputError::NoSuchSite`] when the certificate names a site the diagram
 /// lacks. Cost: linear in the pixels, sites and evidence.
 pub fn vtu_model(diagram: &Diagram, raster: &Raster, certificate: Option<&Certificate>) -> Result<Vtk, InputError> {
-    let sites = diagram.sites();
-    let site_at = |v: usize| {
-        sites.get(v).copied().ok_or(InputError::NoSuchSite {
-            index: v,
-            count: sites.len(),
-        })
-    };
     let mut g = Grid::default();
-    let (w, h) = (raster.width(), raster.height());
-    let (lo, hi) = (raster.domain().min(), raster.domain().max());
-    for j in 0..=h {
-        let y = lo[1] + (hi[1] - lo[1]) * (h - j) as f64 / h as f64;
-        for i in 0..=w {
-            let x = lo[0] + (hi[0] - lo[0]) * i as f64 / w as f64;
-            g.point([x, y], -1);
-        }
-    }
-    let corner = |i: usize, j: usize| (j * (w + 1) + i) as u64;
-    for row in 0..h {
-        for col in 0..w {
-            let quad = [
-                corner(col, row + 1),
-                corner(col + 1, row + 1),
-                corner(col + 1, row),
-                corner(col, row),
-            ];
-            let mut data = CellData::new(VtkCellKind::Raster, raster.pixel_centre(col, row));
-            data.owner = raster.owner(col, row) as i64;
-            data.tied = raster.is_tied(col, row);
-            g.cell(CellType::Quad, &quad, data);
-        }
-    }
+    g.raster(raster);
     let first_site = g.point_site.len() as u64;
-    for (v, &s) in sites.iter().enumerate() {
+    for (v, &s) in diagram.sites().iter().enumerate() {
         let p = g.point(s, v as i64);
         let mut data = CellData::new(VtkCellKind::Site, s);
         data.site = v as i64;
         g.cell(CellType::Vertex, &[p], data);
     }
     if let Some(c) = certificate {
+        g.evidence(diagram.sites(), first_site, c)?;
+    }
+    Ok(g.into_vtk())
+}
+
+impl Grid {
+    /// The raster's pixel corners (top row first) and one quad per pixel.
+    fn raster(&mut self, raster: &Raster) {
+        let (w, h) = (raster.width(), raster.height());
+        let (lo, hi) = (raster.domain().min(), raster.domain().max());
+        for j in 0..=h {
+            let y = lo[1] + (hi[1] - lo[1]) * (h - j) as f64 / h as f64;
+            for i in 0..=w {
+                let x = lo[0] + (hi[0] - lo[0]) * i as f64 / w as f64;
+                self.point([x, y], -1);
+            }
+        }
+        let corner = |i: usize, j: usize| (j * (w + 1) + i) as u64;
+        for row in 0..h {
+            for col in 0..w {
+                let quad = [
+                    corner(col, row + 1),
+                    corner(col + 1, row + 1),
+                    corner(col + 1, row),
+                    corner(col, row),
+                ];
+                let mut data = CellData::new(VtkCellKind::Raster, raster.pixel_centre(col, row));
+                data.owner = raster.owner(col, row) as i64;
+                data.tied = raster.is_tied(col, row);
+                self.cell(CellType::Quad, &quad, data);
+            }
+        }
+    }
+
+    /// The certificate's orphans, witnesses (a line from site point `first_site + v`)
+    /// and undecided cells; [`InputError::NoSuchSite`] for a site `sites` lacks.
+    fn evidence(&mut self, sites: &[[f64; 2]], first_site: u64, c: &Certificate) -> Result<(), InputError> {
+        let site_at = |v: usize| {
+            sites.get(v).copied().ok_or(InputError::NoSuchSite {
+                index: v,
+                count: sites.len(),
+            })
+        };
         for o in &c.orphans {
             site_at(o.site)?;
-            let p = g.point(o.point, o.site as i64);
+            let p = self.point(o.point, o.site as i64);
             let mut data = CellData::new(VtkCellKind::Orphan, o.point);
             data.site = o.site as i64;
-            g.cell(CellType::Vertex, &[p], data);
+            self.cell(CellType::Vertex, &[p], data);
         }
         for wit in &c.witnesses {
             let s = site_at(wit.site)?;
             site_at(wit.competitor)?;
-            let sample = g.point(wit.point, -1);
+            let sample = self.point(wit.point, -1);
             let mut data = CellData::new(VtkCellKind::Witness, wit.violating_point(s));
             data.site = wit.site as i64;
             data.competitor = wit.competitor as i64;
-            g.cell(CellType::Line, &[first_site + wit.site as u64, sample], data);
+            self.cell(CellType::Line, &[first_site + wit.site as u64, sample], data);
         }
         for b in &c.undecided {
             let [[x0, y0], [x1, y1]] = *b;
-            let quad = [[x0, y0], [x1, y0], [x1, y1], [x0, y1]].map(|p| g.point(p, -1));
+            let quad = [[x0, y0], [x1, y0], [x1, y1], [x0, y1]].map(|p| self.point(p, -1));
             let centre = [0.5 * (x0 + x1), 0.5 * (y0 + y1)];
-            g.cell(CellType::Quad, &quad, CellData::new(VtkCellKind::Undecided, centre));
+            self.cell(CellType::Quad, &quad, CellData::new(VtkCellKind::Undecided, centre));
         }
+        Ok(())
     }
-    Ok(g.into_vtk())
 }
 
 /// The `.vtu` XML document of [`vtu_model`], as bytes.

@@ -185,85 +185,48 @@ impl NetBuilder<'_> {
         candidates: Option<usize>,
         judge: &mut J,
     ) -> Result<Accepted<J::Evidence>, SearchError<J::Error>> {
-        let max_count = self.max_sites;
-        let candidates_for = |n: usize| {
-            candidates.unwrap_or_else(|| {
-                CANDIDATE_LEVELS
-                    .iter()
-                    .copied()
-                    .find(|&k| k >= PER_SITE.saturating_mul(n))
-                    .unwrap_or(CANDIDATE_LEVELS[CANDIDATE_LEVELS.len() - 1])
-            })
-        };
-        let start = self.seeds.len().max(START_COUNT).min(max_count);
+        let start = self.seeds.len().max(START_COUNT).min(self.max_sites);
         let mut search = Attempts {
             builder: self,
             judge,
             verdicts: HashMap::new(),
             judged: 0,
         };
-        // 1. grow
-        let mut k = candidates_for(start);
-        let mut n = start;
-        let mut failed: Option<usize> = None;
-        let mut best = loop {
-            if candidates_for(n) > k {
-                k = candidates_for(n);
-                failed = None;
-            }
-            let attempt = search.attempt(n, k)?;
-            if attempt.net.count < n {
-                return Err(SearchError::CandidatesExhausted {
-                    candidates: attempt.net.candidates,
-                    judged: search.judged,
-                });
-            }
-            if attempt.accepted {
-                break (n, attempt);
-            }
-            failed = Some(n);
-            if n >= max_count {
-                return Err(SearchError::LimitReached {
-                    limit: max_count,
-                    judged: search.judged,
-                    last_count: attempt.net.count,
-                    last_verdict: attempt.verdict,
-                });
-            }
-            n = ((n as f64 * GROWTH).ceil() as usize).max(n + 1).min(max_count);
-        };
+        let mut bracket = search.grow(start, candidates)?;
         // 2. bracket from below, in the same sequence
-        while failed.is_none() && best.0 > start {
-            let lower = ((best.0 as f64 / GROWTH).floor() as usize).max(start).min(best.0 - 1);
-            let attempt = search.attempt(lower, k)?;
-            if attempt.accepted {
-                best = (lower, attempt);
-            } else {
-                failed = Some(lower);
-            }
+        while bracket.failed.is_none() && bracket.best.0 > start {
+            let best = bracket.best.0;
+            let lower = ((best as f64 / GROWTH).floor() as usize).max(start).min(best - 1);
+            search.narrow(&mut bracket, lower)?;
         }
         // 3. bisect
-        while let Some(lo) = failed.filter(|&lo| best.0 - lo > 1) {
-            let mid = lo + (best.0 - lo) / 2;
-            let attempt = search.attempt(mid, k)?;
-            if attempt.accepted {
-                best = (mid, attempt);
-            } else {
-                failed = Some(mid);
-            }
+        while let Some(lo) = bracket.failed.filter(|&lo| bracket.best.0 - lo > 1) {
+            let mid = lo + (bracket.best.0 - lo) / 2;
+            search.narrow(&mut bracket, mid)?;
         }
-        let attempt = best.1;
-        let evidence = match attempt.evidence {
-            Some(e) => e,
-            // the verdict came from the cache: judge this exact net once more for its evidence
-            None => search.judge.judge(&attempt.net).map_err(SearchError::Judge)?.evidence,
-        };
-        Ok(Accepted {
-            net: attempt.net,
-            evidence,
-            judged: search.judged,
-        })
+        search.accepted(bracket.best.1)
     }
+}
+
+/// The candidate count for a net of `n` sites: `fixed` when given, else the smallest of
+/// [`CANDIDATE_LEVELS`] with [`PER_SITE`] candidates per site (or the largest level).
+fn candidate_count(fixed: Option<usize>, n: usize) -> usize {
+    fixed.unwrap_or_else(|| {
+        CANDIDATE_LEVELS
+            .iter()
+            .copied()
+            .find(|&k| k >= PER_SITE.saturating_mul(n))
+            .unwrap_or(CANDIDATE_LEVELS[CANDIDATE_LEVELS.len() - 1])
+    })
+}
+
+/// Where a search stands in the greedy sequence of one candidate count: the smallest
+/// accepted site count so far with its attempt, and the largest failing count below it,
+/// if one is known.
+struct Bracket<C> {
+    candidates: usize,
+    best: (usize, Attempt<C>),
+    failed: Option<usize>,
 }
 
 /// One net of the search and its verdict.
@@ -285,6 +248,70 @@ struct Attempts<'a, 'b, J> {
 }
 
 impl<J: Judge> Attempts<'_, '_, J> {
+    /// 1. Grow from `start` sites by [`GROWTH`] until a net is accepted; a failure
+    /// brackets only in the sequence of the candidate count it was judged with.
+    fn grow(&mut self, start: usize, fixed: Option<usize>) -> Result<Bracket<J::Evidence>, SearchError<J::Error>> {
+        let max_count = self.builder.max_sites;
+        let mut k = candidate_count(fixed, start);
+        let mut n = start;
+        let mut failed: Option<usize> = None;
+        loop {
+            if candidate_count(fixed, n) > k {
+                k = candidate_count(fixed, n);
+                failed = None;
+            }
+            let attempt = self.attempt(n, k)?;
+            if attempt.net.count < n {
+                return Err(SearchError::CandidatesExhausted {
+                    candidates: attempt.net.candidates,
+                    judged: self.judged,
+                });
+            }
+            if attempt.accepted {
+                return Ok(Bracket {
+                    candidates: k,
+                    best: (n, attempt),
+                    failed,
+                });
+            }
+            failed = Some(n);
+            if n >= max_count {
+                return Err(SearchError::LimitReached {
+                    limit: max_count,
+                    judged: self.judged,
+                    last_count: attempt.net.count,
+                    last_verdict: attempt.verdict,
+                });
+            }
+            n = ((n as f64 * GROWTH).ceil() as usize).max(n + 1).min(max_count);
+        }
+    }
+
+    /// Judges the net of `n` sites (below the best) and narrows the bracket with it.
+    fn narrow(&mut self, bracket: &mut Bracket<J::Evidence>, n: usize) -> Result<(), SearchError<J::Error>> {
+        let attempt = self.attempt(n, bracket.candidates)?;
+        if attempt.accepted {
+            bracket.best = (n, attempt);
+        } else {
+            bracket.failed = Some(n);
+        }
+        Ok(())
+    }
+
+    /// The search's result from its best attempt.
+    fn accepted(self, attempt: Attempt<J::Evidence>) -> Result<Accepted<J::Evidence>, SearchError<J::Error>> {
+        let evidence = match attempt.evidence {
+            Some(e) => e,
+            // the verdict came from the cache: judge this exact net once more for its evidence
+            None => self.judge.judge(&attempt.net).map_err(SearchError::Judge)?.evidence,
+        };
+        Ok(Accepted {
+            net: attempt.net,
+            evidence,
+            judged: self.judged,
+        })
+    }
+
     fn attempt(&mut self, n: usize, candidates: usize) -> Result<Attempt<J::Evidence>, SearchError<J::Error>> {
         self.judge.progress(SearchStep::Building {
             sites: n,

@@ -2,7 +2,7 @@
 //! labels cannot be vectorised without deciding on float curves), the marks as vector
 //! elements, the legend as `<text>`.
 
-use super::marks::{Legend, Symbol};
+use super::marks::{Legend, Symbol, WitnessMark};
 use super::palette::{self, Rgb};
 use super::Picture;
 use std::fmt::Write;
@@ -42,119 +42,155 @@ impl Picture {
         out
     }
 
+    /// The vector marks over the regions, in drawing order.
     fn svg_marks(&self, out: &mut String) {
-        let u = self.unit();
-        let px = |p: [f64; 2]| self.raster.to_pixel(p);
-        if !self.ellipses.is_empty() {
-            let _ = writeln!(
-                out,
-                r#"<g class="ellipses" fill="none" stroke="{}" stroke-width="{u}">"#,
-                hex(palette::ELLIPSE)
-            );
-            for (v, e) in &self.ellipses {
-                let d: Vec<String> = e.iter().map(|&p| point(px(p))).collect();
-                let _ = writeln!(out, r#"<path class="ellipse" data-site="{v}" d="M{}Z"/>"#, d.join("L"));
-            }
-            out.push_str("</g>\n");
-        }
         let evidence = self.evidence.as_ref();
-        let undecided = evidence.map_or(&[][..], |e| &e.undecided);
-        if !undecided.is_empty() {
+        self.svg_ellipses(out);
+        self.svg_undecided(out, evidence.map_or(&[][..], |e| &e.undecided));
+        let witnesses = evidence.map_or(&[][..], |e| &e.witnesses);
+        self.svg_witnesses(out, witnesses);
+        self.svg_sites(out);
+        self.svg_orphans(out, evidence.map_or(&[][..], |e| &e.orphans));
+        self.svg_violations(out, witnesses);
+    }
+
+    fn px(&self, p: [f64; 2]) -> [f64; 2] {
+        self.raster.to_pixel(p)
+    }
+
+    fn svg_ellipses(&self, out: &mut String) {
+        if self.ellipses.is_empty() {
+            return;
+        }
+        let _ = writeln!(
+            out,
+            r#"<g class="ellipses" fill="none" stroke="{}" stroke-width="{}">"#,
+            hex(palette::ELLIPSE),
+            self.unit()
+        );
+        for (v, e) in &self.ellipses {
+            let d: Vec<String> = e.iter().map(|&p| point(self.px(p))).collect();
+            let _ = writeln!(out, r#"<path class="ellipse" data-site="{v}" d="M{}Z"/>"#, d.join("L"));
+        }
+        out.push_str("</g>\n");
+    }
+
+    fn svg_undecided(&self, out: &mut String, undecided: &[[[f64; 2]; 2]]) {
+        if undecided.is_empty() {
+            return;
+        }
+        let _ = writeln!(
+            out,
+            r#"<g class="undecided" fill="none" stroke="{}" stroke-width="{}">"#,
+            hex(palette::UNDECIDED),
+            self.unit()
+        );
+        for b in undecided {
+            let ([x0, y0], [x1, y1]) = (self.px(b[0]), self.px(b[1]));
             let _ = writeln!(
                 out,
-                r#"<g class="undecided" fill="none" stroke="{}" stroke-width="{u}">"#,
-                hex(palette::UNDECIDED)
+                r#"<rect class="undecided" x="{}" y="{}" width="{}" height="{}"/>"#,
+                num(x0.min(x1)),
+                num(y0.min(y1)),
+                num((x1 - x0).abs()),
+                num((y1 - y0).abs())
             );
-            for b in undecided {
-                let ([x0, y0], [x1, y1]) = (px(b[0]), px(b[1]));
-                let _ = writeln!(
-                    out,
-                    r#"<rect class="undecided" x="{}" y="{}" width="{}" height="{}"/>"#,
-                    num(x0.min(x1)),
-                    num(y0.min(y1)),
-                    num((x1 - x0).abs()),
-                    num((y1 - y0).abs())
-                );
-            }
-            out.push_str("</g>\n");
         }
-        let witnesses = evidence.map_or(&[][..], |e| &e.witnesses);
-        if !witnesses.is_empty() {
-            let _ = writeln!(out, r#"<g class="witnesses" stroke-width="{}">"#, num(1.2 * u));
-            for w in witnesses {
-                let ([x0, y0], [x1, y1]) = (px(w.from), px(w.sample));
-                let _ = writeln!(
-                    out,
-                    r#"<line class="witness" data-site="{}" data-competitor="{}" x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}"/>"#,
-                    w.site,
-                    w.competitor,
-                    num(x0),
-                    num(y0),
-                    num(x1),
-                    num(y1),
-                    hex(palette::WITNESS)
-                );
-                let s = 2.5 * u;
-                let _ = writeln!(
-                    out,
-                    r#"<rect class="sample" x="{}" y="{}" width="{}" height="{}" fill="{}"/>"#,
-                    num(x1 - s),
-                    num(y1 - s),
-                    num(2.0 * s),
-                    num(2.0 * s),
-                    hex(palette::WITNESS)
-                );
-            }
-            out.push_str("</g>\n");
+        out.push_str("</g>\n");
+    }
+
+    /// Each witness's segment from its site to its sample, with a square at the sample.
+    fn svg_witnesses(&self, out: &mut String, witnesses: &[WitnessMark]) {
+        if witnesses.is_empty() {
+            return;
         }
+        let u = self.unit();
+        let _ = writeln!(out, r#"<g class="witnesses" stroke-width="{}">"#, num(1.2 * u));
+        for w in witnesses {
+            let ([x0, y0], [x1, y1]) = (self.px(w.from), self.px(w.sample));
+            let _ = writeln!(
+                out,
+                r#"<line class="witness" data-site="{}" data-competitor="{}" x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}"/>"#,
+                w.site,
+                w.competitor,
+                num(x0),
+                num(y0),
+                num(x1),
+                num(y1),
+                hex(palette::WITNESS)
+            );
+            let s = 2.5 * u;
+            let _ = writeln!(
+                out,
+                r#"<rect class="sample" x="{}" y="{}" width="{}" height="{}" fill="{}"/>"#,
+                num(x1 - s),
+                num(y1 - s),
+                num(2.0 * s),
+                num(2.0 * s),
+                hex(palette::WITNESS)
+            );
+        }
+        out.push_str("</g>\n");
+    }
+
+    fn svg_sites(&self, out: &mut String) {
         let _ = writeln!(out, r#"<g class="sites" fill="{}">"#, hex(palette::SITE));
         for (v, &s) in self.sites.iter().enumerate() {
-            let [x, y] = px(s);
+            let [x, y] = self.px(s);
             let _ = writeln!(
                 out,
                 r#"<circle class="site" data-site="{v}" cx="{}" cy="{}" r="{}"/>"#,
                 num(x),
                 num(y),
-                num(1.6 * u)
+                num(1.6 * self.unit())
             );
         }
         out.push_str("</g>\n");
-        let orphans = evidence.map_or(&[][..], |e| &e.orphans);
-        if !orphans.is_empty() {
+    }
+
+    fn svg_orphans(&self, out: &mut String, orphans: &[(usize, [f64; 2])]) {
+        if orphans.is_empty() {
+            return;
+        }
+        let u = self.unit();
+        let _ = writeln!(
+            out,
+            r#"<g class="orphans" fill="none" stroke="{}" stroke-width="{}">"#,
+            hex(palette::ORPHAN),
+            num(1.5 * u)
+        );
+        for &(v, p) in orphans {
             let _ = writeln!(
                 out,
-                r#"<g class="orphans" fill="none" stroke="{}" stroke-width="{}">"#,
-                hex(palette::ORPHAN),
-                num(1.5 * u)
+                r#"<path class="orphan" data-site="{v}" d="{}"/>"#,
+                ring(self.px(p), 6.0 * u)
             );
-            for &(v, p) in orphans {
-                let _ = writeln!(
-                    out,
-                    r#"<path class="orphan" data-site="{v}" d="{}"/>"#,
-                    ring(px(p), 6.0 * u)
-                );
-                let _ = writeln!(
-                    out,
-                    r#"<path class="orphan-point" d="{}" fill="{}"/>"#,
-                    ring(px(p), 1.0 * u),
-                    hex(palette::ORPHAN)
-                );
-            }
-            out.push_str("</g>\n");
+            let _ = writeln!(
+                out,
+                r#"<path class="orphan-point" d="{}" fill="{}"/>"#,
+                ring(self.px(p), 1.0 * u),
+                hex(palette::ORPHAN)
+            );
         }
-        if !witnesses.is_empty() {
-            let _ = writeln!(out, r#"<g class="violations" fill="{}">"#, hex(palette::VIOLATION));
-            for w in witnesses {
-                let _ = writeln!(
-                    out,
-                    r#"<path class="violation" data-site="{}" data-competitor="{}" d="{}"/>"#,
-                    w.site,
-                    w.competitor,
-                    diamond(px(w.violation), 4.0 * u)
-                );
-            }
-            out.push_str("</g>\n");
+        out.push_str("</g>\n");
+    }
+
+    /// A diamond at each witness's violating point.
+    fn svg_violations(&self, out: &mut String, witnesses: &[WitnessMark]) {
+        if witnesses.is_empty() {
+            return;
         }
+        let _ = writeln!(out, r#"<g class="violations" fill="{}">"#, hex(palette::VIOLATION));
+        for w in witnesses {
+            let _ = writeln!(
+                out,
+                r#"<path class="violation" data-site="{}" data-competitor="{}" d="{}"/>"#,
+                w.site,
+                w.competitor,
+                diamond(self.px(w.violation), 4.0 * self.unit())
+            );
+        }
+        out.push_str("</g>\n");
     }
 
     fn svg_legend(&self, out: &mut String, legend: &Legend) {
@@ -174,90 +210,7 @@ impl Picture {
             hex(palette::LEGEND_BACKGROUND)
         );
         for e in &legend.entries {
-            let (x, y) = (e.x as f64, e.y as f64);
-            let c = [x + b / 2.0, y + b / 2.0];
-            let symbol = match e.symbol {
-                Symbol::Text => String::new(),
-                Symbol::Regions => format!(
-                    r#"<rect x="{}" y="{}" width="{}" height="{b}" fill="{}"/><rect x="{}" y="{}" width="{}" height="{b}" fill="{}"/>"#,
-                    num(x),
-                    num(y),
-                    num(b / 2.0),
-                    hex(palette::fill(0)),
-                    num(x + b / 2.0),
-                    num(y),
-                    num(b / 2.0),
-                    hex(palette::fill(1))
-                ),
-                Symbol::Boundary => format!(
-                    r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="{s}"/>"#,
-                    num(c[0]),
-                    num(y),
-                    num(c[0]),
-                    num(y + b),
-                    hex(palette::BOUNDARY)
-                ),
-                Symbol::Site => format!(
-                    r#"<circle class="legend-site" cx="{}" cy="{}" r="{}" fill="{}"/>"#,
-                    num(c[0]),
-                    num(c[1]),
-                    num(1.6 * s),
-                    hex(palette::SITE)
-                ),
-                Symbol::Ellipse => format!(
-                    r#"<ellipse cx="{}" cy="{}" rx="{}" ry="{}" fill="none" stroke="{}" stroke-width="{s}"/>"#,
-                    num(c[0]),
-                    num(c[1]),
-                    num(0.45 * b),
-                    num(0.25 * b),
-                    hex(palette::ELLIPSE)
-                ),
-                Symbol::OrphanPiece => format!(
-                    r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{o}" stroke-width="{s}"/><line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{o}" stroke-width="{s}"/>"#,
-                    num(x + 0.5),
-                    num(y + 0.5),
-                    num(b - 1.0),
-                    num(b - 1.0),
-                    num(x),
-                    num(y + b),
-                    num(x + b),
-                    num(y),
-                    o = hex(palette::ORPHAN)
-                ),
-                Symbol::OrphanPoint => format!(
-                    r#"<path d="{}" fill="none" stroke="{o}" stroke-width="{}"/><path d="{}" fill="{o}"/>"#,
-                    ring(c, 0.4 * b),
-                    num(1.5 * s),
-                    ring(c, 1.5 * s),
-                    o = hex(palette::ORPHAN)
-                ),
-                Symbol::Witness => format!(
-                    r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{c}" stroke-width="{}"/><rect x="{}" y="{}" width="{}" height="{}" fill="{c}"/>"#,
-                    num(x),
-                    num(c[1]),
-                    num(x + b),
-                    num(c[1]),
-                    num(1.2 * s),
-                    num(x + b - 4.0 * s),
-                    num(c[1] - 2.0 * s),
-                    num(4.0 * s),
-                    num(4.0 * s),
-                    c = hex(palette::WITNESS)
-                ),
-                Symbol::Violation => format!(
-                    r#"<path d="{}" fill="{}"/>"#,
-                    diamond(c, 0.45 * b),
-                    hex(palette::VIOLATION)
-                ),
-                Symbol::Undecided => format!(
-                    r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{}" stroke-width="{s}"/>"#,
-                    num(x + 0.5),
-                    num(y + 0.5),
-                    num(b - 1.0),
-                    num(b - 1.0),
-                    hex(palette::UNDECIDED)
-                ),
-            };
+            let symbol = legend_symbol(e.symbol, [e.x as f64, e.y as f64], b, s);
             let (tx, ty) = legend.text_origin(e);
             let _ = writeln!(
                 out,
@@ -269,6 +222,109 @@ impl Picture {
         }
         out.push_str("</g>\n");
     }
+}
+
+/// A legend entry's symbol in the box of side `b` at `[x, y]`, for line width `s`.
+fn legend_symbol(symbol: Symbol, [x, y]: [f64; 2], b: f64, s: f64) -> String {
+    let c = [x + b / 2.0, y + b / 2.0];
+    match symbol {
+        Symbol::Text => String::new(),
+        Symbol::Regions => regions_symbol([x, y], b),
+        Symbol::Boundary => format!(
+            r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="{s}"/>"#,
+            num(c[0]),
+            num(y),
+            num(c[0]),
+            num(y + b),
+            hex(palette::BOUNDARY)
+        ),
+        Symbol::Site => format!(
+            r#"<circle class="legend-site" cx="{}" cy="{}" r="{}" fill="{}"/>"#,
+            num(c[0]),
+            num(c[1]),
+            num(1.6 * s),
+            hex(palette::SITE)
+        ),
+        Symbol::Ellipse => format!(
+            r#"<ellipse cx="{}" cy="{}" rx="{}" ry="{}" fill="none" stroke="{}" stroke-width="{s}"/>"#,
+            num(c[0]),
+            num(c[1]),
+            num(0.45 * b),
+            num(0.25 * b),
+            hex(palette::ELLIPSE)
+        ),
+        Symbol::OrphanPiece => orphan_piece_symbol([x, y], b, s),
+        Symbol::OrphanPoint => format!(
+            r#"<path d="{}" fill="none" stroke="{o}" stroke-width="{}"/><path d="{}" fill="{o}"/>"#,
+            ring(c, 0.4 * b),
+            num(1.5 * s),
+            ring(c, 1.5 * s),
+            o = hex(palette::ORPHAN)
+        ),
+        Symbol::Witness => witness_symbol([x, c[1]], b, s),
+        Symbol::Violation => format!(
+            r#"<path d="{}" fill="{}"/>"#,
+            diamond(c, 0.45 * b),
+            hex(palette::VIOLATION)
+        ),
+        Symbol::Undecided => format!(
+            r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{}" stroke-width="{s}"/>"#,
+            num(x + 0.5),
+            num(y + 0.5),
+            num(b - 1.0),
+            num(b - 1.0),
+            hex(palette::UNDECIDED)
+        ),
+    }
+}
+
+/// Two region fills side by side in the box of side `b` at `[x, y]`.
+fn regions_symbol([x, y]: [f64; 2], b: f64) -> String {
+    format!(
+        r#"<rect x="{}" y="{}" width="{}" height="{b}" fill="{}"/><rect x="{}" y="{}" width="{}" height="{b}" fill="{}"/>"#,
+        num(x),
+        num(y),
+        num(b / 2.0),
+        hex(palette::fill(0)),
+        num(x + b / 2.0),
+        num(y),
+        num(b / 2.0),
+        hex(palette::fill(1))
+    )
+}
+
+/// A hatched outline in the box of side `b` at `[x, y]`, for line width `s`.
+fn orphan_piece_symbol([x, y]: [f64; 2], b: f64, s: f64) -> String {
+    format!(
+        r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{o}" stroke-width="{s}"/><line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{o}" stroke-width="{s}"/>"#,
+        num(x + 0.5),
+        num(y + 0.5),
+        num(b - 1.0),
+        num(b - 1.0),
+        num(x),
+        num(y + b),
+        num(x + b),
+        num(y),
+        o = hex(palette::ORPHAN)
+    )
+}
+
+/// A witness segment across the box of side `b` from `[x, cy]` (its left end, at the
+/// box's mid-height), ending in a sample square, for line width `s`.
+fn witness_symbol([x, cy]: [f64; 2], b: f64, s: f64) -> String {
+    format!(
+        r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{c}" stroke-width="{}"/><rect x="{}" y="{}" width="{}" height="{}" fill="{c}"/>"#,
+        num(x),
+        num(cy),
+        num(x + b),
+        num(cy),
+        num(1.2 * s),
+        num(x + b - 4.0 * s),
+        num(cy - 2.0 * s),
+        num(4.0 * s),
+        num(4.0 * s),
+        c = hex(palette::WITNESS)
+    )
 }
 
 /// A coordinate with two decimals, trailing zeros dropped.

@@ -259,6 +259,23 @@ fn sol<S: Source>(src: &mut S, location: SolLocation, expected: Option<&MeditMes
             return Err(src.error(count_place, problem));
         }
     }
+    let kind = field_type(src)?;
+    let reals = if kind == SCALAR { 1 } else { 3 };
+    let at_most = src.room(0, reals);
+    if n > at_most {
+        return Err(src.error(count_place, MeditProblem::CountTooLarge { count: n, at_most }));
+    }
+    let n = n as usize; // at most the file's size
+    let values = if kind == SCALAR {
+        SolValues::Sizes(sizes(src, n, location.entity())?)
+    } else {
+        SolValues::Tensors(tensors(src, n, location.entity())?)
+    };
+    MeditSol::new(location, values)
+}
+
+/// The field count, which must be 1, and the field's type: [`SCALAR`] or [`SYMMETRIC`].
+fn field_type<S: Source>(src: &mut S) -> Result<i64, MeditError> {
     let place = src.place();
     let fields = src.header_int(&|| "the number of fields".into())?;
     if fields != 1 {
@@ -267,58 +284,55 @@ fn sol<S: Source>(src: &mut S, location: SolLocation, expected: Option<&MeditMes
     }
     let place = src.place();
     let kind = src.header_int(&|| "the field type (1 or 3)".into())?;
-    let reals = match kind {
-        SCALAR => 1,
-        SYMMETRIC => 3,
+    match kind {
+        SCALAR | SYMMETRIC => Ok(kind),
         2 | 4 => {
             let what = format!(
                 "field type {kind} ({}): a metric is type 1 (a size h) or 3 (a symmetric tensor m11 m12 m22)",
                 if kind == 2 { "a vector" } else { "a full matrix" }
             );
-            return Err(src.error(place, MeditProblem::Unsupported { what }));
+            Err(src.error(place, MeditProblem::Unsupported { what }))
         }
-        _ => return Err(src.error(place, unexpected("field type 1 (size) or 3 (symmetric tensor)", kind))),
-    };
-    let at_most = src.room(0, reals);
-    if n > at_most {
-        return Err(src.error(count_place, MeditProblem::CountTooLarge { count: n, at_most }));
+        _ => Err(src.error(place, unexpected("field type 1 (size) or 3 (symmetric tensor)", kind))),
     }
-    let n = n as usize; // at most the file's size
-    let entity = location.entity();
-    let values = if kind == SCALAR {
-        let mut sizes = Vec::with_capacity(n);
-        for i in 1..=n {
-            let what = || format!("size at {entity} {i}");
-            let place = src.place();
-            let h = src.real(&what)?;
-            check_size(h, what).map_err(|problem| src.error(place, problem))?;
-            sizes.push(h);
+}
+
+/// `n` sizes `h`, each checked.
+fn sizes<S: Source>(src: &mut S, n: usize, entity: &str) -> Result<Vec<f64>, MeditError> {
+    let mut sizes = Vec::with_capacity(n);
+    for i in 1..=n {
+        let what = || format!("size at {entity} {i}");
+        let place = src.place();
+        let h = src.real(&what)?;
+        check_size(h, what).map_err(|problem| src.error(place, problem))?;
+        sizes.push(h);
+    }
+    Ok(sizes)
+}
+
+/// `n` tensors `m11 m12 m22`, each checked positive definite.
+fn tensors<S: Source>(src: &mut S, n: usize, entity: &str) -> Result<Vec<Tensor>, MeditError> {
+    let mut tensors = Vec::with_capacity(n);
+    for i in 1..=n {
+        let place = src.place();
+        let mut m = [0.0; 3];
+        for (k, name) in ["m11", "m12", "m22"].into_iter().enumerate() {
+            m[k] = src.real(&|| format!("{name} of the tensor at {entity} {i}"))?;
         }
-        SolValues::Sizes(sizes)
-    } else {
-        let mut tensors = Vec::with_capacity(n);
-        for i in 1..=n {
-            let place = src.place();
-            let mut m = [0.0; 3];
-            for (k, name) in ["m11", "m12", "m22"].into_iter().enumerate() {
-                m[k] = src.real(&|| format!("{name} of the tensor at {entity} {i}"))?;
-            }
-            let item = || format!("tensor at {entity} {i}");
-            let tensor = Tensor::named(m[0], m[1], m[2], item).map_err(|e| {
-                let problem = match e {
-                    crate::InputError::NonFinite { item } => MeditProblem::NonFinite { item },
-                    _ => MeditProblem::NotPositiveDefinite {
-                        item: item(),
-                        entries: m,
-                    },
-                };
-                src.error(place, problem)
-            })?;
-            tensors.push(tensor);
-        }
-        SolValues::Tensors(tensors)
-    };
-    MeditSol::new(location, values)
+        let item = || format!("tensor at {entity} {i}");
+        let tensor = Tensor::named(m[0], m[1], m[2], item).map_err(|e| {
+            let problem = match e {
+                crate::InputError::NonFinite { item } => MeditProblem::NonFinite { item },
+                _ => MeditProblem::NotPositiveDefinite {
+                    item: item(),
+                    entries: m,
+                },
+            };
+            src.error(place, problem)
+        })?;
+        tensors.push(tensor);
+    }
+    Ok(tensors)
 }
 
 /// Reads and discards a skipped keyword's payload, checking that it holds numbers.

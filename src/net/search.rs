@@ -248,7 +248,7 @@ struct Attempts<'a, 'b, J> {
 }
 
 impl<J: Judge> Attempts<'_, '_, J> {
-    /// 1. Grow from `start` sites by [`GROWTH`] until a net is accepted; a failure
+    /// Step 1, grow: from `start` sites by [`GROWTH`] until a net is accepted. A failure
     /// brackets only in the sequence of the candidate count it was judged with.
     fn grow(&mut self, start: usize, fixed: Option<usize>) -> Result<Bracket<J::Evidence>, SearchError<J::Error>> {
         let max_count = self.builder.max_sites;

@@ -62,12 +62,7 @@ impl Picture {
         if self.ellipses.is_empty() {
             return;
         }
-        let _ = writeln!(
-            out,
-            r#"<g class="ellipses" fill="none" stroke="{}" stroke-width="{}">"#,
-            hex(palette::ELLIPSE),
-            self.unit()
-        );
+        outline_group(out, "ellipses", palette::ELLIPSE, &self.unit().to_string());
         for (v, e) in &self.ellipses {
             let d: Vec<String> = e.iter().map(|&p| point(self.px(p))).collect();
             let _ = writeln!(out, r#"<path class="ellipse" data-site="{v}" d="M{}Z"/>"#, d.join("L"));
@@ -79,12 +74,7 @@ impl Picture {
         if undecided.is_empty() {
             return;
         }
-        let _ = writeln!(
-            out,
-            r#"<g class="undecided" fill="none" stroke="{}" stroke-width="{}">"#,
-            hex(palette::UNDECIDED),
-            self.unit()
-        );
+        outline_group(out, "undecided", palette::UNDECIDED, &self.unit().to_string());
         for b in undecided {
             let ([x0, y0], [x1, y1]) = (self.px(b[0]), self.px(b[1]));
             let _ = writeln!(
@@ -153,12 +143,7 @@ impl Picture {
             return;
         }
         let u = self.unit();
-        let _ = writeln!(
-            out,
-            r#"<g class="orphans" fill="none" stroke="{}" stroke-width="{}">"#,
-            hex(palette::ORPHAN),
-            num(1.5 * u)
-        );
+        outline_group(out, "orphans", palette::ORPHAN, &num(1.5 * u));
         for &(v, p) in orphans {
             let _ = writeln!(
                 out,
@@ -222,6 +207,15 @@ impl Picture {
         }
         out.push_str("</g>\n");
     }
+}
+
+/// Opens a group of unfilled marks of `class`, stroked in `colour` at `width`.
+fn outline_group(out: &mut String, class: &str, colour: Rgb, width: &str) {
+    let _ = writeln!(
+        out,
+        r#"<g class="{class}" fill="none" stroke="{}" stroke-width="{width}">"#,
+        hex(colour)
+    );
 }
 
 /// A legend entry's symbol in the box of side `b` at `[x, y]`, for line width `s`.

@@ -4,10 +4,10 @@
 //! [`Scalar`], and evaluated first with [`Approx`] (an `f64` that carries a rigorous
 //! bound on its own rounding error) and, only when that bound cannot certify the sign,
 //! with [`Exact`] (a `rug` rational). The staging, [`decide`], lives in
-//! [`cascade`]: it is about number types, not geometry.
+//! `cascade`: it is about number types, not geometry.
 
 mod approx;
-pub mod cascade;
+mod cascade;
 mod exact;
 mod interval;
 mod plain;

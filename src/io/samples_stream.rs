@@ -95,7 +95,7 @@ enum State {
 }
 
 /// The samples of a `SAMPLES.json`, read from `R` in batches of at most
-/// [`SampleStream::BATCH`] points (see the [module docs](self)). Yields `Ok(batch)` for
+/// [`SampleStream::BATCH`] points (see the module docs of `io::samples_stream`). Yields `Ok(batch)` for
 /// each non-empty batch in file order, or one `Err` and then nothing. Feed it to
 /// [`crate::walk_stream`].
 ///

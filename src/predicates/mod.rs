@@ -11,7 +11,9 @@
 //! quantity from the inputs. Constructed points are never inputs.
 
 mod edge_cover;
+#[doc(hidden)]
 pub mod forms;
+#[doc(hidden)]
 pub mod static_filter;
 
 pub use edge_cover::{edge_cover, EdgeCover};

@@ -1,9 +1,11 @@
 //! Walk throughput: segments per second for 10,000 sites (a jittered grid) and 1,000,000
 //! samples (a jittered 1000 x 1000 grid), for both distances and uniform,
 //! piecewise-constant and piecewise-linear metrics (anisotropy ratio 10, 32 x 32 grid
-//! mesh), on one thread and on all threads, with the competitors decided per segment.
-//! Prints a table. Run: `cargo bench --bench walk` (add `-- quick` for 100,000 samples).
+//! mesh), and for greedy 10,000-site nets of the 8 x 8 mesh's metric, on one thread and
+//! on all threads, with the competitors decided per segment. Prints a table. Run:
+//! `cargo bench --bench walk` (add `-- quick` for 100,000 samples).
 
+use orphanfree::net::{NetBuilder, StopAt};
 use orphanfree::{jittered_grid, walk, Diagram, Distance, Domain, MetricField, PiecewiseConstant, Tensor};
 use std::time::Instant;
 
@@ -25,12 +27,23 @@ fn main() {
     let sites = jittered_grid(&domain, 100, 1);
     let samples = jittered_grid(&domain, if quick { 316 } else { 1000 }, 2);
     let uniform = || MetricField::Uniform(Tensor::new(4.0, 1.0, 1.0).unwrap());
-    let configs: Vec<(&str, Distance, MetricField)> = vec![
-        ("LS uniform", Distance::LabelleShewchuk, uniform()),
-        ("DW uniform", Distance::DuWang, uniform()),
-        ("LS piecewise-linear", Distance::LabelleShewchuk, smooth_pl(32)),
-        ("DW piecewise-constant", Distance::DuWang, smooth_pc()),
-        ("DW piecewise-linear", Distance::DuWang, smooth_pl(32)),
+    let net = |distance: Distance| {
+        let metric = smooth_pl(8);
+        let net = NetBuilder::new(distance, domain, &metric)
+            .stop(StopAt::Count(10_000))
+            .build()
+            .unwrap();
+        (net.sites, metric)
+    };
+    let grid = |metric: MetricField| (sites.clone(), metric);
+    let configs: Vec<(&str, Distance, (Vec<[f64; 2]>, MetricField))> = vec![
+        ("LS uniform", Distance::LabelleShewchuk, grid(uniform())),
+        ("DW uniform", Distance::DuWang, grid(uniform())),
+        ("LS piecewise-linear", Distance::LabelleShewchuk, grid(smooth_pl(32))),
+        ("DW piecewise-constant", Distance::DuWang, grid(smooth_pc())),
+        ("DW piecewise-linear", Distance::DuWang, grid(smooth_pl(32))),
+        ("LS net, 8 x 8 piecewise-linear", Distance::LabelleShewchuk, net(Distance::LabelleShewchuk)),
+        ("DW net, 8 x 8 piecewise-linear", Distance::DuWang, net(Distance::DuWang)),
     ];
     let threads = rayon::current_num_threads();
     println!(
@@ -40,8 +53,8 @@ fn main() {
     );
     println!("| configuration | segments | 1 thread (M/s) | {threads} threads (M/s) | competitors per segment | signs per segment | exact signs |");
     println!("|---|---|---|---|---|---|---|");
-    for (name, distance, metric) in configs {
-        let d = Diagram::new(distance, domain, sites.clone(), metric).unwrap();
+    for (name, distance, (sites, metric)) in configs {
+        let d = Diagram::new(distance, domain, sites, metric).unwrap();
         let timed = |pool: &rayon::ThreadPool| {
             let start = Instant::now();
             let r = pool.install(|| walk(&d, &samples, |_| {}).unwrap());

@@ -42,8 +42,16 @@ fn main() {
         ("LS piecewise-linear", Distance::LabelleShewchuk, grid(smooth_pl(32))),
         ("DW piecewise-constant", Distance::DuWang, grid(smooth_pc())),
         ("DW piecewise-linear", Distance::DuWang, grid(smooth_pl(32))),
-        ("LS net, 8 x 8 piecewise-linear", Distance::LabelleShewchuk, net(Distance::LabelleShewchuk)),
-        ("DW net, 8 x 8 piecewise-linear", Distance::DuWang, net(Distance::DuWang)),
+        (
+            "LS net, 8 x 8 piecewise-linear",
+            Distance::LabelleShewchuk,
+            net(Distance::LabelleShewchuk),
+        ),
+        (
+            "DW net, 8 x 8 piecewise-linear",
+            Distance::DuWang,
+            net(Distance::DuWang),
+        ),
     ];
     let threads = rayon::current_num_threads();
     println!(

@@ -37,7 +37,8 @@ impl SiteGrid {
         let w = (max[0] - min[0]).max(f64::MIN_POSITIVE);
         let h = (max[1] - min[1]).max(f64::MIN_POSITIVE);
         let target = (points.len() as f64 / 2.0).max(1.0);
-        // square-ish cells: nx / ny ~ w / h
+        // square-ish cells: nx / ny ~ w / h (the clamp only bounds the cell counts of a
+        // degenerate domain; the layout never decides anything, see the module docs)
         let ratio = (w / h).clamp(1e-6, 1e6);
         let nx = ((target * ratio).sqrt().round() as usize).clamp(1, MAX_CELLS_PER_AXIS);
         let ny = ((target / nx as f64).round() as usize).clamp(1, MAX_CELLS_PER_AXIS);

@@ -60,6 +60,8 @@ impl Cell {
 pub(super) fn root_cells(diagram: &Diagram) -> Vec<Cell> {
     let (lo, hi) = (diagram.domain().min(), diagram.domain().max());
     let n = diagram.sites().len().max(1) as f64;
+    // square-ish root cells; the clamp only bounds the counts for a degenerate domain
+    // (the layout is a choice of cells, never a decision)
     let ratio = ((hi[0] - lo[0]) / (hi[1] - lo[1])).clamp(1e-6, 1e6);
     let nx = ((n * ratio).sqrt().round() as usize).clamp(1, 1 << 12);
     let ny = ((n / nx as f64).round() as usize).clamp(1, 1 << 12);

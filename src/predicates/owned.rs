@@ -155,7 +155,6 @@ mod tests {
     use super::*;
     use crate::metric::{Tensor, TensorSource};
     use crate::predicates::gap_sign;
-    use crate::samples::SplitMix64;
 
     /// The entries as exact leaves, or (`rounded`) as leaves within an ulp, as an
     /// interpolated tensor's are (exact values are trivially within an ulp).
@@ -163,7 +162,20 @@ mod tests {
         t.exact().n.map(|x| Approx::within_ulps(x.to_f64(), u32::from(rounded)))
     }
 
-    fn tensor(rng: &mut SplitMix64, ratio: f64) -> TensorAt {
+    /// A linear congruential generator (the predicates layer sits below `samples`).
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn next_unit(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    fn tensor(rng: &mut Lcg, ratio: f64) -> TensorAt {
         let (l1, l2, th) = (
             1.0 + ratio * rng.next_unit(),
             1.0 + rng.next_unit(),
@@ -178,7 +190,7 @@ mod tests {
     /// one-sided test agrees with the general predicate, and both outcomes occur.
     #[test]
     fn owned_segments_agree_with_the_general_predicate() {
-        let mut rng = SplitMix64(11);
+        let mut rng = Lcg(11);
         let (mut dips, mut stays) = (0, 0);
         for case in 0..20_000 {
             let ratio = [1.0, 10.0, 1000.0][case % 3];

@@ -21,6 +21,9 @@ fn smooth_pc() -> MetricField {
     MetricField::PiecewiseConstant(PiecewiseConstant::new(f.mesh().clone(), tensors).unwrap())
 }
 
+/// The sites and the metric of one configuration.
+type Input = (Vec<[f64; 2]>, MetricField);
+
 fn main() {
     let quick = std::env::args().any(|a| a == "quick");
     let domain = Domain::unit();
@@ -36,7 +39,7 @@ fn main() {
         (net.sites, metric)
     };
     let grid = |metric: MetricField| (sites.clone(), metric);
-    let configs: Vec<(&str, Distance, (Vec<[f64; 2]>, MetricField))> = vec![
+    let configs: Vec<(&str, Distance, Input)> = vec![
         ("LS uniform", Distance::LabelleShewchuk, grid(uniform())),
         ("DW uniform", Distance::DuWang, grid(uniform())),
         ("LS piecewise-linear", Distance::LabelleShewchuk, grid(smooth_pl(32))),

@@ -104,6 +104,46 @@ impl Interval {
         Interval::new(self.lo.min(other.lo), self.hi.max(other.hi))
     }
 
+    /// [`Scalar::add`] when an end of the sum is not finite.
+    #[cold]
+    #[inline(never)]
+    fn add_slow(&self, rhs: &Self) -> Self {
+        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+            return Interval {
+                lo: (self.lo + rhs.lo).next_down(),
+                hi: (self.hi + rhs.hi).next_up(),
+            };
+        }
+        Interval::new(outward_down(self.lo + rhs.lo), outward_up(self.hi + rhs.hi))
+    }
+
+    /// [`Scalar::sub`] when an end of the difference is not finite.
+    #[cold]
+    #[inline(never)]
+    fn sub_slow(&self, rhs: &Self) -> Self {
+        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+            return Interval {
+                lo: (self.lo - rhs.hi).next_down(),
+                hi: (self.hi - rhs.lo).next_up(),
+            };
+        }
+        Interval::new(outward_down(self.lo - rhs.hi), outward_up(self.hi - rhs.lo))
+    }
+
+    /// [`Scalar::mul`] when a product of ends is not finite.
+    #[cold]
+    #[inline(never)]
+    fn mul_slow(&self, rhs: &Self) -> Self {
+        let c = [self.lo * rhs.lo, self.lo * rhs.hi, self.hi * rhs.lo, self.hi * rhs.hi];
+        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+            return Interval {
+                lo: min2(min2(c[0], c[1]), min2(c[2], c[3])).next_down(),
+                hi: max2(max2(c[0], c[1]), max2(c[2], c[3])).next_up(),
+            };
+        }
+        hull(c)
+    }
+
     /// Midpoint (for output and for choosing split points only).
     pub fn mid(&self) -> f64 {
         0.5 * self.lo + 0.5 * self.hi
@@ -115,7 +155,7 @@ fn outward_down(x: f64) -> f64 {
     if x.is_nan() {
         f64::NEG_INFINITY
     } else {
-        x.next_down()
+        step_down(x)
     }
 }
 
@@ -124,7 +164,43 @@ fn outward_up(x: f64) -> f64 {
     if x.is_nan() {
         f64::INFINITY
     } else {
-        x.next_up()
+        step_up(x)
+    }
+}
+
+/// `x.next_up()` for a finite `x`, bit for bit, without branches: `x + 0.0` turns `-0`
+/// into `+0` (and leaves every other value as it is), and then the bit pattern, read as
+/// a signed integer, moves one step away from zero for `x >= 0` and one step towards
+/// zero for `x < 0`. `f64::MAX` steps to `+inf`, like `next_up`.
+#[inline(always)]
+fn step_up_finite(x: f64) -> f64 {
+    let b = (x + 0.0).to_bits() as i64;
+    f64::from_bits(b.wrapping_add((b >> 63) | 1) as u64)
+}
+
+/// `x.next_down()` for a finite `x`, bit for bit: `-(-x).next_up()`.
+#[inline(always)]
+fn step_down_finite(x: f64) -> f64 {
+    -step_up_finite(-x)
+}
+
+/// `x.next_up()` for every `x`, bit for bit (`+inf` and NaN are returned unchanged).
+#[inline(always)]
+pub(crate) fn step_up(x: f64) -> f64 {
+    if x < f64::INFINITY {
+        step_up_finite(x)
+    } else {
+        x
+    }
+}
+
+/// `x.next_down()` for every `x`, bit for bit (`-inf` and NaN are returned unchanged).
+#[inline(always)]
+pub(crate) fn step_down(x: f64) -> f64 {
+    if x > f64::NEG_INFINITY {
+        step_down_finite(x)
+    } else {
+        x
     }
 }
 
@@ -146,6 +222,13 @@ fn hull(c: [f64; 4]) -> Interval {
 #[inline(always)]
 fn all_finite(a: f64, b: f64, c: f64, d: f64) -> bool {
     a.is_finite() && b.is_finite() && c.is_finite() && d.is_finite()
+}
+
+/// Whether both values are finite (neither infinite nor NaN): `x - x` is `0` for a
+/// finite `x` and NaN otherwise.
+#[inline(always)]
+fn both_finite(a: f64, b: f64) -> bool {
+    (a - a) + (b - b) == 0.0
 }
 
 /// The smaller of two non-NaN values (a plain compare, cheaper than `f64::min`).
@@ -173,38 +256,44 @@ impl Scalar for Interval {
         Interval::new(x, x)
     }
 
-    #[inline]
+    #[inline(always)]
     fn add(&self, rhs: &Self) -> Self {
-        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+        // finite sums come only from finite operands (an infinite or NaN operand gives
+        // an infinite or NaN sum), and then the plain outward step is what `new` would do
+        let (lo, hi) = (self.lo + rhs.lo, self.hi + rhs.hi);
+        if both_finite(lo, hi) {
             return Interval {
-                lo: (self.lo + rhs.lo).next_down(),
-                hi: (self.hi + rhs.hi).next_up(),
+                lo: step_down_finite(lo),
+                hi: step_up_finite(hi),
             };
         }
-        Interval::new(outward_down(self.lo + rhs.lo), outward_up(self.hi + rhs.hi))
+        self.add_slow(rhs)
     }
 
-    #[inline]
+    #[inline(always)]
     fn sub(&self, rhs: &Self) -> Self {
-        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+        let (lo, hi) = (self.lo - rhs.hi, self.hi - rhs.lo);
+        if both_finite(lo, hi) {
             return Interval {
-                lo: (self.lo - rhs.hi).next_down(),
-                hi: (self.hi - rhs.lo).next_up(),
+                lo: step_down_finite(lo),
+                hi: step_up_finite(hi),
             };
         }
-        Interval::new(outward_down(self.lo - rhs.hi), outward_up(self.hi - rhs.lo))
+        self.sub_slow(rhs)
     }
 
-    #[inline]
+    #[inline(always)]
     fn mul(&self, rhs: &Self) -> Self {
+        // four finite products come only from finite operands (an infinite operand end
+        // times anything is infinite or NaN), so none is NaN and plain compares order them
         let c = [self.lo * rhs.lo, self.lo * rhs.hi, self.hi * rhs.lo, self.hi * rhs.hi];
-        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+        if both_finite(c[0], c[1]) && both_finite(c[2], c[3]) {
             return Interval {
-                lo: min2(min2(c[0], c[1]), min2(c[2], c[3])).next_down(),
-                hi: max2(max2(c[0], c[1]), max2(c[2], c[3])).next_up(),
+                lo: step_down_finite(min2(min2(c[0], c[1]), min2(c[2], c[3]))),
+                hi: step_up_finite(max2(max2(c[0], c[1]), max2(c[2], c[3]))),
             };
         }
-        hull(c)
+        self.mul_slow(rhs)
     }
 
     fn neg(&self) -> Self {
@@ -360,6 +449,29 @@ mod tests {
         // an infinite f64 can only stand for an unbounded value
         assert_eq!(Interval::from_f64(f64::INFINITY).lo(), f64::MAX);
         assert_eq!(Interval::from_f64(f64::NEG_INFINITY).hi(), -f64::MAX);
+    }
+
+    #[test]
+    fn the_branch_free_steps_are_next_up_and_next_down_bit_for_bit() {
+        let mut xs = edge_values();
+        xs.extend([f64::INFINITY, f64::NEG_INFINITY, f64::NAN, -f64::NAN, -0.0]);
+        xs.push(f64::from_bits(0x7fff_ffff_ffff_ffff));
+        xs.push(f64::from_bits(0xffff_ffff_ffff_ffff));
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        for _ in 0..100_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            xs.push(f64::from_bits(state));
+        }
+        for x in xs {
+            assert_eq!(step_up(x).to_bits(), x.next_up().to_bits(), "{x:e}");
+            assert_eq!(step_down(x).to_bits(), x.next_down().to_bits(), "{x:e}");
+            if x.is_finite() {
+                assert_eq!(step_up_finite(x).to_bits(), x.next_up().to_bits(), "{x:e}");
+                assert_eq!(step_down_finite(x).to_bits(), x.next_down().to_bits(), "{x:e}");
+            }
+        }
     }
 
     #[test]

@@ -19,6 +19,7 @@ pub use cascade::{
 };
 pub use exact::{round_down, round_up, Exact};
 pub use interval::Interval;
+pub(crate) use interval::{step_down, step_up};
 
 use std::cmp::Ordering;
 

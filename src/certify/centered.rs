@@ -6,7 +6,7 @@
 //! `|δx| <= hx`, `|δy| <= hy` loses only second-order terms, unlike a naive interval
 //! evaluation of `(p - v)^T Q (p - v)`, whose overestimate is first-order in the box size.
 
-use crate::arith::{Interval, Scalar};
+use crate::arith::{step_down, step_up, Interval, Scalar};
 
 /// `f(c + δ) = k0 + k1·δ + δ^T K2 δ`, with `K2 = [[k2[0], k2[1]], [k2[1], k2[2]]]` and
 /// every coefficient an interval enclosing the exact one.
@@ -116,8 +116,7 @@ impl Centered {
     /// its side of the exact value; NaN (from `0 * inf`) widens the result to the whole
     /// line.
     pub fn range(&self, h: [f64; 2]) -> Interval {
-        let up = |x: f64| x.next_up();
-        let down = |x: f64| x.next_down();
+        let (up, down) = (step_up, step_down);
         let mag = |k: &Interval| k.lo().abs().max(k.hi().abs());
         let (hx, hy) = (h[0], h[1]);
         let (hx2, hy2, hxy) = (up(hx * hx), up(hy * hy), up(hx * hy));

@@ -7,14 +7,21 @@ use super::linear::{self, LocalMetric};
 use super::model::{Enclosures, Model};
 use crate::arith::Interval;
 
-/// What a candidate pair does in a cell.
-pub(super) enum Pair {
+/// What the domination test left of a candidate pair: the gap forms the radial test
+/// reads, `g_vw` over the cell (one per triangle meeting it for piecewise-linear models).
+struct Open {
+    /// The positions of `v` and `w` in the cell's candidate list.
+    pair: (usize, usize),
+    /// Where the pair's gap forms start in the arena of [`Enclosures::sift`].
+    forms: std::ops::Range<usize>,
+}
+
+/// What the domination test says about a candidate pair.
+enum Dominance {
     /// This site is strictly farther than the other on the whole cell.
     Dominated(usize),
-    /// The bisector may meet the cell, but both radial derivatives are negative there.
-    Safe,
-    /// Neither could be proven.
-    Fails,
+    /// Neither site could be proven farther on the whole cell.
+    Open,
 }
 
 /// The radial criterion for the pair `(v, w)` on the box `c ± h`, given `g_vw` as a
@@ -28,88 +35,76 @@ fn radial_criterion(g: &Centered, a: &[Interval; 2], b: &[Interval; 2], h: [f64;
 }
 
 impl Enclosures<'_> {
-    /// [`Enclosures::pair`] for a piecewise-linear Du/Wang metric: every triangle meeting the
-    /// cell must agree.
-    fn pair_linear(
+    /// Whether one site of the pair `(v, w)` is strictly farther than the other on the
+    /// whole box `c ± h`; otherwise pushes the pair's gap forms onto `forms`.
+    fn dominance(
         &self,
-        v: usize,
-        w: usize,
+        v: &Candidate,
+        w: &Candidate,
         c: [f64; 2],
         h: [f64; 2],
         local: &[LocalMetric],
-        continuous: bool,
-    ) -> Pair {
-        let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
-        let f = offset(self.site(v), self.site(w));
-        let forms: Vec<Centered> = local.iter().map(|l| linear::gap_form(l, &a, &b, &f)).collect();
-        let gaps: Vec<Interval> = forms.iter().map(|g| g.range(h)).collect();
-        if !gaps.is_empty() && gaps.iter().all(Interval::is_positive) {
-            return Pair::Dominated(w);
-        }
-        if !gaps.is_empty() && gaps.iter().all(Interval::is_negative) {
-            return Pair::Dominated(v);
-        }
-        if !continuous {
-            // inside constant-tensor elements rays never re-enter a region; the element
-            // boundaries are checked separately
-            return Pair::Safe;
-        }
-        // radial criterion on the bisector, under every triangle meeting the cell:
-        // ∇g_vw·(p - v) < 0 for v and ∇g_vw·(p - w) > 0 for w
-        let safe = !forms.is_empty() && forms.iter().all(|g| radial_criterion(g, &a, &b, h));
-        if safe {
-            Pair::Safe
-        } else {
-            Pair::Fails
-        }
-    }
-
-    /// What the pair `(v, w)` does inside the box `c ± h`.
-    fn pair(&self, v: &Candidate, w: &Candidate, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> Pair {
+        forms: &mut Vec<Centered>,
+    ) -> Dominance {
         // disjoint distance enclosures settle the pair without a gap form: d_v <= hi_v <
         // lo_w <= d_w on the whole cell
         if v.range.hi() < w.range.lo() {
-            return Pair::Dominated(w.site);
+            return Dominance::Dominated(w.site);
         }
         if w.range.hi() < v.range.lo() {
-            return Pair::Dominated(v.site);
+            return Dominance::Dominated(v.site);
         }
-        let (dv, dw) = match (&v.form, &w.form) {
-            (Some(dv), Some(dw)) => (dv, dw),
+        let start = forms.len();
+        match (&v.form, &w.form) {
+            (Some(dv), Some(dw)) => forms.push(dw.sub(dv)),
             _ => {
-                let continuous = match self.model {
-                    Model::Linear(_) => true,
-                    Model::Constant(_) => false,
-                    _ => unreachable!("per-site and shared models keep centred forms: this is a bug in orphanfree"),
-                };
-                return self.pair_linear(v.site, w.site, c, h, local, continuous);
+                let (a, b) = (offset(c, self.site(w.site)), offset(c, self.site(v.site)));
+                let f = offset(self.site(v.site), self.site(w.site));
+                forms.extend(local.iter().map(|l| linear::gap_form(l, &a, &b, &f)));
             }
-        };
-        let (v, w) = (v.site, w.site);
+        }
+        let gaps = &forms[start..];
+        if !gaps.is_empty() && gaps.iter().all(|g| g.range(h).is_positive()) {
+            forms.truncate(start);
+            return Dominance::Dominated(w.site);
+        }
+        if !gaps.is_empty() && gaps.iter().all(|g| g.range(h).is_negative()) {
+            forms.truncate(start);
+            return Dominance::Dominated(v.site);
+        }
+        Dominance::Open
+    }
+
+    /// Whether the radial criterion holds for the pair `(v, w)` on the box `c ± h`, given
+    /// its gap forms (one per triangle meeting the cell for piecewise-linear models).
+    fn radial_holds(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2], gaps: &[Centered]) -> bool {
+        match self.model {
+            Model::Constant(_) => {
+                // inside constant-tensor elements rays never re-enter a region; the
+                // element boundaries are checked separately
+                return true;
+            }
+            Model::PerSite(_) | Model::Shared(_) if self.tensor_class[v].same(self.tensor_class[w]) => {
+                // one tensor Q for both: g_vw = 2 (p - v)^T Q f + f^T Q f with f = v - w, so
+                // on the bisector the half radial derivative (p - v)^T Q f is -f^T Q f / 2
+                // < 0, and likewise for w: the criterion holds identically
+                return true;
+            }
+            _ => {}
+        }
+        // under every triangle meeting the cell (piecewise linear), or under the one pair
+        // of site tensors: ∇g_vw·(p - v) < 0 for v and ∇g_vw·(p - w) > 0 for w
         let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
-        let g = dw.sub(dv).range(h);
-        if g.is_positive() {
-            return Pair::Dominated(w);
-        }
-        if g.is_negative() {
-            return Pair::Dominated(v);
-        }
-        if self.tensor_class[v].same(self.tensor_class[w]) {
-            // one tensor Q for both: g_vw = 2 (p - v)^T Q f + f^T Q f with f = v - w, so on
-            // the bisector the half radial derivative (p - v)^T Q f is -f^T Q f / 2 < 0,
-            // and likewise for w: the criterion holds identically
-            return Pair::Safe;
-        }
-        let safe = radial_criterion(&dw.sub(dv), &a, &b, h);
-        if safe {
-            Pair::Safe
-        } else {
-            Pair::Fails
-        }
+        !gaps.is_empty() && gaps.iter().all(|g| radial_criterion(g, &a, &b, h))
     }
 
     /// Drops candidates proven strictly farther than another candidate on the whole box,
     /// and returns the first remaining pair that the criterion cannot clear.
+    ///
+    /// Domination is settled for every pair first and the radial criterion is then
+    /// checked only for pairs of sites that survive it, in the same order, up to the
+    /// first pair that fails: a pair with a dominated site needs no test (that site is
+    /// nearest nowhere in the box), and one failing pair is enough to split the cell.
     pub fn sift(
         &self,
         kept: Vec<Candidate>,
@@ -121,6 +116,7 @@ impl Enclosures<'_> {
         // a dominated site's remaining pairs are skipped: it is nearest nowhere in the box
         let mut dominated = vec![false; kept.len()];
         let mut open = Vec::new();
+        let mut forms = Vec::new();
         for i in 0..kept.len() {
             for j in i + 1..kept.len() {
                 if dominated[i] {
@@ -129,17 +125,22 @@ impl Enclosures<'_> {
                 if dominated[j] {
                     continue;
                 }
-                match self.pair(&kept[i], &kept[j], c, h, local) {
-                    Pair::Dominated(s) => dominated[if s == kept[i].site { i } else { j }] = true,
-                    Pair::Safe => {}
-                    Pair::Fails => open.push((i, j)),
+                let start = forms.len();
+                match self.dominance(&kept[i], &kept[j], c, h, local, &mut forms) {
+                    Dominance::Dominated(s) => dominated[if s == kept[i].site { i } else { j }] = true,
+                    Dominance::Open => open.push(Open {
+                        pair: (i, j),
+                        forms: start..forms.len(),
+                    }),
                 }
             }
         }
         let failing = open
             .into_iter()
-            .find(|&(i, j)| !dominated[i] && !dominated[j])
-            .map(|(i, j)| (kept[i].site, kept[j].site));
+            .filter(|o| !dominated[o.pair.0] && !dominated[o.pair.1])
+            .map(|o| (kept[o.pair.0].site, kept[o.pair.1].site, o.forms))
+            .find(|(v, w, range)| !self.radial_holds(*v, *w, c, h, &forms[range.clone()]))
+            .map(|(v, w, _)| (v, w));
         let alive = kept
             .into_iter()
             .zip(dominated)

@@ -87,7 +87,9 @@ impl Run<'_> {
             .find_map(|q| self.probe.witness(pair.0, q).or_else(|| self.probe.witness(pair.1, q)))
     }
 
-    /// Refines one root cell depth first.
+    /// Refines one root cell depth first (never inlined, so that profiles show the cost
+    /// of the refinement apart from the thread pool's).
+    #[inline(never)]
     fn root(&self, root: Cell) -> Partial {
         let mut out = Partial::default();
         let candidates = self.enc.root_candidates(&root);

@@ -144,6 +144,35 @@ impl Interval {
         hull(c)
     }
 
+    /// Encloses `a - b` for numbers `a`, `b`: the same interval as
+    /// `Interval::from_f64(a).sub(&Interval::from_f64(b))`, bit for bit.
+    #[inline(always)]
+    pub fn difference(a: f64, b: f64) -> Interval {
+        let d = a - b;
+        if both_finite(d, d) {
+            return Interval {
+                lo: step_down_finite(d),
+                hi: step_up_finite(d),
+            };
+        }
+        Interval::from_f64(a).sub(&Interval::from_f64(b))
+    }
+
+    /// Encloses `self * k` for a number `k`: the same interval as
+    /// `self.mul(&Interval::from_f64(k))`, bit for bit, with two products instead of four.
+    #[inline(always)]
+    pub fn scale(&self, k: f64) -> Interval {
+        let (a, b) = (self.lo * k, self.hi * k);
+        if both_finite(a, b) {
+            let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+            return Interval {
+                lo: step_down_finite(lo),
+                hi: step_up_finite(hi),
+            };
+        }
+        self.mul_slow(&Interval::from_f64(k))
+    }
+
     /// Midpoint (for output and for choosing split points only).
     pub fn mid(&self) -> f64 {
         0.5 * self.lo + 0.5 * self.hi
@@ -449,6 +478,40 @@ mod tests {
         // an infinite f64 can only stand for an unbounded value
         assert_eq!(Interval::from_f64(f64::INFINITY).lo(), f64::MAX);
         assert_eq!(Interval::from_f64(f64::NEG_INFINITY).hi(), -f64::MAX);
+    }
+
+    #[test]
+    fn the_difference_of_numbers_is_the_difference_of_points_bit_for_bit() {
+        let mut xs = edge_values();
+        xs.extend([f64::INFINITY, f64::NEG_INFINITY]);
+        for &a in &xs {
+            for &b in &xs {
+                let (d, e) = (
+                    Interval::difference(a, b),
+                    Interval::from_f64(a).sub(&Interval::from_f64(b)),
+                );
+                assert_eq!(
+                    (d.lo().to_bits(), d.hi().to_bits()),
+                    (e.lo().to_bits(), e.hi().to_bits()),
+                    "{a:e} - {b:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn scaling_is_the_product_with_a_point_bit_for_bit() {
+        let intervals = edge_intervals();
+        for x in &intervals {
+            for k in edge_values().into_iter().chain([f64::INFINITY, f64::NEG_INFINITY]) {
+                let (a, b) = (x.scale(k), x.mul(&Interval::from_f64(k)));
+                assert_eq!(
+                    (a.lo().to_bits(), a.hi().to_bits()),
+                    (b.lo().to_bits(), b.hi().to_bits()),
+                    "{x:?} * {k:e}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -6,7 +6,7 @@ use super::cell::Cell;
 use super::centered::Centered;
 use super::linear::LocalMetric;
 use super::model::{Enclosures, Model};
-use crate::arith::{Interval, Scalar};
+use crate::arith::{step_down, Interval};
 
 /// A site that can be nearest in a cell, with `d_s` over the cell as a centred form
 /// when the model has one tensor per site (`None` for piecewise-linear models).
@@ -21,10 +21,7 @@ pub(super) struct Candidate {
 
 /// `c - s` as intervals.
 pub(super) fn offset(c: [f64; 2], s: [f64; 2]) -> [Interval; 2] {
-    [
-        Interval::from_f64(c[0]).sub(&Interval::from_f64(s[0])),
-        Interval::from_f64(c[1]).sub(&Interval::from_f64(s[1])),
-    ]
+    [Interval::difference(c[0], s[0]), Interval::difference(c[1], s[1])]
 }
 
 impl Enclosures<'_> {
@@ -103,19 +100,18 @@ impl Enclosures<'_> {
             .copied()
             .min_by(|&a, &b| euclid(a).total_cmp(&euclid(b)))
             .map_or(f64::INFINITY, |s| self.distance_range(s, c, h, local).hi());
-        let ranges: Vec<(Candidate, Interval)> = cands
-            .iter()
-            .filter(|&&s| self.lower_bound(s, cell) <= u0 || u0.is_nan())
-            .map(|&s| self.candidate(s, c, h, local))
-            .collect();
-        let u = ranges.iter().map(|(_, r)| r.hi()).fold(u0, f64::min);
-        let mut by_bound: Vec<(f64, Candidate)> = ranges
-            .into_iter()
-            .filter(|(_, r)| r.lo() <= u)
-            .map(|(s, r)| (r.hi(), s))
-            .collect();
-        by_bound.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.site.cmp(&b.1.site)));
-        (by_bound.into_iter().map(|(_, s)| s).collect(), u)
+        let mut kept: Vec<Candidate> = Vec::with_capacity(cands.len());
+        kept.extend(
+            cands
+                .iter()
+                .filter(|&&s| self.lower_bound(s, cell) <= u0 || u0.is_nan())
+                .map(|&s| self.candidate(s, c, h, local).0),
+        );
+        let u = kept.iter().map(|k| k.range.hi()).fold(u0, f64::min);
+        kept.retain(|k| k.range.lo() <= u);
+        // sites are distinct, so the order is total and an unstable sort is deterministic
+        kept.sort_unstable_by(|a, b| a.range.hi().total_cmp(&b.range.hi()).then(a.site.cmp(&b.site)));
+        (kept, u)
     }
 
     /// A rigorous lower bound of `d_s` on the cell: `lambda_lo` times the squared
@@ -129,12 +125,12 @@ impl Enclosures<'_> {
         // a rounded difference is within half an ulp of the exact one, so one step down
         // bounds it from below (an overflowed +inf steps down to f64::MAX, still below)
         let gap = |k: usize| {
-            let below = (cell.lo[k] - p[k]).next_down();
-            let above = (p[k] - cell.hi[k]).next_down();
+            let below = step_down(cell.lo[k] - p[k]);
+            let above = step_down(p[k] - cell.hi[k]);
             below.max(above).max(0.0)
         };
         let (gx, gy) = (gap(0), gap(1));
-        let e2 = ((gx * gx).next_down() + (gy * gy).next_down()).next_down();
-        (self.lambda_lo * e2.max(0.0)).next_down().max(0.0)
+        let e2 = step_down(step_down(gx * gx) + step_down(gy * gy));
+        step_down(self.lambda_lo * e2.max(0.0)).max(0.0)
     }
 }

@@ -30,6 +30,12 @@ impl Centered {
         Centered { k0, k1, k2 }
     }
 
+    /// The affine form `k0 + k1·δ`.
+    pub fn affine(k0: Interval, k1: [Interval; 2]) -> Centered {
+        let zero = Interval::from_f64(0.0);
+        Centered { k0, k1, k2: [zero; 3] }
+    }
+
     /// `(a + δ)^T Q (b + δ) = a^T Q b + (Q (a + b))·δ + δ^T Q δ`.
     pub fn bilinear(q: &[Interval; 3], a: &[Interval; 2], b: &[Interval; 2]) -> Centered {
         let s = [a[0].add(&b[0]), a[1].add(&b[1])];
@@ -92,8 +98,7 @@ impl Centered {
         let gg = g[0] * g[0] + g[1] * g[1];
         let alpha = (d[0] * g[0] + d[1] * g[1]) / gg;
         let alpha = if alpha.is_finite() { alpha } else { 0.0 };
-        let a = Interval::from_f64(alpha);
-        let scaled = |x: &Interval, y: &Interval| x.sub(&a.mul(y));
+        let scaled = |x: &Interval, y: &Interval| x.sub(&y.scale(alpha));
         Centered {
             k0: scaled(&self.k0, &gap.k0),
             k1: [scaled(&self.k1[0], &gap.k1[0]), scaled(&self.k1[1], &gap.k1[1])],

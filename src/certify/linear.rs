@@ -198,14 +198,15 @@ impl LinearModel {
 }
 
 /// `Q v` for a symmetric interval tensor.
-fn apply(q: &[Interval; 3], v: &[Interval; 2]) -> [Interval; 2] {
+pub(crate) fn apply(q: &[Interval; 3], v: &[Interval; 2]) -> [Interval; 2] {
     [
         q[0].mul(&v[0]).add(&q[1].mul(&v[1])),
         q[1].mul(&v[0]).add(&q[2].mul(&v[1])),
     ]
 }
 
-fn dot(a: &[Interval; 2], b: &[Interval; 2]) -> Interval {
+/// `a·b` for interval vectors.
+pub(crate) fn dot(a: &[Interval; 2], b: &[Interval; 2]) -> Interval {
     a[0].mul(&b[0]).add(&a[1].mul(&b[1]))
 }
 

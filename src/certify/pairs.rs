@@ -16,6 +16,14 @@ struct Open {
     forms: std::ops::Range<usize>,
 }
 
+/// Buffers of [`Enclosures::sift`], reused from cell to cell.
+#[derive(Default)]
+pub(super) struct SiftScratch {
+    dominated: Vec<bool>,
+    open: Vec<Open>,
+    forms: Vec<Centered>,
+}
+
 /// What the domination test says about a candidate pair.
 enum Dominance {
     /// This site is strictly farther than the other on the whole cell.
@@ -32,6 +40,32 @@ enum Dominance {
 /// [`Centered::range_where_zero`] exploits.
 fn radial_criterion(g: &Centered, a: &[Interval; 2], b: &[Interval; 2], h: [f64; 2]) -> bool {
     g.radial(b).range_where_zero(g, h).is_negative() && g.radial(a).range_where_zero(g, h).is_positive()
+}
+
+/// The radial criterion for Labelle/Shewchuk from its closed form on the bisector
+/// (`docs/certificate.md`, section 3). With the site tensors `Q_v`, `Q_w` and `f = v - w`,
+/// exactly `∇g_vw·(p - v) = 2 g_vw - 2 (p - w)^T Q_w f` and
+/// `∇g_vw·(p - w) = 2 g_vw - 2 (p - v)^T Q_v f`, so on the bisector the criterion reads
+/// `(p - w)^T Q_w f > 0` and `(p - v)^T Q_v f < 0`: two affine functions. Each is tried on
+/// the whole box `c ± h` first, then on the bisector ([`Centered::range_where_zero`]).
+/// `a = c - w`, `b = c - v`; `false` claims nothing.
+fn ls_radial_closed_form(
+    g: &Centered,
+    qv: &[Interval; 3],
+    qw: &[Interval; 3],
+    a: &[Interval; 2],
+    b: &[Interval; 2],
+    f: &[Interval; 2],
+    h: [f64; 2],
+) -> bool {
+    let qwf = linear::apply(qw, f);
+    let for_v = Centered::affine(linear::dot(a, &qwf), qwf);
+    if !(for_v.range(h).is_positive() || for_v.range_where_zero(g, h).is_positive()) {
+        return false;
+    }
+    let qvf = linear::apply(qv, f);
+    let for_w = Centered::affine(linear::dot(b, &qvf), qvf);
+    for_w.range(h).is_negative() || for_w.range_where_zero(g, h).is_negative()
 }
 
 impl Enclosures<'_> {
@@ -95,6 +129,12 @@ impl Enclosures<'_> {
         // under every triangle meeting the cell (piecewise linear), or under the one pair
         // of site tensors: ∇g_vw·(p - v) < 0 for v and ∇g_vw·(p - w) > 0 for w
         let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
+        if let (Model::PerSite(ts), [g]) = (&self.model, gaps) {
+            let f = offset(self.site(v), self.site(w));
+            if ls_radial_closed_form(g, &ts[v], &ts[w], &a, &b, &f, h) {
+                return true;
+            }
+        }
         !gaps.is_empty() && gaps.iter().all(|g| radial_criterion(g, &a, &b, h))
     }
 
@@ -111,12 +151,15 @@ impl Enclosures<'_> {
         c: [f64; 2],
         h: [f64; 2],
         local: &[LocalMetric],
+        scratch: &mut SiftScratch,
     ) -> (Vec<usize>, Option<(usize, usize)>) {
         // `kept` comes sorted by upper bound, so strong sites dominate weak ones early and
         // a dominated site's remaining pairs are skipped: it is nearest nowhere in the box
-        let mut dominated = vec![false; kept.len()];
-        let mut open = Vec::new();
-        let mut forms = Vec::new();
+        let SiftScratch { dominated, open, forms } = scratch;
+        dominated.clear();
+        dominated.resize(kept.len(), false);
+        open.clear();
+        forms.clear();
         for i in 0..kept.len() {
             for j in i + 1..kept.len() {
                 if dominated[i] {
@@ -126,7 +169,7 @@ impl Enclosures<'_> {
                     continue;
                 }
                 let start = forms.len();
-                match self.dominance(&kept[i], &kept[j], c, h, local, &mut forms) {
+                match self.dominance(&kept[i], &kept[j], c, h, local, forms) {
                     Dominance::Dominated(s) => dominated[if s == kept[i].site { i } else { j }] = true,
                     Dominance::Open => open.push(Open {
                         pair: (i, j),
@@ -136,17 +179,60 @@ impl Enclosures<'_> {
             }
         }
         let failing = open
-            .into_iter()
+            .iter()
             .filter(|o| !dominated[o.pair.0] && !dominated[o.pair.1])
-            .map(|o| (kept[o.pair.0].site, kept[o.pair.1].site, o.forms))
+            .map(|o| (kept[o.pair.0].site, kept[o.pair.1].site, o.forms.clone()))
             .find(|(v, w, range)| !self.radial_holds(*v, *w, c, h, &forms[range.clone()]))
             .map(|(v, w, _)| (v, w));
         let alive = kept
-            .into_iter()
-            .zip(dominated)
-            .filter(|(_, d)| !d)
+            .iter()
+            .zip(dominated.iter())
+            .filter(|(_, d)| !**d)
             .map(|(s, _)| s.site)
             .collect();
         (alive, failing)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use rug::Rational;
+
+    /// `a^T Q b` in exact rationals, `Q = [[q0, q1], [q1, q2]]`.
+    fn form(q: &[Rational; 3], a: &[Rational; 2], b: &[Rational; 2]) -> Rational {
+        Rational::from(&q[0] * &a[0]) * &b[0]
+            + Rational::from(&q[1] * &a[0]) * &b[1]
+            + Rational::from(&q[1] * &a[1]) * &b[0]
+            + Rational::from(&q[2] * &a[1]) * &b[1]
+    }
+
+    fn minus(a: &[Rational; 2], b: &[Rational; 2]) -> [Rational; 2] {
+        [Rational::from(&a[0] - &b[0]), Rational::from(&a[1] - &b[1])]
+    }
+
+    /// The closed form behind `ls_radial_closed_form`, in exact arithmetic: with
+    /// `g = d_w - d_v`, `∇g·(p - v) = 2 g - 2 (p - w)^T Q_w f` and
+    /// `∇g·(p - w) = 2 g - 2 (p - v)^T Q_v f`, `f = v - w`.
+    #[test]
+    fn the_labelle_shewchuk_radial_derivatives_have_the_closed_form() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            Rational::from((state >> 40) as i64 - (1 << 23)) / Rational::from(1u32 << 20)
+        };
+        for _ in 0..200 {
+            let (v, w, p) = ([next(), next()], [next(), next()], [next(), next()]);
+            let qv = [next().abs() + 1u32, next(), next().abs() + 100u32];
+            let qw = [next().abs() + 100u32, next(), next().abs() + 1u32];
+            let (pv, pw, f) = (minus(&p, &v), minus(&p, &w), minus(&v, &w));
+            let g = form(&qw, &pw, &pw) - form(&qv, &pv, &pv);
+            // ∇g = 2 Q_w (p - w) - 2 Q_v (p - v), so ∇g·u = 2 u^T Q_w (p - w) - 2 u^T Q_v (p - v)
+            let radial = |u: &[Rational; 2]| (form(&qw, u, &pw) - form(&qv, u, &pv)) * 2u32;
+            let two_g = Rational::from(&g * 2u32);
+            assert_eq!(radial(&pv), Rational::from(&two_g - form(&qw, &pw, &f) * 2u32));
+            assert_eq!(radial(&pw), two_g - form(&qv, &pv, &f) * 2u32);
+        }
     }
 }

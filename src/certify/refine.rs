@@ -6,6 +6,7 @@ use super::cell::Cell;
 use super::cover::{CoverCell, COVER_DEPTH};
 use super::model::{Enclosures, Model};
 use super::orphans::Leaf;
+use super::pairs::SiftScratch;
 use super::probe::Probe;
 use super::witness::Witness;
 use rayon::prelude::*;
@@ -90,7 +91,7 @@ impl Run<'_> {
     /// Refines one root cell depth first (never inlined, so that profiles show the cost
     /// of the refinement apart from the thread pool's).
     #[inline(never)]
-    fn root(&self, root: Cell) -> Partial {
+    fn root(&self, root: Cell, scratch: &mut SiftScratch) -> Partial {
         let mut out = Partial::default();
         let candidates = self.enc.root_candidates(&root);
         if self.record.is_some_and(|r| !candidates.iter().any(|s| r.contains(s))) {
@@ -116,7 +117,7 @@ impl Run<'_> {
             let (c, h) = cell.centre();
             let local = self.enc.local(&cell, c, h);
             let (kept, u) = self.enc.cell_candidates(&cands, &cell, &local);
-            let (kept, failing) = self.enc.sift(kept, c, h, &local);
+            let (kept, failing) = self.enc.sift(kept, c, h, &local, scratch);
             match self.step(&cell, &kept, failing, &mut explained, &mut out) {
                 Step::Split => {
                     for child in cell.split() {
@@ -223,8 +224,8 @@ impl Run<'_> {
         let done = AtomicUsize::new(0);
         roots
             .par_iter()
-            .map(|&cell| {
-                let p = self.root(cell);
+            .map_init(SiftScratch::default, |scratch, &cell| {
+                let p = self.root(cell, scratch);
                 progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
                 p
             })

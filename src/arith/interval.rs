@@ -79,6 +79,33 @@ impl Interval {
     /// Encloses `{x * x : x in self}` (tighter than `self * self` when the interval
     /// contains zero).
     pub fn square_range(&self) -> Interval {
+        let (a, b) = (self.lo.abs(), self.hi.abs());
+        let (small, big) = if a < b { (a, b) } else { (b, a) };
+        let (small2, big2) = (small * small, big * big);
+        if both_finite(small2, big2) {
+            // the same steps as below, bit for bit, without the guards
+            let lo = if self.lo <= 0.0 && self.hi >= 0.0 {
+                0.0
+            } else {
+                let d = step_down_finite(small2);
+                if d > 0.0 {
+                    d
+                } else {
+                    0.0
+                }
+            };
+            return Interval {
+                lo,
+                hi: step_up_finite(big2),
+            };
+        }
+        self.square_range_general()
+    }
+
+    /// [`Interval::square_range`] when a square is not finite.
+    #[cold]
+    #[inline(never)]
+    fn square_range_general(&self) -> Interval {
         let a = self.lo.abs();
         let b = self.hi.abs();
         let big = outward_up(a.max(b) * a.max(b));
@@ -202,14 +229,14 @@ fn outward_up(x: f64) -> f64 {
 /// a signed integer, moves one step away from zero for `x >= 0` and one step towards
 /// zero for `x < 0`. `f64::MAX` steps to `+inf`, like `next_up`.
 #[inline(always)]
-fn step_up_finite(x: f64) -> f64 {
+pub(crate) fn step_up_finite(x: f64) -> f64 {
     let b = (x + 0.0).to_bits() as i64;
     f64::from_bits(b.wrapping_add((b >> 63) | 1) as u64)
 }
 
 /// `x.next_down()` for a finite `x`, bit for bit: `-(-x).next_up()`.
 #[inline(always)]
-fn step_down_finite(x: f64) -> f64 {
+pub(crate) fn step_down_finite(x: f64) -> f64 {
     -step_up_finite(-x)
 }
 
@@ -478,6 +505,18 @@ mod tests {
         // an infinite f64 can only stand for an unbounded value
         assert_eq!(Interval::from_f64(f64::INFINITY).lo(), f64::MAX);
         assert_eq!(Interval::from_f64(f64::NEG_INFINITY).hi(), -f64::MAX);
+    }
+
+    #[test]
+    fn the_fast_square_is_the_general_one_bit_for_bit() {
+        for x in edge_intervals() {
+            let (a, b) = (x.square_range(), x.square_range_general());
+            assert_eq!(
+                (a.lo().to_bits(), a.hi().to_bits()),
+                (b.lo().to_bits(), b.hi().to_bits()),
+                "{x:?}"
+            );
+        }
     }
 
     #[test]

@@ -19,7 +19,7 @@ pub use cascade::{
 };
 pub use exact::{round_down, round_up, Exact};
 pub use interval::Interval;
-pub(crate) use interval::{step_down, step_up};
+pub(crate) use interval::{step_down, step_down_finite, step_up, step_up_finite};
 
 use std::cmp::Ordering;
 

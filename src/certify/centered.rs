@@ -6,7 +6,7 @@
 //! `|δx| <= hx`, `|δy| <= hy` loses only second-order terms, unlike a naive interval
 //! evaluation of `(p - v)^T Q (p - v)`, whose overestimate is first-order in the box size.
 
-use crate::arith::{step_down, step_up, Interval, Scalar};
+use crate::arith::{step_down, step_down_finite, step_up, step_up_finite, Interval, Scalar};
 
 /// `f(c + δ) = k0 + k1·δ + δ^T K2 δ`, with `K2 = [[k2[0], k2[1]], [k2[1], k2[2]]]` and
 /// every coefficient an interval enclosing the exact one.
@@ -15,13 +15,6 @@ pub(crate) struct Centered {
     k0: Interval,
     k1: [Interval; 2],
     k2: [Interval; 3],
-}
-
-/// `a^T Q b` for interval vectors and a symmetric interval tensor.
-fn form(q: &[Interval; 3], a: &[Interval; 2], b: &[Interval; 2]) -> Interval {
-    q[0].mul(&a[0].mul(&b[0]))
-        .add(&q[1].mul(&a[0].mul(&b[1]).add(&a[1].mul(&b[0]))))
-        .add(&q[2].mul(&a[1].mul(&b[1])))
 }
 
 impl Centered {
@@ -36,22 +29,20 @@ impl Centered {
         Centered { k0, k1, k2: [zero; 3] }
     }
 
-    /// `(a + δ)^T Q (b + δ) = a^T Q b + (Q (a + b))·δ + δ^T Q δ`.
-    pub fn bilinear(q: &[Interval; 3], a: &[Interval; 2], b: &[Interval; 2]) -> Centered {
-        let s = [a[0].add(&b[0]), a[1].add(&b[1])];
+    /// `(b + δ)^T Q (b + δ) = b^T Q b + 2 (Q b)·δ + δ^T Q δ`, with
+    /// `b^T Q b = q0 b_x^2 + 2 q1 b_x b_y + q2 b_y^2` (squares enclosed as squares, and
+    /// doublings exact, so every coefficient is at least as tight as the product form's).
+    pub fn quadratic(q: &[Interval; 3], b: &[Interval; 2]) -> Centered {
+        let (bxx, byy, bxy) = (b[0].square(), b[1].square(), b[0].mul(&b[1]));
+        let s = [b[0].double(), b[1].double()];
         Centered {
-            k0: form(q, a, b),
+            k0: q[0].mul(&bxx).add(&q[1].mul(&bxy).double()).add(&q[2].mul(&byy)),
             k1: [
                 q[0].mul(&s[0]).add(&q[1].mul(&s[1])),
                 q[1].mul(&s[0]).add(&q[2].mul(&s[1])),
             ],
             k2: *q,
         }
-    }
-
-    /// `(b + δ)^T Q (b + δ)`: [`Centered::bilinear`] with `a = b`.
-    pub fn quadratic(q: &[Interval; 3], b: &[Interval; 2]) -> Centered {
-        Centered::bilinear(q, b, b)
     }
 
     /// `self - rhs`.
@@ -121,6 +112,39 @@ impl Centered {
     /// its side of the exact value; NaN (from `0 * inf`) widens the result to the whole
     /// line.
     pub fn range(&self, h: [f64; 2]) -> Interval {
+        // the same steps without the guards for infinite values: an infinite value in a
+        // step up (of a value >= 0) or down (of a value <= 0) turns into NaN there, and
+        // then the general version below decides; otherwise every step is the same, bit
+        // for bit
+        let (up, down) = (step_up_finite, step_down_finite);
+        let mag = |k: &Interval| {
+            let (a, b) = (k.lo().abs(), k.hi().abs());
+            if a > b {
+                a
+            } else {
+                b
+            }
+        };
+        let (hx, hy) = (h[0], h[1]);
+        let (hx2, hy2, hxy) = (up(hx * hx), up(hy * hy), up(hx * hy));
+        let linear = up(up(mag(&self.k1[0]) * hx) + up(mag(&self.k1[1]) * hy));
+        let spread = up(linear + up(2.0 * up(mag(&self.k2[1]) * hxy)));
+        let [xx, _, yy] = self.k2;
+        let below = |x: f64| if x < 0.0 { x } else { 0.0 };
+        let above = |x: f64| if x > 0.0 { x } else { 0.0 };
+        let square_lo = down(down(below(xx.lo()) * hx2) + down(below(yy.lo()) * hy2));
+        let square_hi = up(up(above(xx.hi()) * hx2) + up(above(yy.hi()) * hy2));
+        let (lo, hi) = (down(square_lo - spread), up(square_hi + spread));
+        if lo.is_nan() || hi.is_nan() {
+            return self.range_general(h);
+        }
+        self.k0.add(&Interval::new(lo, hi))
+    }
+
+    /// [`Centered::range`] with every step guarded for infinite values.
+    #[cold]
+    #[inline(never)]
+    fn range_general(&self, h: [f64; 2]) -> Interval {
         let (up, down) = (step_up, step_down);
         let mag = |k: &Interval| k.lo().abs().max(k.hi().abs());
         let (hx, hy) = (h[0], h[1]);
@@ -141,6 +165,44 @@ mod tests {
 
     fn pt(x: f64, y: f64) -> [Interval; 2] {
         [Interval::from_f64(x), Interval::from_f64(y)]
+    }
+
+    #[test]
+    fn the_fast_range_is_the_general_one_bit_for_bit() {
+        let ends = [
+            0.0,
+            -0.0,
+            1e-310,
+            -3e-320,
+            0.25,
+            -1.5,
+            1e200,
+            -3e300,
+            f64::MAX,
+            -f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        let interval = |i: usize, j: usize| Interval::new(ends[i % ends.len()], ends[j % ends.len()]);
+        let mut state = 77u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 33) as usize
+        };
+        for _ in 0..20_000 {
+            let mut k = || interval(next(), next());
+            let f = Centered::new(k(), [k(), k()], [k(), k(), k()]);
+            for h in [[0.5, 0.25], [1e-300, 3.0], [1e160, 1e-160], [f64::MIN_POSITIVE, 1.0]] {
+                let (a, b) = (f.range(h), f.range_general(h));
+                assert_eq!(
+                    (a.lo().to_bits(), a.hi().to_bits()),
+                    (b.lo().to_bits(), b.hi().to_bits()),
+                    "{f:?} {h:?}"
+                );
+            }
+        }
     }
 
     #[test]

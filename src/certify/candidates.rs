@@ -4,7 +4,7 @@
 
 use super::cell::Cell;
 use super::centered::Centered;
-use super::linear::LocalMetric;
+use super::linear::Local;
 use super::model::{Enclosures, Model};
 use crate::arith::{step_down, Interval};
 
@@ -26,25 +26,24 @@ pub(super) fn offset(c: [f64; 2], s: [f64; 2]) -> [Interval; 2] {
 
 impl Enclosures<'_> {
     /// Encloses `d_s` over the box `c ± h`.
-    pub fn distance_range(&self, s: usize, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> Interval {
+    pub fn distance_range(&self, s: usize, c: [f64; 2], h: [f64; 2], local: &Local) -> Interval {
         self.candidate(s, c, h, local).1
     }
 
     /// A candidate of the box `c ± h` with the enclosure of its distance, and (for the
     /// models with one tensor per site) `d_s` as a centred form, which the pair tests
     /// reuse.
-    pub fn candidate(&self, s: usize, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> (Candidate, Interval) {
+    pub fn candidate(&self, s: usize, c: [f64; 2], h: [f64; 2], local: &Local) -> (Candidate, Interval) {
         let b = offset(c, self.site(s));
         match &self.model {
             Model::Linear(_) | Model::Constant(_) => {
                 // every point of the cell lies in a triangle meeting it, whose tensor
                 // enclosure covers the metric there: the union of those encloses the
                 // metric on the whole cell, and one centred form uses it
-                let q = local
-                    .iter()
-                    .map(|l| l.q)
-                    .reduce(|x, y| [0, 1, 2].map(|k| x[k].union(&y[k])));
-                let range = q.map_or(Interval::ENTIRE, |q| Centered::quadratic(&q, &b).range(h));
+                let range = local
+                    .union
+                    .as_ref()
+                    .map_or(Interval::ENTIRE, |u| Centered::quadratic(&u.q, &b).range(h));
                 (
                     Candidate {
                         site: s,
@@ -86,7 +85,7 @@ impl Enclosures<'_> {
 
     /// The candidates of the box `c ± h` among `cands`, sorted by upper bound, and the
     /// smallest upper bound of `min_s d_s` over the box.
-    pub fn cell_candidates(&self, cands: &[usize], cell: &Cell, local: &[LocalMetric]) -> (Vec<Candidate>, f64) {
+    pub fn cell_candidates(&self, cands: &[usize], cell: &Cell, local: &Local) -> (Vec<Candidate>, f64) {
         let (c, h) = cell.centre();
         // a first upper bound from the candidate nearest the centre (Euclidean; any
         // candidate gives a valid bound), then a cheap lower bound prunes before the

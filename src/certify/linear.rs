@@ -37,6 +37,7 @@ struct Element {
 }
 
 /// The metric under one triangle over one cell.
+#[derive(Clone, Copy)]
 pub(crate) struct LocalMetric {
     /// Encloses `Q_T(p)` for `p` in the cell.
     pub q: [Interval; 3],
@@ -46,6 +47,47 @@ pub(crate) struct LocalMetric {
     pub dx: [Interval; 3],
     /// `∂Q/∂y` on `T`.
     pub dy: [Interval; 3],
+}
+
+/// The metric over one cell: under each triangle meeting it, and the union of those.
+pub(crate) struct Local {
+    /// The metric under each triangle meeting the cell.
+    pub triangles: Vec<LocalMetric>,
+    /// Every field of it the union of the triangles' (none when no triangle meets the
+    /// cell). Each quantity built from it by interval operations encloses the quantity
+    /// under every triangle, so a claim it proves holds under each of them.
+    pub union: Option<LocalMetric>,
+}
+
+impl Local {
+    /// No triangles (models with one tensor per site, or one shared).
+    pub fn none() -> Local {
+        Local {
+            triangles: Vec::new(),
+            union: None,
+        }
+    }
+
+    fn new(triangles: Vec<LocalMetric>) -> Local {
+        let join = |x: [Interval; 3], y: &[Interval; 3]| [0, 1, 2].map(|k| x[k].union(&y[k]));
+        let union = triangles.split_first().map(|(first, rest)| {
+            rest.iter().fold(
+                LocalMetric {
+                    q: first.q,
+                    q0: first.q0,
+                    dx: first.dx,
+                    dy: first.dy,
+                },
+                |u, l| LocalMetric {
+                    q: join(u.q, &l.q),
+                    q0: join(u.q0, &l.q0),
+                    dx: join(u.dx, &l.dx),
+                    dy: join(u.dy, &l.dy),
+                },
+            )
+        });
+        Local { triangles, union }
+    }
 }
 
 /// Triangles bucketed by bounding box, with their interval data.
@@ -168,10 +210,11 @@ impl LinearModel {
     }
 
     /// The metric under each triangle meeting the cell `c ± h` (whose box is `[lo, hi]`).
-    pub fn local(&self, lo: [f64; 2], hi: [f64; 2], c: [f64; 2], h: [f64; 2]) -> Vec<LocalMetric> {
+    pub fn local(&self, lo: [f64; 2], hi: [f64; 2], c: [f64; 2], h: [f64; 2]) -> Local {
         let lc = lift2::<Interval>(c);
         let (hx, hy) = (Interval::symmetric(h[0]), Interval::symmetric(h[1]));
-        self.meeting(lo, hi)
+        let triangles = self
+            .meeting(lo, hi)
             .into_iter()
             .map(|t| {
                 let e = &self.elements[t];
@@ -193,7 +236,8 @@ impl LinearModel {
                     dy: e.dy,
                 }
             })
-            .collect()
+            .collect();
+        Local::new(triangles)
     }
 }
 

@@ -2,7 +2,7 @@
 //! every cell test reads ([`Enclosures`]).
 
 use super::cell::Cell;
-use super::linear::{LinearModel, LocalMetric};
+use super::linear::{LinearModel, Local};
 use crate::arith::Interval;
 use crate::diagram::{Diagram, Distance};
 use crate::metric::{MetricField, ScaledTensor, TensorSource};
@@ -134,10 +134,10 @@ impl<'a> Enclosures<'a> {
     }
 
     /// The metric under each triangle meeting the cell (piecewise-linear models only).
-    pub fn local(&self, cell: &Cell, c: [f64; 2], h: [f64; 2]) -> Vec<LocalMetric> {
+    pub fn local(&self, cell: &Cell, c: [f64; 2], h: [f64; 2]) -> Local {
         match &self.model {
             Model::Linear(m) | Model::Constant(m) => m.local(cell.lo, cell.hi, c, h),
-            _ => Vec::new(),
+            _ => Local::none(),
         }
     }
 }

@@ -3,9 +3,9 @@
 
 use super::candidates::{offset, Candidate};
 use super::centered::Centered;
-use super::linear::{self, LocalMetric};
+use super::linear::{self, Local};
 use super::model::{Enclosures, Model};
-use crate::arith::Interval;
+use crate::arith::{Interval, Scalar};
 
 /// What the domination test left of a candidate pair: the gap forms the radial test
 /// reads, `g_vw` over the cell (one per triangle meeting it for piecewise-linear models).
@@ -70,14 +70,16 @@ fn ls_radial_closed_form(
 
 impl Enclosures<'_> {
     /// Whether one site of the pair `(v, w)` is strictly farther than the other on the
-    /// whole box `c ± h`; otherwise pushes the pair's gap forms onto `forms`.
+    /// whole box `c ± h`; otherwise pushes the pair's gap form onto `forms` (models with
+    /// one tensor per site, or one shared; the piecewise-linear radial test rebuilds its
+    /// forms per triangle).
     fn dominance(
         &self,
         v: &Candidate,
         w: &Candidate,
         c: [f64; 2],
         h: [f64; 2],
-        local: &[LocalMetric],
+        local: &Local,
         forms: &mut Vec<Centered>,
     ) -> Dominance {
         // disjoint distance enclosures settle the pair without a gap form: d_v <= hi_v <
@@ -88,30 +90,62 @@ impl Enclosures<'_> {
         if w.range.hi() < v.range.lo() {
             return Dominance::Dominated(v.site);
         }
-        let start = forms.len();
-        match (&v.form, &w.form) {
-            (Some(dv), Some(dw)) => forms.push(dw.sub(dv)),
-            _ => {
-                let (a, b) = (offset(c, self.site(w.site)), offset(c, self.site(v.site)));
-                let f = offset(self.site(v.site), self.site(w.site));
-                forms.extend(local.iter().map(|l| linear::gap_form(l, &a, &b, &f)));
+        if let (Some(dv), Some(dw)) = (&v.form, &w.form) {
+            let g = dw.sub(dv);
+            let range = g.range(h);
+            if range.is_positive() {
+                return Dominance::Dominated(w.site);
+            }
+            if range.is_negative() {
+                return Dominance::Dominated(v.site);
+            }
+            forms.push(g);
+            return Dominance::Open;
+        }
+        self.dominance_linear(v.site, w.site, c, h, local)
+    }
+
+    /// [`Enclosures::dominance`] for the piecewise-linear and piecewise-constant models:
+    /// one site must be farther under every triangle meeting the cell. With `f = v - w`,
+    /// `g_vw = f^T Q(p) (2p - v - w)`, and `Q(p)` lies in the union of the triangles'
+    /// enclosures over the cell for every `p` of it, so one affine form with that union
+    /// is tried first; then the triangles one by one, stopping at the first that leaves
+    /// the sign open.
+    fn dominance_linear(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2], local: &Local) -> Dominance {
+        let Some(union) = &local.union else {
+            return Dominance::Open;
+        };
+        let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
+        let f = offset(self.site(v), self.site(w));
+        let m0 = [a[0].add(&b[0]), a[1].add(&b[1])];
+        let qf = linear::apply(&union.q, &f);
+        let g = Centered::affine(linear::dot(&qf, &m0), [qf[0].double(), qf[1].double()]).range(h);
+        if g.is_positive() {
+            return Dominance::Dominated(w);
+        }
+        if g.is_negative() {
+            return Dominance::Dominated(v);
+        }
+        let (mut positive, mut negative) = (true, true);
+        for l in &local.triangles {
+            let g = linear::gap_form(l, &a, &b, &f).range(h);
+            positive &= g.is_positive();
+            negative &= g.is_negative();
+            if !positive && !negative {
+                return Dominance::Open;
             }
         }
-        let gaps = &forms[start..];
-        if !gaps.is_empty() && gaps.iter().all(|g| g.range(h).is_positive()) {
-            forms.truncate(start);
-            return Dominance::Dominated(w.site);
+        if positive {
+            Dominance::Dominated(w)
+        } else {
+            Dominance::Dominated(v)
         }
-        if !gaps.is_empty() && gaps.iter().all(|g| g.range(h).is_negative()) {
-            forms.truncate(start);
-            return Dominance::Dominated(v.site);
-        }
-        Dominance::Open
     }
 
     /// Whether the radial criterion holds for the pair `(v, w)` on the box `c ± h`, given
-    /// its gap forms (one per triangle meeting the cell for piecewise-linear models).
-    fn radial_holds(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2], gaps: &[Centered]) -> bool {
+    /// its gap form (models with one tensor per site, or one shared) or the metric over
+    /// the cell (piecewise linear).
+    fn radial_holds(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2], gaps: &[Centered], local: &Local) -> bool {
         match self.model {
             Model::Constant(_) => {
                 // inside constant-tensor elements rays never re-enter a region; the
@@ -126,16 +160,32 @@ impl Enclosures<'_> {
             }
             _ => {}
         }
-        // under every triangle meeting the cell (piecewise linear), or under the one pair
-        // of site tensors: ∇g_vw·(p - v) < 0 for v and ∇g_vw·(p - w) > 0 for w
         let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
-        if let (Model::PerSite(ts), [g]) = (&self.model, gaps) {
-            let f = offset(self.site(v), self.site(w));
-            if ls_radial_closed_form(g, &ts[v], &ts[w], &a, &b, &f, h) {
-                return true;
+        let f = || offset(self.site(v), self.site(w));
+        match &self.model {
+            Model::PerSite(ts) => {
+                // the closed form first, then the general combination
+                let [g] = gaps else {
+                    unreachable!("one gap form per pair with site tensors: this is a bug in orphanfree")
+                };
+                ls_radial_closed_form(g, &ts[v], &ts[w], &a, &b, &f(), h) || radial_criterion(g, &a, &b, h)
             }
+            Model::Shared(_) => gaps.iter().all(|g| radial_criterion(g, &a, &b, h)),
+            Model::Linear(_) => {
+                // under every triangle meeting the cell: first under their union, whose
+                // gap form encloses each triangle's coefficient by coefficient, so its
+                // combinations do too (for the same multiple of the gap)
+                let f = f();
+                local.union.as_ref().is_some_and(|u| {
+                    radial_criterion(&linear::gap_form(u, &a, &b, &f), &a, &b, h)
+                        || local
+                            .triangles
+                            .iter()
+                            .all(|l| radial_criterion(&linear::gap_form(l, &a, &b, &f), &a, &b, h))
+                })
+            }
+            Model::Constant(_) => unreachable!("handled above: this is a bug in orphanfree"),
         }
-        !gaps.is_empty() && gaps.iter().all(|g| radial_criterion(g, &a, &b, h))
     }
 
     /// Drops candidates proven strictly farther than another candidate on the whole box,
@@ -150,7 +200,7 @@ impl Enclosures<'_> {
         kept: Vec<Candidate>,
         c: [f64; 2],
         h: [f64; 2],
-        local: &[LocalMetric],
+        local: &Local,
         scratch: &mut SiftScratch,
     ) -> (Vec<usize>, Option<(usize, usize)>) {
         // `kept` comes sorted by upper bound, so strong sites dominate weak ones early and
@@ -182,7 +232,7 @@ impl Enclosures<'_> {
             .iter()
             .filter(|o| !dominated[o.pair.0] && !dominated[o.pair.1])
             .map(|o| (kept[o.pair.0].site, kept[o.pair.1].site, o.forms.clone()))
-            .find(|(v, w, range)| !self.radial_holds(*v, *w, c, h, &forms[range.clone()]))
+            .find(|(v, w, range)| !self.radial_holds(*v, *w, c, h, &forms[range.clone()], local))
             .map(|(v, w, _)| (v, w));
         let alive = kept
             .iter()

@@ -68,10 +68,9 @@ impl Enclosures<'_> {
         }
     }
 
-    /// Every site that can be nearest somewhere in `cell`.
-    pub fn root_candidates(&self, cell: &Cell) -> Vec<usize> {
+    /// Every site that can be nearest somewhere in `cell`, given the metric over it.
+    pub fn root_candidates(&self, cell: &Cell, local: &Local) -> Vec<usize> {
         let (c, h) = cell.centre();
-        let local = self.local(cell, c, h);
         crate::site_grid::sites_near_box(
             self.diagram.grid(),
             self.diagram.sites().len(),
@@ -79,7 +78,7 @@ impl Enclosures<'_> {
             cell.hi,
             c,
             self.lambda_lo,
-            |s| self.distance_range(s, c, h, &local).hi(),
+            |s| self.distance_range(s, c, h, local).hi(),
         )
     }
 

@@ -93,7 +93,12 @@ impl Run<'_> {
     #[inline(never)]
     fn root(&self, root: Cell, scratch: &mut SiftScratch) -> Partial {
         let mut out = Partial::default();
-        let candidates = self.enc.root_candidates(&root);
+        let (c, h) = root.centre();
+        // the metric over the root cell serves its candidates and its first examination
+        let mut root_local = Some(self.enc.local(&root, c, h));
+        let candidates = self
+            .enc
+            .root_candidates(&root, root_local.as_ref().expect("just built"));
         if self.record.is_some_and(|r| !candidates.iter().any(|s| r.contains(s))) {
             // second pass: only roots where a recorded site can be nearest matter
             return out;
@@ -115,7 +120,7 @@ impl Run<'_> {
             out.cells += 1;
             out.deepest = out.deepest.max(cell.depth);
             let (c, h) = cell.centre();
-            let local = self.enc.local(&cell, c, h);
+            let local = root_local.take().unwrap_or_else(|| self.enc.local(&cell, c, h));
             let (kept, u) = self.enc.cell_candidates(&cands, &cell, &local);
             let (kept, failing) = self.enc.sift(kept, c, h, &local, scratch);
             match self.step(&cell, &kept, failing, &mut explained, &mut out) {

@@ -280,11 +280,11 @@ fn all_finite(a: f64, b: f64, c: f64, d: f64) -> bool {
     a.is_finite() && b.is_finite() && c.is_finite() && d.is_finite()
 }
 
-/// Whether both values are finite (neither infinite nor NaN): `x - x` is `0` for a
-/// finite `x` and NaN otherwise.
+/// Whether both values are finite (neither infinite nor NaN); `&` rather than `&&`
+/// keeps it free of branches.
 #[inline(always)]
 fn both_finite(a: f64, b: f64) -> bool {
-    (a - a) + (b - b) == 0.0
+    a.is_finite() & b.is_finite()
 }
 
 /// The smaller of two non-NaN values (a plain compare, cheaper than `f64::min`).

@@ -281,7 +281,7 @@ mod tests {
             // ∇g = 2 Q_w (p - w) - 2 Q_v (p - v), so ∇g·u = 2 u^T Q_w (p - w) - 2 u^T Q_v (p - v)
             let radial = |u: &[Rational; 2]| (form(&qw, u, &pw) - form(&qv, u, &pv)) * 2u32;
             let two_g = Rational::from(&g * 2u32);
-            assert_eq!(radial(&pv), Rational::from(&two_g - form(&qw, &pw, &f) * 2u32));
+            assert_eq!(radial(&pv), &two_g - form(&qw, &pw, &f) * 2u32);
             assert_eq!(radial(&pw), two_g - form(&qv, &pv, &f) * 2u32);
         }
     }

@@ -70,9 +70,9 @@ fn ls_radial_closed_form(
 
 impl Enclosures<'_> {
     /// Whether one site of the pair `(v, w)` is strictly farther than the other on the
-    /// whole box `c ± h`; otherwise pushes the pair's gap form onto `forms` (models with
-    /// one tensor per site, or one shared; the piecewise-linear radial test rebuilds its
-    /// forms per triangle).
+    /// whole box `c ± h`; otherwise pushes the pair's gap form onto `forms` (under the
+    /// union of the triangles for mesh models; the radial test rebuilds the triangles'
+    /// forms when it needs them).
     fn dominance(
         &self,
         v: &Candidate,
@@ -102,16 +102,24 @@ impl Enclosures<'_> {
             forms.push(g);
             return Dominance::Open;
         }
-        self.dominance_linear(v.site, w.site, c, h, local)
+        self.dominance_linear(v.site, w.site, c, h, local, forms)
     }
 
     /// [`Enclosures::dominance`] for the piecewise-linear and piecewise-constant models:
     /// one site must be farther under every triangle meeting the cell. With `f = v - w`,
     /// `g_vw = f^T Q(p) (2p - v - w)`, and `Q(p)` lies in the union of the triangles'
     /// enclosures over the cell for every `p` of it, so one affine form with that union
-    /// is tried first; then the triangles one by one, stopping at the first that leaves
-    /// the sign open.
-    fn dominance_linear(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2], local: &Local) -> Dominance {
+    /// is tried first, then the gap form under the union; then the triangles one by one,
+    /// stopping at the first that leaves the sign open.
+    fn dominance_linear(
+        &self,
+        v: usize,
+        w: usize,
+        c: [f64; 2],
+        h: [f64; 2],
+        local: &Local,
+        forms: &mut Vec<Centered>,
+    ) -> Dominance {
         let Some(union) = &local.union else {
             return Dominance::Open;
         };
@@ -126,12 +134,23 @@ impl Enclosures<'_> {
         if g.is_negative() {
             return Dominance::Dominated(v);
         }
+        // the gap form under the union keeps the triangles' common structure (it encloses
+        // each triangle's form coefficient by coefficient); the radial test reuses it
+        let union_gap = linear::gap_form(union, &a, &b, &f);
+        let g = union_gap.range(h);
+        if g.is_positive() {
+            return Dominance::Dominated(w);
+        }
+        if g.is_negative() {
+            return Dominance::Dominated(v);
+        }
         let (mut positive, mut negative) = (true, true);
         for l in &local.triangles {
             let g = linear::gap_form(l, &a, &b, &f).range(h);
             positive &= g.is_positive();
             negative &= g.is_negative();
             if !positive && !negative {
+                forms.push(union_gap);
                 return Dominance::Open;
             }
         }
@@ -176,13 +195,15 @@ impl Enclosures<'_> {
                 // gap form encloses each triangle's coefficient by coefficient, so its
                 // combinations do too (for the same multiple of the gap)
                 let f = f();
-                local.union.as_ref().is_some_and(|u| {
-                    radial_criterion(&linear::gap_form(u, &a, &b, &f), &a, &b, h)
-                        || local
-                            .triangles
-                            .iter()
-                            .all(|l| radial_criterion(&linear::gap_form(l, &a, &b, &f), &a, &b, h))
-                })
+                let [union_gap] = gaps else {
+                    // no triangle meets the cell: nothing is known there
+                    return false;
+                };
+                radial_criterion(union_gap, &a, &b, h)
+                    || local
+                        .triangles
+                        .iter()
+                        .all(|l| radial_criterion(&linear::gap_form(l, &a, &b, &f), &a, &b, h))
             }
             Model::Constant(_) => unreachable!("handled above: this is a bug in orphanfree"),
         }

@@ -7,12 +7,13 @@ use super::linear::{self, Local};
 use super::model::{Enclosures, Model};
 use crate::arith::{Interval, Scalar};
 
-/// What the domination test left of a candidate pair: the gap forms the radial test
-/// reads, `g_vw` over the cell (one per triangle meeting it for piecewise-linear models).
+/// A candidate pair that neither site dominates, and the gap form the radial test reads:
+/// `g_vw` over the cell (under the union of the triangles meeting it for mesh models,
+/// none when no triangle meets the cell).
 struct Open {
     /// The positions of `v` and `w` in the cell's candidate list.
     pair: (usize, usize),
-    /// Where the pair's gap forms start in the arena of [`Enclosures::sift`].
+    /// Where the pair's gap form lies in the arena of [`Enclosures::sift`].
     forms: std::ops::Range<usize>,
 }
 

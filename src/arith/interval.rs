@@ -79,6 +79,33 @@ impl Interval {
     /// Encloses `{x * x : x in self}` (tighter than `self * self` when the interval
     /// contains zero).
     pub fn square_range(&self) -> Interval {
+        let (a, b) = (self.lo.abs(), self.hi.abs());
+        let (small, big) = if a < b { (a, b) } else { (b, a) };
+        let (small2, big2) = (small * small, big * big);
+        if both_finite(small2, big2) {
+            // the same steps as below, bit for bit, without the guards
+            let lo = if self.lo <= 0.0 && self.hi >= 0.0 {
+                0.0
+            } else {
+                let d = step_down_finite(small2);
+                if d > 0.0 {
+                    d
+                } else {
+                    0.0
+                }
+            };
+            return Interval {
+                lo,
+                hi: step_up_finite(big2),
+            };
+        }
+        self.square_range_general()
+    }
+
+    /// [`Interval::square_range`] when a square is not finite.
+    #[cold]
+    #[inline(never)]
+    fn square_range_general(&self) -> Interval {
         let a = self.lo.abs();
         let b = self.hi.abs();
         let big = outward_up(a.max(b) * a.max(b));
@@ -104,6 +131,75 @@ impl Interval {
         Interval::new(self.lo.min(other.lo), self.hi.max(other.hi))
     }
 
+    /// [`Scalar::add`] when an end of the sum is not finite.
+    #[cold]
+    #[inline(never)]
+    fn add_slow(&self, rhs: &Self) -> Self {
+        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+            return Interval {
+                lo: (self.lo + rhs.lo).next_down(),
+                hi: (self.hi + rhs.hi).next_up(),
+            };
+        }
+        Interval::new(outward_down(self.lo + rhs.lo), outward_up(self.hi + rhs.hi))
+    }
+
+    /// [`Scalar::sub`] when an end of the difference is not finite.
+    #[cold]
+    #[inline(never)]
+    fn sub_slow(&self, rhs: &Self) -> Self {
+        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+            return Interval {
+                lo: (self.lo - rhs.hi).next_down(),
+                hi: (self.hi - rhs.lo).next_up(),
+            };
+        }
+        Interval::new(outward_down(self.lo - rhs.hi), outward_up(self.hi - rhs.lo))
+    }
+
+    /// [`Scalar::mul`] when a product of ends is not finite.
+    #[cold]
+    #[inline(never)]
+    fn mul_slow(&self, rhs: &Self) -> Self {
+        let c = [self.lo * rhs.lo, self.lo * rhs.hi, self.hi * rhs.lo, self.hi * rhs.hi];
+        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+            return Interval {
+                lo: min2(min2(c[0], c[1]), min2(c[2], c[3])).next_down(),
+                hi: max2(max2(c[0], c[1]), max2(c[2], c[3])).next_up(),
+            };
+        }
+        hull(c)
+    }
+
+    /// Encloses `a - b` for numbers `a`, `b`: the same interval as
+    /// `Interval::from_f64(a).sub(&Interval::from_f64(b))`, bit for bit.
+    #[inline(always)]
+    pub fn difference(a: f64, b: f64) -> Interval {
+        let d = a - b;
+        if both_finite(d, d) {
+            return Interval {
+                lo: step_down_finite(d),
+                hi: step_up_finite(d),
+            };
+        }
+        Interval::from_f64(a).sub(&Interval::from_f64(b))
+    }
+
+    /// Encloses `self * k` for a number `k`: the same interval as
+    /// `self.mul(&Interval::from_f64(k))`, bit for bit, with two products instead of four.
+    #[inline(always)]
+    pub fn scale(&self, k: f64) -> Interval {
+        let (a, b) = (self.lo * k, self.hi * k);
+        if both_finite(a, b) {
+            let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+            return Interval {
+                lo: step_down_finite(lo),
+                hi: step_up_finite(hi),
+            };
+        }
+        self.mul_slow(&Interval::from_f64(k))
+    }
+
     /// Midpoint (for output and for choosing split points only).
     pub fn mid(&self) -> f64 {
         0.5 * self.lo + 0.5 * self.hi
@@ -115,7 +211,7 @@ fn outward_down(x: f64) -> f64 {
     if x.is_nan() {
         f64::NEG_INFINITY
     } else {
-        x.next_down()
+        step_down(x)
     }
 }
 
@@ -124,7 +220,43 @@ fn outward_up(x: f64) -> f64 {
     if x.is_nan() {
         f64::INFINITY
     } else {
-        x.next_up()
+        step_up(x)
+    }
+}
+
+/// `x.next_up()` for a finite `x`, bit for bit, without branches: `x + 0.0` turns `-0`
+/// into `+0` (and leaves every other value as it is), and then the bit pattern, read as
+/// a signed integer, moves one step away from zero for `x >= 0` and one step towards
+/// zero for `x < 0`. `f64::MAX` steps to `+inf`, like `next_up`.
+#[inline(always)]
+pub(crate) fn step_up_finite(x: f64) -> f64 {
+    let b = (x + 0.0).to_bits() as i64;
+    f64::from_bits(b.wrapping_add((b >> 63) | 1) as u64)
+}
+
+/// `x.next_down()` for a finite `x`, bit for bit: `-(-x).next_up()`.
+#[inline(always)]
+pub(crate) fn step_down_finite(x: f64) -> f64 {
+    -step_up_finite(-x)
+}
+
+/// `x.next_up()` for every `x`, bit for bit (`+inf` and NaN are returned unchanged).
+#[inline(always)]
+pub(crate) fn step_up(x: f64) -> f64 {
+    if x < f64::INFINITY {
+        step_up_finite(x)
+    } else {
+        x
+    }
+}
+
+/// `x.next_down()` for every `x`, bit for bit (`-inf` and NaN are returned unchanged).
+#[inline(always)]
+pub(crate) fn step_down(x: f64) -> f64 {
+    if x > f64::NEG_INFINITY {
+        step_down_finite(x)
+    } else {
+        x
     }
 }
 
@@ -146,6 +278,13 @@ fn hull(c: [f64; 4]) -> Interval {
 #[inline(always)]
 fn all_finite(a: f64, b: f64, c: f64, d: f64) -> bool {
     a.is_finite() && b.is_finite() && c.is_finite() && d.is_finite()
+}
+
+/// Whether both values are finite (neither infinite nor NaN); `&` rather than `&&`
+/// keeps it free of branches.
+#[inline(always)]
+fn both_finite(a: f64, b: f64) -> bool {
+    a.is_finite() & b.is_finite()
 }
 
 /// The smaller of two non-NaN values (a plain compare, cheaper than `f64::min`).
@@ -173,38 +312,44 @@ impl Scalar for Interval {
         Interval::new(x, x)
     }
 
-    #[inline]
+    #[inline(always)]
     fn add(&self, rhs: &Self) -> Self {
-        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+        // finite sums come only from finite operands (an infinite or NaN operand gives
+        // an infinite or NaN sum), and then the plain outward step is what `new` would do
+        let (lo, hi) = (self.lo + rhs.lo, self.hi + rhs.hi);
+        if both_finite(lo, hi) {
             return Interval {
-                lo: (self.lo + rhs.lo).next_down(),
-                hi: (self.hi + rhs.hi).next_up(),
+                lo: step_down_finite(lo),
+                hi: step_up_finite(hi),
             };
         }
-        Interval::new(outward_down(self.lo + rhs.lo), outward_up(self.hi + rhs.hi))
+        self.add_slow(rhs)
     }
 
-    #[inline]
+    #[inline(always)]
     fn sub(&self, rhs: &Self) -> Self {
-        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+        let (lo, hi) = (self.lo - rhs.hi, self.hi - rhs.lo);
+        if both_finite(lo, hi) {
             return Interval {
-                lo: (self.lo - rhs.hi).next_down(),
-                hi: (self.hi - rhs.lo).next_up(),
+                lo: step_down_finite(lo),
+                hi: step_up_finite(hi),
             };
         }
-        Interval::new(outward_down(self.lo - rhs.hi), outward_up(self.hi - rhs.lo))
+        self.sub_slow(rhs)
     }
 
-    #[inline]
+    #[inline(always)]
     fn mul(&self, rhs: &Self) -> Self {
+        // four finite products come only from finite operands (an infinite operand end
+        // times anything is infinite or NaN), so none is NaN and plain compares order them
         let c = [self.lo * rhs.lo, self.lo * rhs.hi, self.hi * rhs.lo, self.hi * rhs.hi];
-        if all_finite(self.lo, self.hi, rhs.lo, rhs.hi) {
+        if both_finite(c[0], c[1]) && both_finite(c[2], c[3]) {
             return Interval {
-                lo: min2(min2(c[0], c[1]), min2(c[2], c[3])).next_down(),
-                hi: max2(max2(c[0], c[1]), max2(c[2], c[3])).next_up(),
+                lo: step_down_finite(min2(min2(c[0], c[1]), min2(c[2], c[3]))),
+                hi: step_up_finite(max2(max2(c[0], c[1]), max2(c[2], c[3]))),
             };
         }
-        hull(c)
+        self.mul_slow(rhs)
     }
 
     fn neg(&self) -> Self {
@@ -360,6 +505,75 @@ mod tests {
         // an infinite f64 can only stand for an unbounded value
         assert_eq!(Interval::from_f64(f64::INFINITY).lo(), f64::MAX);
         assert_eq!(Interval::from_f64(f64::NEG_INFINITY).hi(), -f64::MAX);
+    }
+
+    #[test]
+    fn the_fast_square_is_the_general_one_bit_for_bit() {
+        for x in edge_intervals() {
+            let (a, b) = (x.square_range(), x.square_range_general());
+            assert_eq!(
+                (a.lo().to_bits(), a.hi().to_bits()),
+                (b.lo().to_bits(), b.hi().to_bits()),
+                "{x:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_difference_of_numbers_is_the_difference_of_points_bit_for_bit() {
+        let mut xs = edge_values();
+        xs.extend([f64::INFINITY, f64::NEG_INFINITY]);
+        for &a in &xs {
+            for &b in &xs {
+                let (d, e) = (
+                    Interval::difference(a, b),
+                    Interval::from_f64(a).sub(&Interval::from_f64(b)),
+                );
+                assert_eq!(
+                    (d.lo().to_bits(), d.hi().to_bits()),
+                    (e.lo().to_bits(), e.hi().to_bits()),
+                    "{a:e} - {b:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn scaling_is_the_product_with_a_point_bit_for_bit() {
+        let intervals = edge_intervals();
+        for x in &intervals {
+            for k in edge_values().into_iter().chain([f64::INFINITY, f64::NEG_INFINITY]) {
+                let (a, b) = (x.scale(k), x.mul(&Interval::from_f64(k)));
+                assert_eq!(
+                    (a.lo().to_bits(), a.hi().to_bits()),
+                    (b.lo().to_bits(), b.hi().to_bits()),
+                    "{x:?} * {k:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_branch_free_steps_are_next_up_and_next_down_bit_for_bit() {
+        let mut xs = edge_values();
+        xs.extend([f64::INFINITY, f64::NEG_INFINITY, f64::NAN, -f64::NAN, -0.0]);
+        xs.push(f64::from_bits(0x7fff_ffff_ffff_ffff));
+        xs.push(f64::from_bits(0xffff_ffff_ffff_ffff));
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        for _ in 0..100_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            xs.push(f64::from_bits(state));
+        }
+        for x in xs {
+            assert_eq!(step_up(x).to_bits(), x.next_up().to_bits(), "{x:e}");
+            assert_eq!(step_down(x).to_bits(), x.next_down().to_bits(), "{x:e}");
+            if x.is_finite() {
+                assert_eq!(step_up_finite(x).to_bits(), x.next_up().to_bits(), "{x:e}");
+                assert_eq!(step_down_finite(x).to_bits(), x.next_down().to_bits(), "{x:e}");
+            }
+        }
     }
 
     #[test]

@@ -3,18 +3,34 @@
 
 use super::candidates::{offset, Candidate};
 use super::centered::Centered;
-use super::linear::{self, LocalMetric};
+use super::linear::{self, Local};
 use super::model::{Enclosures, Model};
-use crate::arith::Interval;
+use crate::arith::{Interval, Scalar};
 
-/// What a candidate pair does in a cell.
-pub(super) enum Pair {
+/// A candidate pair that neither site dominates, and the gap form the radial test reads:
+/// `g_vw` over the cell (under the union of the triangles meeting it for mesh models,
+/// none when no triangle meets the cell).
+struct Open {
+    /// The positions of `v` and `w` in the cell's candidate list.
+    pair: (usize, usize),
+    /// Where the pair's gap form lies in the arena of [`Enclosures::sift`].
+    forms: std::ops::Range<usize>,
+}
+
+/// Buffers of [`Enclosures::sift`], reused from cell to cell.
+#[derive(Default)]
+pub(super) struct SiftScratch {
+    dominated: Vec<bool>,
+    open: Vec<Open>,
+    forms: Vec<Centered>,
+}
+
+/// What the domination test says about a candidate pair.
+enum Dominance {
     /// This site is strictly farther than the other on the whole cell.
     Dominated(usize),
-    /// The bisector may meet the cell, but both radial derivatives are negative there.
-    Safe,
-    /// Neither could be proven.
-    Fails,
+    /// Neither site could be proven farther on the whole cell.
+    Open,
 }
 
 /// The radial criterion for the pair `(v, w)` on the box `c ± h`, given `g_vw` as a
@@ -27,100 +43,195 @@ fn radial_criterion(g: &Centered, a: &[Interval; 2], b: &[Interval; 2], h: [f64;
     g.radial(b).range_where_zero(g, h).is_negative() && g.radial(a).range_where_zero(g, h).is_positive()
 }
 
+/// The radial criterion for Labelle/Shewchuk from its closed form on the bisector
+/// (`docs/certificate.md`, section 3). With the site tensors `Q_v`, `Q_w` and `f = v - w`,
+/// exactly `∇g_vw·(p - v) = 2 g_vw - 2 (p - w)^T Q_w f` and
+/// `∇g_vw·(p - w) = 2 g_vw - 2 (p - v)^T Q_v f`, so on the bisector the criterion reads
+/// `(p - w)^T Q_w f > 0` and `(p - v)^T Q_v f < 0`: two affine functions. Each is tried on
+/// the whole box `c ± h` first, then on the bisector ([`Centered::range_where_zero`]).
+/// `a = c - w`, `b = c - v`; `false` claims nothing.
+fn ls_radial_closed_form(
+    g: &Centered,
+    qv: &[Interval; 3],
+    qw: &[Interval; 3],
+    a: &[Interval; 2],
+    b: &[Interval; 2],
+    f: &[Interval; 2],
+    h: [f64; 2],
+) -> bool {
+    let qwf = linear::apply(qw, f);
+    let for_v = Centered::affine(linear::dot(a, &qwf), qwf);
+    if !(for_v.range(h).is_positive() || for_v.range_where_zero(g, h).is_positive()) {
+        return false;
+    }
+    let qvf = linear::apply(qv, f);
+    let for_w = Centered::affine(linear::dot(b, &qvf), qvf);
+    for_w.range(h).is_negative() || for_w.range_where_zero(g, h).is_negative()
+}
+
 impl Enclosures<'_> {
-    /// [`Enclosures::pair`] for a piecewise-linear Du/Wang metric: every triangle meeting the
-    /// cell must agree.
-    fn pair_linear(
+    /// Whether one site of the pair `(v, w)` is strictly farther than the other on the
+    /// whole box `c ± h`; otherwise pushes the pair's gap form onto `forms` (under the
+    /// union of the triangles for mesh models; the radial test rebuilds the triangles'
+    /// forms when it needs them).
+    fn dominance(
+        &self,
+        v: &Candidate,
+        w: &Candidate,
+        c: [f64; 2],
+        h: [f64; 2],
+        local: &Local,
+        forms: &mut Vec<Centered>,
+    ) -> Dominance {
+        // disjoint distance enclosures settle the pair without a gap form: d_v <= hi_v <
+        // lo_w <= d_w on the whole cell
+        if v.range.hi() < w.range.lo() {
+            return Dominance::Dominated(w.site);
+        }
+        if w.range.hi() < v.range.lo() {
+            return Dominance::Dominated(v.site);
+        }
+        if let (Some(dv), Some(dw)) = (&v.form, &w.form) {
+            let g = dw.sub(dv);
+            let range = g.range(h);
+            if range.is_positive() {
+                return Dominance::Dominated(w.site);
+            }
+            if range.is_negative() {
+                return Dominance::Dominated(v.site);
+            }
+            forms.push(g);
+            return Dominance::Open;
+        }
+        self.dominance_linear(v.site, w.site, c, h, local, forms)
+    }
+
+    /// [`Enclosures::dominance`] for the piecewise-linear and piecewise-constant models:
+    /// one site must be farther under every triangle meeting the cell. With `f = v - w`,
+    /// `g_vw = f^T Q(p) (2p - v - w)`, and `Q(p)` lies in the union of the triangles'
+    /// enclosures over the cell for every `p` of it, so one affine form with that union
+    /// is tried first, then the gap form under the union; then the triangles one by one,
+    /// stopping at the first that leaves the sign open.
+    fn dominance_linear(
         &self,
         v: usize,
         w: usize,
         c: [f64; 2],
         h: [f64; 2],
-        local: &[LocalMetric],
-        continuous: bool,
-    ) -> Pair {
+        local: &Local,
+        forms: &mut Vec<Centered>,
+    ) -> Dominance {
+        let Some(union) = &local.union else {
+            return Dominance::Open;
+        };
         let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
         let f = offset(self.site(v), self.site(w));
-        let forms: Vec<Centered> = local.iter().map(|l| linear::gap_form(l, &a, &b, &f)).collect();
-        let gaps: Vec<Interval> = forms.iter().map(|g| g.range(h)).collect();
-        if !gaps.is_empty() && gaps.iter().all(Interval::is_positive) {
-            return Pair::Dominated(w);
+        let m0 = [a[0].add(&b[0]), a[1].add(&b[1])];
+        let qf = linear::apply(&union.q, &f);
+        let g = Centered::affine(linear::dot(&qf, &m0), [qf[0].double(), qf[1].double()]).range(h);
+        if g.is_positive() {
+            return Dominance::Dominated(w);
         }
-        if !gaps.is_empty() && gaps.iter().all(Interval::is_negative) {
-            return Pair::Dominated(v);
+        if g.is_negative() {
+            return Dominance::Dominated(v);
         }
-        if !continuous {
-            // inside constant-tensor elements rays never re-enter a region; the element
-            // boundaries are checked separately
-            return Pair::Safe;
+        // the gap form under the union keeps the triangles' common structure (it encloses
+        // each triangle's form coefficient by coefficient); the radial test reuses it
+        let union_gap = linear::gap_form(union, &a, &b, &f);
+        let g = union_gap.range(h);
+        if g.is_positive() {
+            return Dominance::Dominated(w);
         }
-        // radial criterion on the bisector, under every triangle meeting the cell:
-        // ∇g_vw·(p - v) < 0 for v and ∇g_vw·(p - w) > 0 for w
-        let safe = !forms.is_empty() && forms.iter().all(|g| radial_criterion(g, &a, &b, h));
-        if safe {
-            Pair::Safe
+        if g.is_negative() {
+            return Dominance::Dominated(v);
+        }
+        let (mut positive, mut negative) = (true, true);
+        for l in &local.triangles {
+            let g = linear::gap_form(l, &a, &b, &f).range(h);
+            positive &= g.is_positive();
+            negative &= g.is_negative();
+            if !positive && !negative {
+                forms.push(union_gap);
+                return Dominance::Open;
+            }
+        }
+        if positive {
+            Dominance::Dominated(w)
         } else {
-            Pair::Fails
+            Dominance::Dominated(v)
         }
     }
 
-    /// What the pair `(v, w)` does inside the box `c ± h`.
-    fn pair(&self, v: &Candidate, w: &Candidate, c: [f64; 2], h: [f64; 2], local: &[LocalMetric]) -> Pair {
-        // disjoint distance enclosures settle the pair without a gap form: d_v <= hi_v <
-        // lo_w <= d_w on the whole cell
-        if v.range.hi() < w.range.lo() {
-            return Pair::Dominated(w.site);
-        }
-        if w.range.hi() < v.range.lo() {
-            return Pair::Dominated(v.site);
-        }
-        let (dv, dw) = match (&v.form, &w.form) {
-            (Some(dv), Some(dw)) => (dv, dw),
-            _ => {
-                let continuous = match self.model {
-                    Model::Linear(_) => true,
-                    Model::Constant(_) => false,
-                    _ => unreachable!("per-site and shared models keep centred forms: this is a bug in orphanfree"),
-                };
-                return self.pair_linear(v.site, w.site, c, h, local, continuous);
+    /// Whether the radial criterion holds for the pair `(v, w)` on the box `c ± h`, given
+    /// its gap form (models with one tensor per site, or one shared) or the metric over
+    /// the cell (piecewise linear).
+    fn radial_holds(&self, v: usize, w: usize, c: [f64; 2], h: [f64; 2], gaps: &[Centered], local: &Local) -> bool {
+        match self.model {
+            Model::Constant(_) => {
+                // inside constant-tensor elements rays never re-enter a region; the
+                // element boundaries are checked separately
+                return true;
             }
-        };
-        let (v, w) = (v.site, w.site);
+            Model::PerSite(_) | Model::Shared(_) if self.tensor_class[v].same(self.tensor_class[w]) => {
+                // one tensor Q for both: g_vw = 2 (p - v)^T Q f + f^T Q f with f = v - w, so
+                // on the bisector the half radial derivative (p - v)^T Q f is -f^T Q f / 2
+                // < 0, and likewise for w: the criterion holds identically
+                return true;
+            }
+            _ => {}
+        }
         let (a, b) = (offset(c, self.site(w)), offset(c, self.site(v)));
-        let g = dw.sub(dv).range(h);
-        if g.is_positive() {
-            return Pair::Dominated(w);
-        }
-        if g.is_negative() {
-            return Pair::Dominated(v);
-        }
-        if self.tensor_class[v].same(self.tensor_class[w]) {
-            // one tensor Q for both: g_vw = 2 (p - v)^T Q f + f^T Q f with f = v - w, so on
-            // the bisector the half radial derivative (p - v)^T Q f is -f^T Q f / 2 < 0,
-            // and likewise for w: the criterion holds identically
-            return Pair::Safe;
-        }
-        let safe = radial_criterion(&dw.sub(dv), &a, &b, h);
-        if safe {
-            Pair::Safe
-        } else {
-            Pair::Fails
+        let f = || offset(self.site(v), self.site(w));
+        match &self.model {
+            Model::PerSite(ts) => {
+                // the closed form first, then the general combination
+                let [g] = gaps else {
+                    unreachable!("one gap form per pair with site tensors: this is a bug in orphanfree")
+                };
+                ls_radial_closed_form(g, &ts[v], &ts[w], &a, &b, &f(), h) || radial_criterion(g, &a, &b, h)
+            }
+            Model::Shared(_) => gaps.iter().all(|g| radial_criterion(g, &a, &b, h)),
+            Model::Linear(_) => {
+                // under every triangle meeting the cell: first under their union, whose
+                // gap form encloses each triangle's coefficient by coefficient, so its
+                // combinations do too (for the same multiple of the gap)
+                let f = f();
+                let [union_gap] = gaps else {
+                    // no triangle meets the cell: nothing is known there
+                    return false;
+                };
+                radial_criterion(union_gap, &a, &b, h)
+                    || local
+                        .triangles
+                        .iter()
+                        .all(|l| radial_criterion(&linear::gap_form(l, &a, &b, &f), &a, &b, h))
+            }
+            Model::Constant(_) => unreachable!("handled above: this is a bug in orphanfree"),
         }
     }
 
     /// Drops candidates proven strictly farther than another candidate on the whole box,
     /// and returns the first remaining pair that the criterion cannot clear.
+    ///
+    /// Domination is settled for every pair first and the radial criterion is then
+    /// checked only for pairs of sites that survive it, in the same order, up to the
+    /// first pair that fails: a pair with a dominated site needs no test (that site is
+    /// nearest nowhere in the box), and one failing pair is enough to split the cell.
     pub fn sift(
         &self,
         kept: Vec<Candidate>,
         c: [f64; 2],
         h: [f64; 2],
-        local: &[LocalMetric],
+        local: &Local,
+        scratch: &mut SiftScratch,
     ) -> (Vec<usize>, Option<(usize, usize)>) {
         // `kept` comes sorted by upper bound, so strong sites dominate weak ones early and
         // a dominated site's remaining pairs are skipped: it is nearest nowhere in the box
-        let mut dominated = vec![false; kept.len()];
-        let mut open = Vec::new();
+        let SiftScratch { dominated, open, forms } = scratch;
+        dominated.clear();
+        dominated.resize(kept.len(), false);
+        open.clear();
+        forms.clear();
         for i in 0..kept.len() {
             for j in i + 1..kept.len() {
                 if dominated[i] {
@@ -129,23 +240,71 @@ impl Enclosures<'_> {
                 if dominated[j] {
                     continue;
                 }
-                match self.pair(&kept[i], &kept[j], c, h, local) {
-                    Pair::Dominated(s) => dominated[if s == kept[i].site { i } else { j }] = true,
-                    Pair::Safe => {}
-                    Pair::Fails => open.push((i, j)),
+                let start = forms.len();
+                match self.dominance(&kept[i], &kept[j], c, h, local, forms) {
+                    Dominance::Dominated(s) => dominated[if s == kept[i].site { i } else { j }] = true,
+                    Dominance::Open => open.push(Open {
+                        pair: (i, j),
+                        forms: start..forms.len(),
+                    }),
                 }
             }
         }
         let failing = open
-            .into_iter()
-            .find(|&(i, j)| !dominated[i] && !dominated[j])
-            .map(|(i, j)| (kept[i].site, kept[j].site));
+            .iter()
+            .filter(|o| !dominated[o.pair.0] && !dominated[o.pair.1])
+            .map(|o| (kept[o.pair.0].site, kept[o.pair.1].site, o.forms.clone()))
+            .find(|(v, w, range)| !self.radial_holds(*v, *w, c, h, &forms[range.clone()], local))
+            .map(|(v, w, _)| (v, w));
         let alive = kept
-            .into_iter()
-            .zip(dominated)
-            .filter(|(_, d)| !d)
+            .iter()
+            .zip(dominated.iter())
+            .filter(|(_, d)| !**d)
             .map(|(s, _)| s.site)
             .collect();
         (alive, failing)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use rug::Rational;
+
+    /// `a^T Q b` in exact rationals, `Q = [[q0, q1], [q1, q2]]`.
+    fn form(q: &[Rational; 3], a: &[Rational; 2], b: &[Rational; 2]) -> Rational {
+        Rational::from(&q[0] * &a[0]) * &b[0]
+            + Rational::from(&q[1] * &a[0]) * &b[1]
+            + Rational::from(&q[1] * &a[1]) * &b[0]
+            + Rational::from(&q[2] * &a[1]) * &b[1]
+    }
+
+    fn minus(a: &[Rational; 2], b: &[Rational; 2]) -> [Rational; 2] {
+        [Rational::from(&a[0] - &b[0]), Rational::from(&a[1] - &b[1])]
+    }
+
+    /// The closed form behind `ls_radial_closed_form`, in exact arithmetic: with
+    /// `g = d_w - d_v`, `∇g·(p - v) = 2 g - 2 (p - w)^T Q_w f` and
+    /// `∇g·(p - w) = 2 g - 2 (p - v)^T Q_v f`, `f = v - w`.
+    #[test]
+    fn the_labelle_shewchuk_radial_derivatives_have_the_closed_form() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            Rational::from((state >> 40) as i64 - (1 << 23)) / Rational::from(1u32 << 20)
+        };
+        for _ in 0..200 {
+            let (v, w, p) = ([next(), next()], [next(), next()], [next(), next()]);
+            let qv = [next().abs() + 1u32, next(), next().abs() + 100u32];
+            let qw = [next().abs() + 100u32, next(), next().abs() + 1u32];
+            let (pv, pw, f) = (minus(&p, &v), minus(&p, &w), minus(&v, &w));
+            let g = form(&qw, &pw, &pw) - form(&qv, &pv, &pv);
+            // ∇g = 2 Q_w (p - w) - 2 Q_v (p - v), so ∇g·u = 2 u^T Q_w (p - w) - 2 u^T Q_v (p - v)
+            let radial = |u: &[Rational; 2]| (form(&qw, u, &pw) - form(&qv, u, &pv)) * 2u32;
+            let two_g = Rational::from(&g * 2u32);
+            assert_eq!(radial(&pv), &two_g - form(&qw, &pw, &f) * 2u32);
+            assert_eq!(radial(&pw), two_g - form(&qv, &pv, &f) * 2u32);
+        }
     }
 }

@@ -6,6 +6,7 @@ use super::cell::Cell;
 use super::cover::{CoverCell, COVER_DEPTH};
 use super::model::{Enclosures, Model};
 use super::orphans::Leaf;
+use super::pairs::SiftScratch;
 use super::probe::Probe;
 use super::witness::Witness;
 use rayon::prelude::*;
@@ -87,10 +88,17 @@ impl Run<'_> {
             .find_map(|q| self.probe.witness(pair.0, q).or_else(|| self.probe.witness(pair.1, q)))
     }
 
-    /// Refines one root cell depth first.
-    fn root(&self, root: Cell) -> Partial {
+    /// Refines one root cell depth first (never inlined, so that profiles show the cost
+    /// of the refinement apart from the thread pool's).
+    #[inline(never)]
+    fn root(&self, root: Cell, scratch: &mut SiftScratch) -> Partial {
         let mut out = Partial::default();
-        let candidates = self.enc.root_candidates(&root);
+        let (c, h) = root.centre();
+        // the metric over the root cell serves its candidates and its first examination
+        let mut root_local = Some(self.enc.local(&root, c, h));
+        let candidates = self
+            .enc
+            .root_candidates(&root, root_local.as_ref().expect("just built"));
         if self.record.is_some_and(|r| !candidates.iter().any(|s| r.contains(s))) {
             // second pass: only roots where a recorded site can be nearest matter
             return out;
@@ -112,9 +120,9 @@ impl Run<'_> {
             out.cells += 1;
             out.deepest = out.deepest.max(cell.depth);
             let (c, h) = cell.centre();
-            let local = self.enc.local(&cell, c, h);
+            let local = root_local.take().unwrap_or_else(|| self.enc.local(&cell, c, h));
             let (kept, u) = self.enc.cell_candidates(&cands, &cell, &local);
-            let (kept, failing) = self.enc.sift(kept, c, h, &local);
+            let (kept, failing) = self.enc.sift(kept, c, h, &local, scratch);
             match self.step(&cell, &kept, failing, &mut explained, &mut out) {
                 Step::Split => {
                     for child in cell.split() {
@@ -221,8 +229,8 @@ impl Run<'_> {
         let done = AtomicUsize::new(0);
         roots
             .par_iter()
-            .map(|&cell| {
-                let p = self.root(cell);
+            .map_init(SiftScratch::default, |scratch, &cell| {
+                let p = self.root(cell, scratch);
                 progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
                 p
             })

@@ -333,90 +333,110 @@ fn segment_verdict_with(
         return SegmentVerdict::Inside;
     }
     match diagram.distance() {
-        Distance::LabelleShewchuk => {
-            // d_v(p(t)) = t^2 d_v(q) <= d_v(q) <= U, and d_w(p) >= lambda_lo |p - w|^2
-            let radius = diagram
-                .distance_upper(&crate::diagram::View::PerSite, q, v)
-                .map_or(f64::INFINITY, |u| pruning_radius(u, diagram.site_lambda_lo()));
-            competitors_into(
-                diagram,
-                v,
-                q,
-                if unpruned { f64::INFINITY } else { radius },
-                &mut scratch.competitors,
-            );
-            let competitors = &scratch.competitors;
-            *tested += competitors.len() as u64;
-            // v owns q (the walk's precondition), which LsOwned relies on
-            let segment = LsOwned::new(vp, q, diagram.site_tensor(v), diagram.site_entries(v));
-            for &w in competitors {
-                let (tw, mw) = (diagram.site_tensor(w), diagram.site_entries(w));
-                let wp = diagram.sites()[w];
-                let along = if unpruned {
-                    ls_segment(vp, q, diagram.site_tensor(v), wp, tw)
-                } else {
-                    segment.along(wp, tw, mw)
-                };
-                if let Along::Dips(_) = along {
-                    let witness = ls_witness(diagram, v, q, w);
-                    return SegmentVerdict::Leaves(checked(diagram, witness));
-                }
-            }
-            SegmentVerdict::Inside
-        }
-        Distance::DuWang => {
-            let (triangles, bounds) = triangles_met(diagram, vp, q);
-            let radius = if unpruned {
-                f64::INFINITY
-            } else {
-                dw_radius(vp, q, bounds)
-            };
-            competitors_into(diagram, v, q, radius, &mut scratch.competitors);
-            let competitors = &scratch.competitors;
-            let edge_union = matches!(diagram.metric(), MetricField::PiecewiseConstant(_));
-            // prune competitors proven farther on the whole segment under the hull of
-            // the tensors met, before any piece is built
-            let hull = tensor_hull(diagram, &triangles).filter(|_| !unpruned);
-            let competitors: Vec<usize> = match hull.and_then(|h| TensorBox::new(&h)) {
-                Some(hull) => {
-                    let farther = FartherOnSegment::new(&hull, vp, q);
-                    competitors
-                        .iter()
-                        .copied()
-                        .filter(|&w| !farther.proven(diagram.sites()[w]))
-                        .collect()
-                }
-                None => competitors.clone(),
-            };
-            if competitors.is_empty() {
-                // every site is proven farther at every point of the segment
-                return SegmentVerdict::Inside;
-            }
-            let pieces = pieces(diagram, vp, q, triangles);
-            *tested += competitors.len() as u64;
-            for &w in &competitors {
-                let wp = diagram.sites()[w];
-                for piece in &pieces {
-                    if edge_union && piece.on_edge {
-                        // handled below with closure semantics across the edge
-                        continue;
-                    }
-                    if let Along::Dips(at) = dw_piece(vp, q, wp, &piece.tensor, &piece.lo, &piece.hi) {
-                        let witness = dw_witness(v, q, w, wp, vp, piece, at);
-                        return SegmentVerdict::Leaves(checked(diagram, witness));
-                    }
-                }
-            }
-            if edge_union {
-                if let Some(witness) =
-                    super::edge::edge_pieces_leave(diagram, v, q, &competitors, &pieces_on_edges(&pieces))
-                {
-                    return SegmentVerdict::Leaves(checked(diagram, witness));
-                }
-            }
-            SegmentVerdict::Inside
+        Distance::LabelleShewchuk => ls_verdict(diagram, v, q, scratch, tested, unpruned),
+        Distance::DuWang => dw_verdict(diagram, v, q, scratch, tested, unpruned),
+    }
+}
+
+/// The Labelle/Shewchuk part of [`segment_verdict_with`].
+fn ls_verdict(
+    diagram: &Diagram,
+    v: usize,
+    q: [f64; 2],
+    scratch: &mut Scratch,
+    tested: &mut u64,
+    unpruned: bool,
+) -> SegmentVerdict {
+    let vp = diagram.sites()[v];
+    // d_v(p(t)) = t^2 d_v(q) <= d_v(q) <= U, and d_w(p) >= lambda_lo |p - w|^2
+    let radius = diagram
+        .distance_upper(&crate::diagram::View::PerSite, q, v)
+        .map_or(f64::INFINITY, |u| pruning_radius(u, diagram.site_lambda_lo()));
+    competitors_into(
+        diagram,
+        v,
+        q,
+        if unpruned { f64::INFINITY } else { radius },
+        &mut scratch.competitors,
+    );
+    let competitors = &scratch.competitors;
+    *tested += competitors.len() as u64;
+    // v owns q (the walk's precondition), which LsOwned relies on
+    let segment = LsOwned::new(vp, q, diagram.site_tensor(v), diagram.site_entries(v));
+    for &w in competitors {
+        let (tw, mw) = (diagram.site_tensor(w), diagram.site_entries(w));
+        let wp = diagram.sites()[w];
+        let along = if unpruned {
+            ls_segment(vp, q, diagram.site_tensor(v), wp, tw)
+        } else {
+            segment.along(wp, tw, mw)
+        };
+        if let Along::Dips(_) = along {
+            let witness = ls_witness(diagram, v, q, w);
+            return SegmentVerdict::Leaves(checked(diagram, witness));
         }
     }
+    SegmentVerdict::Inside
+}
+
+/// The Du/Wang part of [`segment_verdict_with`].
+fn dw_verdict(
+    diagram: &Diagram,
+    v: usize,
+    q: [f64; 2],
+    scratch: &mut Scratch,
+    tested: &mut u64,
+    unpruned: bool,
+) -> SegmentVerdict {
+    let vp = diagram.sites()[v];
+    let (triangles, bounds) = triangles_met(diagram, vp, q);
+    let radius = if unpruned {
+        f64::INFINITY
+    } else {
+        dw_radius(vp, q, bounds)
+    };
+    competitors_into(diagram, v, q, radius, &mut scratch.competitors);
+    let competitors = &scratch.competitors;
+    let edge_union = matches!(diagram.metric(), MetricField::PiecewiseConstant(_));
+    // prune competitors proven farther on the whole segment under the hull of
+    // the tensors met, before any piece is built
+    let hull = tensor_hull(diagram, &triangles).filter(|_| !unpruned);
+    let competitors: Vec<usize> = match hull.and_then(|h| TensorBox::new(&h)) {
+        Some(hull) => {
+            let farther = FartherOnSegment::new(&hull, vp, q);
+            competitors
+                .iter()
+                .copied()
+                .filter(|&w| !farther.proven(diagram.sites()[w]))
+                .collect()
+        }
+        None => competitors.clone(),
+    };
+    if competitors.is_empty() {
+        // every site is proven farther at every point of the segment
+        return SegmentVerdict::Inside;
+    }
+    let pieces = pieces(diagram, vp, q, triangles);
+    *tested += competitors.len() as u64;
+    for &w in &competitors {
+        let wp = diagram.sites()[w];
+        for piece in &pieces {
+            if edge_union && piece.on_edge {
+                // handled below with closure semantics across the edge
+                continue;
+            }
+            if let Along::Dips(at) = dw_piece(vp, q, wp, &piece.tensor, &piece.lo, &piece.hi) {
+                let witness = dw_witness(v, q, w, wp, vp, piece, at);
+                return SegmentVerdict::Leaves(checked(diagram, witness));
+            }
+        }
+    }
+    if edge_union {
+        if let Some(witness) = super::edge::edge_pieces_leave(diagram, v, q, &competitors, &pieces_on_edges(&pieces)) {
+            return SegmentVerdict::Leaves(checked(diagram, witness));
+        }
+    }
+    SegmentVerdict::Inside
 }
 
 fn pieces_on_edges(pieces: &[Piece]) -> Vec<super::edge::EdgePiece> {

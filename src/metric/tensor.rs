@@ -137,6 +137,18 @@ mod tests {
         assert!(Tensor::new(a, b2, 1.0).is_err());
     }
 
+    /// Tensors for the eigenvalue bounds: anisotropic, isotropic, nearly singular, and
+    /// at the ends of the exponent range.
+    const SPECTRUM_CASES: [[f64; 3]; 7] = [
+        [50.0, 3.0, 1.0],
+        [1.0, 0.0, 1.0],
+        [2.0, 1.0, 1.0],
+        [1.0, 0.0, 1e-20],
+        [1e300, 0.0, 1e-300],
+        [1e-300, 1e-301, 1e-300],
+        [1.0 + f64::EPSILON, 1.0, 1.0],
+    ];
+
     /// `lo <= lambda_min` exactly: `Q - lo I` is positive semidefinite.
     fn below_spectrum(t: &Tensor, lo: f64) -> bool {
         let [a, b, c] = t.entries().map(|x| Exact::from_f64(x).0);
@@ -147,15 +159,7 @@ mod tests {
 
     #[test]
     fn lambda_min_lower_is_rigorous_and_at_least_det_over_trace() {
-        for [a, b, c] in [
-            [50.0, 3.0, 1.0],
-            [1.0, 0.0, 1.0],
-            [2.0, 1.0, 1.0],
-            [1.0, 0.0, 1e-20],
-            [1e300, 0.0, 1e-300],
-            [1e-300, 1e-301, 1e-300],
-            [1.0 + f64::EPSILON, 1.0, 1.0],
-        ] {
+        for [a, b, c] in SPECTRUM_CASES {
             let t = Tensor::new(a, b, c).unwrap();
             let lo = lambda_min_lower(&t);
             assert!(below_spectrum(&t, lo), "{a} {b} {c}: {lo}");
@@ -177,15 +181,7 @@ mod tests {
 
     #[test]
     fn lambda_max_upper_is_rigorous_tight_and_at_most_the_trace() {
-        for [a, b, c] in [
-            [50.0, 3.0, 1.0],
-            [1.0, 0.0, 1.0],
-            [2.0, 1.0, 1.0],
-            [1.0, 0.0, 1e-20],
-            [1e300, 0.0, 1e-300],
-            [1e-300, 1e-301, 1e-300],
-            [1.0 + f64::EPSILON, 1.0, 1.0],
-        ] {
+        for [a, b, c] in SPECTRUM_CASES {
             let t = Tensor::new(a, b, c).unwrap();
             let hi = lambda_max_upper(&t);
             assert!(above_spectrum(&t, hi), "{a} {b} {c}: {hi}");

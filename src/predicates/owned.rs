@@ -93,25 +93,26 @@ impl<'a> LsOwned<'a> {
     }
 }
 
-/// [`super::proven_farther_on_segment`] for many competitors of one segment: the
-/// segment's terms (`e`, `|e|`, the box's midpoint and radii) are formed once.
+/// [`super::proven_farther_on_segment`] for many competitors of one segment, with what
+/// depends only on the segment formed once.
+///
+/// With `Q = mid + D`, `|D_kl| <= rad_kl`, the two lower bounds of that function are
+/// rewritten exactly: `f^T mid f - |f|^T rad |f| = A f_0^2 + 2 |f_0 f_1| B_s + C f_1^2`
+/// with `A = mid_0 - rad_0`, `C = mid_2 - rad_2`, `B_s = s mid_1 - rad_1` and `s` the
+/// sign of `f_0 f_1` (exact: a rounded difference has the sign of the exact one), and
+/// `f^T mid (f + 2e) - |f|^T rad (|f| + 2|e|) = c + 2 (f . mid e - |f| . rad |e|)`. Both
+/// are evaluated with the rigorous filter, so the claim is as rigorous as before; only
+/// the rounding differs.
 pub(crate) struct FartherOnSegment {
     v: [f64; 2],
-    /// `2e` and its absolute value `2|e|` (exact doublings of the rounded `e = q - v`;
-    /// the sign of a rounded difference is the exact one's).
-    e2: [Approx; 2],
-    e2_abs: [Approx; 2],
-    mid: [Approx; 3],
-    rad: [Approx; 3],
-}
-
-/// `x^T Q y` at the box's midpoint, and `sum_k rad_k |coefficient_k|` from upper bounds
-/// `xa`, `ya` of `|x|`, `|y|`.
-#[inline(always)]
-fn form(m: &[Approx; 3], x: &[Approx; 2], y: &[Approx; 2]) -> Approx {
-    m[0].mul(&x[0].mul(&y[0]))
-        .add(&m[1].mul(&x[0].mul(&y[1]).add(&x[1].mul(&y[0]))))
-        .add(&m[2].mul(&x[1].mul(&y[1])))
+    /// `A`, `B_+`, `B_-`, `C`.
+    a: Approx,
+    b_pos: Approx,
+    b_neg: Approx,
+    c: Approx,
+    /// `mid e` and `rad |e|`.
+    mid_e: [Approx; 2],
+    rad_e: [Approx; 2],
 }
 
 /// A rounded difference and its absolute value (exact: a negation).
@@ -121,16 +122,29 @@ fn signed_diff(x: f64, y: f64) -> (Approx, Approx) {
     (d, if x >= y { d } else { d.neg() })
 }
 
+/// `M y` for a symmetric `M = [m0, m1, m2]`.
+#[inline(always)]
+fn apply(m: &[Approx; 3], y: &[Approx; 2]) -> [Approx; 2] {
+    [
+        m[0].mul(&y[0]).add(&m[1].mul(&y[1])),
+        m[1].mul(&y[0]).add(&m[2].mul(&y[1])),
+    ]
+}
+
 impl FartherOnSegment {
     /// The segment `[v, q]` under the tensors of `tensors`.
     pub(crate) fn new(tensors: &super::TensorBox, v: [f64; 2], q: [f64; 2]) -> FartherOnSegment {
         let [(ex, exa), (ey, eya)] = [signed_diff(q[0], v[0]), signed_diff(q[1], v[1])];
+        let mid = tensors.mid.map(Approx::from_f64);
+        let rad = tensors.rad.map(Approx::from_f64);
         FartherOnSegment {
             v,
-            e2: [ex.double(), ey.double()],
-            e2_abs: [exa.double(), eya.double()],
-            mid: tensors.mid.map(Approx::from_f64),
-            rad: tensors.rad.map(Approx::from_f64),
+            a: mid[0].sub(&rad[0]),
+            b_pos: mid[1].sub(&rad[1]),
+            b_neg: mid[1].neg().sub(&rad[1]),
+            c: mid[2].sub(&rad[2]),
+            mid_e: apply(&mid, &[ex, ey]),
+            rad_e: apply(&rad, &[exa, eya]),
         }
     }
 
@@ -138,15 +152,21 @@ impl FartherOnSegment {
     /// [`super::proven_farther_on_segment`]).
     pub(crate) fn proven(&self, w: [f64; 2]) -> bool {
         let [(fx, fxa), (fy, fya)] = [signed_diff(self.v[0], w[0]), signed_diff(self.v[1], w[1])];
-        let (f, fa) = ([fx, fy], [fxa, fya]);
-        let c = form(&self.mid, &f, &f).sub(&form(&self.rad, &fa, &fa));
-        if c.certain_sign() != Some(Sign::Positive) {
+        let same_sign = (self.v[0] >= w[0]) == (self.v[1] >= w[1]);
+        let b = if same_sign { &self.b_pos } else { &self.b_neg };
+        let at_v = self
+            .a
+            .mul(&fx.square())
+            .add(&fxa.mul(&fya).mul(b).double())
+            .add(&self.c.mul(&fy.square()));
+        if at_v.certain_sign() != Some(Sign::Positive) {
             return false;
         }
-        // m = f + 2 e, and |m_k| <= |f_k| + 2 |e_k|
-        let m = [fx.add(&self.e2[0]), fy.add(&self.e2[1])];
-        let ma = [fxa.add(&self.e2_abs[0]), fya.add(&self.e2_abs[1])];
-        form(&self.mid, &f, &m).sub(&form(&self.rad, &fa, &ma)).certain_sign() == Some(Sign::Positive)
+        let cross = fx
+            .mul(&self.mid_e[0])
+            .add(&fy.mul(&self.mid_e[1]))
+            .sub(&fxa.mul(&self.rad_e[0]).add(&fya.mul(&self.rad_e[1])));
+        at_v.add(&cross.double()).certain_sign() == Some(Sign::Positive)
     }
 }
 

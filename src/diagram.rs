@@ -110,8 +110,9 @@ pub struct Diagram {
     /// Labelle/Shewchuk: the tensor of each site. Empty for Du/Wang.
     site_tensors: Vec<TensorAt>,
     /// Labelle/Shewchuk: each site tensor's entries as filter leaves
-    /// ([`site_entries`]). Empty for Du/Wang.
-    site_entries: Vec<[Approx; 3]>,
+    /// ([`site_entries`]), formed on first use (only the walk reads them, so building
+    /// a diagram for the certificate or the net does not pay for them).
+    site_entries: std::sync::OnceLock<Vec<[Approx; 3]>>,
     /// Rigorous bounds over every tensor the field takes (so over the site tensors too).
     field_lambda: (f64, f64),
     /// Per tensor reference, a rigorous lower bound of `lambda_min` (Du/Wang views).
@@ -155,7 +156,6 @@ impl Diagram {
             (Distance::DuWang, _) => Vec::new(),
             (Distance::LabelleShewchuk, _) => ls_site_tensors(&sites, &metric)?,
         };
-        let site_entries = site_tensors.iter().map(site_entries).collect();
         let field_lambda = metric.eigenvalue_bounds();
         let ref_lambda = RefLambda::new(&metric);
         let grid = SiteGrid::new(domain.min, domain.max, &sites);
@@ -165,7 +165,7 @@ impl Diagram {
             sites,
             metric,
             site_tensors,
-            site_entries,
+            site_entries: std::sync::OnceLock::new(),
             field_lambda,
             ref_lambda,
             grid,
@@ -208,7 +208,9 @@ impl Diagram {
 
     /// Labelle/Shewchuk: the entries of site `v`'s tensor as filter leaves.
     pub(crate) fn site_entries(&self, v: usize) -> &[Approx; 3] {
-        &self.site_entries[v]
+        &self
+            .site_entries
+            .get_or_init(|| self.site_tensors.iter().map(site_entries).collect())[v]
     }
 
     /// The Labelle/Shewchuk tensor of site `v`.

@@ -145,9 +145,7 @@ impl SiteGrid {
         }
         true
     }
-}
 
-impl SiteGrid {
     /// Whether the rings `0..=ring` around the cell of `p` hold every point within
     /// `radius` of `p` in each coordinate: the cells of the box `[p - R, p + R]`
     /// (computed in `f64`, which needs no margin: see [`pruning_radius`]) lie within

@@ -348,17 +348,12 @@ fn ls_verdict(
     unpruned: bool,
 ) -> SegmentVerdict {
     let vp = diagram.sites()[v];
-    // d_v(p(t)) = t^2 d_v(q) <= d_v(q) <= U, and d_w(p) >= lambda_lo |p - w|^2
-    let radius = diagram
-        .distance_upper(&crate::diagram::View::PerSite, q, v)
-        .map_or(f64::INFINITY, |u| pruning_radius(u, diagram.site_lambda_lo()));
-    competitors_into(
-        diagram,
-        v,
-        q,
-        if unpruned { f64::INFINITY } else { radius },
-        &mut scratch.competitors,
-    );
+    let radius = if unpruned {
+        f64::INFINITY
+    } else {
+        ls_radius(diagram, v, q)
+    };
+    competitors_into(diagram, v, q, radius, &mut scratch.competitors);
     let competitors = &scratch.competitors;
     *tested += competitors.len() as u64;
     // v owns q (the walk's precondition), which LsOwned relies on
@@ -469,13 +464,19 @@ fn checked(diagram: &Diagram, w: Witness) -> Witness {
 fn competitors(diagram: &Diagram, v: usize, q: [f64; 2]) -> Vec<usize> {
     let (vp, mut out) = (diagram.sites()[v], Vec::new());
     let radius = match diagram.distance() {
-        Distance::LabelleShewchuk => diagram
-            .distance_upper(&crate::diagram::View::PerSite, q, v)
-            .map_or(f64::INFINITY, |u| pruning_radius(u, diagram.site_lambda_lo())),
+        Distance::LabelleShewchuk => ls_radius(diagram, v, q),
         Distance::DuWang => dw_radius(vp, q, triangles_met(diagram, vp, q).1),
     };
     competitors_into(diagram, v, q, radius, &mut out);
     out
+}
+
+/// The Labelle/Shewchuk pruning radius of `[v, q]`: `d_v(p(t)) = t^2 d_v(q) <= d_v(q)
+/// <= U` on the segment, and `d_w(p) >= lambda_lo |p - w|^2` for every site `w`.
+fn ls_radius(diagram: &Diagram, v: usize, q: [f64; 2]) -> f64 {
+    diagram
+        .distance_upper(&crate::diagram::View::PerSite, q, v)
+        .map_or(f64::INFINITY, |u| pruning_radius(u, diagram.site_lambda_lo()))
 }
 
 /// The Du/Wang pruning radius of `[v, q]`, given rigorous bounds `(lo, hi)` on the

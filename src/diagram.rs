@@ -4,8 +4,9 @@
 use crate::arith::{round_down, round_up, Approx, Exact, Sign};
 use crate::error::{check_finite, InputError};
 use crate::metric::{check_mesh_range, lift2, MetricField, RefLambda, TensorAt, TensorRef};
+use crate::neighborhood::{Neighborhood, Neighborhoods};
 use crate::predicates::forms::{diff, quad};
-use crate::predicates::{distance_sign, gap_sign, gap_sign_shared, radius_sign, Lift};
+use crate::predicates::{distance_sign, gap_sign, gap_sign_shared, radius_sign, Lift, LsFastSite};
 use crate::site_grid::SiteGrid;
 use std::cmp::Ordering;
 
@@ -66,6 +67,20 @@ impl Domain {
     }
 }
 
+/// The Labelle/Shewchuk sites as the walk's filters read them.
+#[derive(Clone, Debug)]
+pub(crate) struct LsSites {
+    /// Each site tensor's entries as filter leaves ([`site_entries`]).
+    pub(crate) entries: Vec<[Approx; 3]>,
+    /// Each site for the semi-static filter.
+    pub(crate) fast: Vec<LsFastSite>,
+    /// The same in the order of the grid's positions ([`SiteGrid::order`]), so that a
+    /// ring of cells reads them contiguously.
+    pub(crate) by_position: Vec<LsFastSite>,
+    /// Per site, a lower bound of its tensor's smallest eigenvalue.
+    pub(crate) lambdas: Vec<f64>,
+}
+
 /// Reusable buffers of a nearest-site search ([`Diagram::nearest_with`]).
 #[derive(Debug, Default)]
 pub(crate) struct NearScratch {
@@ -73,6 +88,42 @@ pub(crate) struct NearScratch {
     seen: Vec<(usize, f64)>,
     /// The candidates that survive the pruning, best estimate first.
     candidates: Vec<usize>,
+    /// [`Diagram::ls_candidates`]'s sites met in the grid rings.
+    fast_seen: Vec<FastSeen>,
+    /// Labelle/Shewchuk: whether to try site neighborhoods first (the walk switches it
+    /// on once there are several samples per site, so that building them pays).
+    pub(crate) use_hoods: bool,
+}
+
+/// A site met by [`Diagram::ls_candidates`], with the semi-static filter's estimate of
+/// its distance to the query and the error bound.
+#[derive(Clone, Copy, Debug)]
+struct FastSeen {
+    site: usize,
+    d: f64,
+    err: f64,
+}
+
+/// An upper bound of a distance from the filter's estimate `d` and error bound `err`
+/// (infinite when either is not finite).
+#[inline(always)]
+fn fast_upper(d: f64, err: f64) -> f64 {
+    let up = (d + err) * (1.0 + 4.0 * crate::arith::UNIT_ROUNDOFF);
+    if up.is_finite() {
+        up.max(0.0)
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Whether the distance estimated as `d` (error bound `err`) is proven strictly larger
+/// than the one estimated as `bd` (`berr`): `d - bd` rounds once, so its error is at
+/// most `u |d - bd|`, and the sum of the three bounds, multiplied by `1 + 4u`, covers
+/// its own two roundings. A NaN proves nothing.
+#[inline(always)]
+fn fast_farther(d: f64, err: f64, bd: f64, berr: f64) -> bool {
+    let diff = d - bd;
+    diff > (err + berr + crate::arith::UNIT_ROUNDOFF * diff.abs()) * (1.0 + 4.0 * crate::arith::UNIT_ROUNDOFF)
 }
 
 /// How distances are compared at one point: per-site tensors (Labelle/Shewchuk) or one
@@ -110,9 +161,13 @@ pub struct Diagram {
     /// Labelle/Shewchuk: the tensor of each site. Empty for Du/Wang.
     site_tensors: Vec<TensorAt>,
     /// Labelle/Shewchuk: each site tensor's entries as filter leaves
-    /// ([`site_entries`]), formed on first use (only the walk reads them, so building
-    /// a diagram for the certificate or the net does not pay for them).
-    site_entries: std::sync::OnceLock<Vec<[Approx; 3]>>,
+    /// ([`site_entries`]) and the sites as the semi-static filter reads them, formed on
+    /// first use (only the walk and the nearest-site query read them, so building a
+    /// diagram for the certificate or the net does not pay for them).
+    ls_sites: std::sync::OnceLock<LsSites>,
+    /// Labelle/Shewchuk: the site neighborhoods, each built once asked for often
+    /// enough ([`crate::neighborhood`]).
+    ls_hoods: std::sync::OnceLock<Neighborhoods>,
     /// Rigorous bounds over every tensor the field takes (so over the site tensors too).
     field_lambda: (f64, f64),
     /// Per tensor reference, a rigorous lower bound of `lambda_min` (Du/Wang views).
@@ -165,7 +220,8 @@ impl Diagram {
             sites,
             metric,
             site_tensors,
-            site_entries: std::sync::OnceLock::new(),
+            ls_sites: std::sync::OnceLock::new(),
+            ls_hoods: std::sync::OnceLock::new(),
             field_lambda,
             ref_lambda,
             grid,
@@ -206,11 +262,61 @@ impl Diagram {
         &self.grid
     }
 
+    pub(crate) fn ls_sites(&self) -> &LsSites {
+        self.ls_sites.get_or_init(|| {
+            let entries: Vec<[Approx; 3]> = self.site_tensors.iter().map(site_entries).collect();
+            let in_range = [self.domain.min, self.domain.max]
+                .iter()
+                .flatten()
+                .all(|x| x.abs() <= crate::predicates::MAX_FAST);
+            let fast: Vec<LsFastSite> = entries
+                .iter()
+                .zip(&self.sites)
+                .map(|(e, &p)| LsFastSite::new(p, e, in_range))
+                .collect();
+            let by_position = self.grid.order().iter().map(|&s| fast[s as usize]).collect();
+            let lambdas = entries.iter().map(crate::neighborhood::lambda_lower).collect();
+            LsSites {
+                entries,
+                fast,
+                by_position,
+                lambdas,
+            }
+        })
+    }
+
     /// Labelle/Shewchuk: the entries of site `v`'s tensor as filter leaves.
     pub(crate) fn site_entries(&self, v: usize) -> &[Approx; 3] {
-        &self
-            .site_entries
-            .get_or_init(|| self.site_tensors.iter().map(site_entries).collect())[v]
+        &self.ls_sites().entries[v]
+    }
+
+    /// Labelle/Shewchuk: the neighborhood of site `b` (see [`crate::neighborhood`]),
+    /// built on first use.
+    pub(crate) fn ls_neighborhood(&self, b: usize) -> Option<&Neighborhood> {
+        let hoods = self.ls_hoods.get_or_init(|| Neighborhoods::new(self.sites.len()));
+        hoods.get(b, || {
+            let ls = self.ls_sites();
+            let inputs = crate::neighborhood::LsInputs {
+                sites: &self.sites,
+                entries: &ls.entries,
+                fast: &ls.fast,
+                lambdas: &ls.lambdas,
+                grid: &self.grid,
+                lambda_lo: self.field_lambda.0,
+            };
+            crate::neighborhood::build_ls(&inputs, b)
+        })
+    }
+
+    /// How many Labelle/Shewchuk neighborhoods have been built.
+    #[cfg(test)]
+    pub(crate) fn ls_neighborhoods_built(&self) -> usize {
+        self.ls_hoods.get().map_or(0, Neighborhoods::built)
+    }
+
+    /// Labelle/Shewchuk: every site as the semi-static filter reads it.
+    pub(crate) fn ls_fast_sites(&self) -> &[LsFastSite] {
+        &self.ls_sites().fast
     }
 
     /// The Labelle/Shewchuk tensor of site `v`.
@@ -401,7 +507,9 @@ impl Diagram {
     pub(crate) fn nearest_with(&self, p: [f64; 2], scratch: &mut NearScratch, out: &mut Vec<usize>) {
         out.clear();
         if self.distance == Distance::LabelleShewchuk {
-            self.nearest_in_view_with(&View::PerSite, p, scratch, out);
+            if !(scratch.use_hoods && self.ls_nearest_in_hood(p, scratch, out)) {
+                self.nearest_in_view_with(&View::PerSite, p, scratch, out);
+            }
         } else {
             for view in self.views_at(p) {
                 self.nearest_in_view_with(&view, p, scratch, out);
@@ -472,6 +580,104 @@ impl Diagram {
         );
     }
 
+    /// The nearest sites of `p` from the neighborhood of a site `b` of `p`'s grid cell
+    /// (the first, in the grid's order, whose ball holds `p`): every site outside it
+    /// is then strictly farther than `b` at `p` ([`crate::neighborhood`]), so the
+    /// nearest sites are among `b` and its neighbors. Returns `false` (with `out`
+    /// untouched) when no such site exists. Which site is tried depends only on `p`.
+    fn ls_nearest_in_hood(&self, p: [f64; 2], scratch: &mut NearScratch, out: &mut Vec<usize>) -> bool {
+        if crate::arith::is_exact_only() {
+            return false;
+        }
+        let fast = self.ls_fast_sites();
+        let found = self.grid.cell_points(p).iter().find_map(|&b| {
+            let b = b as usize;
+            let hood = self.ls_neighborhood(b)?;
+            let (bd, berr) = fast[b].distance_with_error(p);
+            (fast_upper(bd, berr) <= hood.rho).then_some((b, hood, bd, berr))
+        });
+        let Some((b, hood, bd, berr)) = found else {
+            return false;
+        };
+        let seen = &mut scratch.fast_seen;
+        seen.clear();
+        let mut best = (bd, berr, b);
+        for &s in hood.sites.iter() {
+            let s = s as usize;
+            let (d, err) = fast[s].distance_with_error(p);
+            seen.push(FastSeen { site: s, d, err });
+            if d < best.0 || (d == best.0 && s < best.2) {
+                best = (d, err, s);
+            }
+        }
+        seen.push(FastSeen {
+            site: b,
+            d: bd,
+            err: berr,
+        });
+        let (bd, berr, best) = best;
+        let cands = &mut scratch.candidates;
+        cands.clear();
+        cands.push(best);
+        cands.extend(
+            seen.iter()
+                .filter(|c| c.site != best && !fast_farther(c.d, c.err, bd, berr))
+                .map(|c| c.site),
+        );
+        self.argmin_into(&View::PerSite, p, &scratch.candidates, out);
+        true
+    }
+
+    /// [`Diagram::candidates`] for Labelle/Shewchuk with the semi-static filter
+    /// ([`LsFastSite`]): the same ring search, with the filter's estimates and upper
+    /// bounds, and the candidates that the filter proves strictly farther than the best
+    /// one dropped as well (so the exact comparisons see only near-ties). Falls back to
+    /// the general search when the filter is off for the best site (out of its range).
+    fn ls_candidates(&self, p: [f64; 2], scratch: &mut NearScratch) {
+        let fast = &self.ls_sites().by_position;
+        let order = self.grid.order();
+        let lambda_lo = self.field_lambda.0;
+        let seen = &mut scratch.fast_seen;
+        seen.clear();
+        // (estimate, its error bound, site)
+        let mut best: Option<(f64, f64, usize)> = None;
+        let mut ring = 0;
+        loop {
+            let more = self.grid.for_each_range_in_ring(p, ring, |range| {
+                for (k, site) in fast[range.clone()].iter().enumerate() {
+                    let s = order[range.start + k] as usize;
+                    let (d, err) = site.distance_with_error(p);
+                    seen.push(FastSeen { site: s, d, err });
+                    if best.is_none_or(|(bd, _, bs)| d < bd || (d == bd && s < bs)) {
+                        best = Some((d, err, s));
+                    }
+                }
+            });
+            let radius = best.map_or(f64::INFINITY, |(bd, berr, _)| {
+                crate::site_grid::pruning_radius(fast_upper(bd, berr), lambda_lo)
+            });
+            if !radius.is_finite() {
+                // the filter is off (or the bound overflowed): the general search
+                return self.candidates(&View::PerSite, p, scratch);
+            }
+            if !more || self.grid.rings_cover(p, ring, radius) {
+                break;
+            }
+            ring += 1;
+        }
+        // every site outside the rings is farther than the radius, so strictly farther
+        // than `best`; of those inside, the filter drops the ones it proves farther
+        let (bd, berr, best) = best.expect("a diagram has at least one site: this is a bug in orphanfree");
+        let out = &mut scratch.candidates;
+        out.clear();
+        out.push(best);
+        out.extend(
+            seen.iter()
+                .filter(|c| c.site != best && !fast_farther(c.d, c.err, bd, berr))
+                .map(|c| c.site),
+        );
+    }
+
     pub(crate) fn nearest_in_view(&self, view: &View, p: [f64; 2]) -> Vec<usize> {
         let mut out = Vec::new();
         self.nearest_in_view_with(view, p, &mut NearScratch::default(), &mut out);
@@ -482,9 +688,19 @@ impl Diagram {
     /// Appends the nearest sites of `p` in `view` to `out`, in increasing index order
     /// when `out` was empty.
     fn nearest_in_view_with(&self, view: &View, p: [f64; 2], scratch: &mut NearScratch, out: &mut Vec<usize>) {
-        self.candidates(view, p, scratch);
+        if matches!(view, View::PerSite) && !crate::arith::is_exact_only() {
+            self.ls_candidates(p, scratch);
+        } else {
+            self.candidates(view, p, scratch);
+        }
+        self.argmin_into(view, p, &scratch.candidates, out);
+    }
+
+    /// Appends the candidates nearest to `p` in `view` (every exactly tied one) to
+    /// `out`, in increasing index order.
+    fn argmin_into(&self, view: &View, p: [f64; 2], candidates: &[usize], out: &mut Vec<usize>) {
         let start = out.len();
-        let mut cands = scratch.candidates.iter().copied();
+        let mut cands = candidates.iter().copied();
         out.push(
             cands
                 .next()

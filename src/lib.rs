@@ -110,6 +110,7 @@ mod error;
 #[cfg(feature = "cli")]
 pub mod io;
 pub mod metric;
+mod neighborhood;
 pub mod net;
 pub mod predicates;
 #[cfg(feature = "render")]

@@ -103,6 +103,12 @@ impl SiteGrid {
         }
     }
 
+    /// The points in the cell of `p`.
+    pub fn cell_points(&self, p: [f64; 2]) -> &[u32] {
+        let id = self.cell_id(self.cell_of(p));
+        &self.order[self.offsets[id] as usize..self.offsets[id + 1] as usize]
+    }
+
     /// Calls `f` for every point in cells that meet the box `[lo, hi]` (a superset of
     /// the points inside it), row by row of cells.
     pub fn for_each_in_box(&self, lo: [f64; 2], hi: [f64; 2], mut f: impl FnMut(usize)) {
@@ -113,14 +119,20 @@ impl SiteGrid {
         });
     }
 
-    fn cell_items(&self, c: [usize; 2]) -> &[u32] {
-        let id = self.cell_id(c);
-        &self.order[self.offsets[id] as usize..self.offsets[id + 1] as usize]
-    }
-
     /// Calls `f` for the points of the rings of cells at Chebyshev distance `ring`
     /// around the cell of `p`; returns `false` once the ring lies wholly outside the grid.
     pub fn for_each_in_ring(&self, p: [f64; 2], ring: usize, mut f: impl FnMut(usize)) -> bool {
+        self.for_each_range_in_ring(p, ring, |range| {
+            for &i in &self.order[range] {
+                f(i as usize);
+            }
+        })
+    }
+
+    /// [`SiteGrid::for_each_in_ring`] by ranges of grid positions (indices into
+    /// [`SiteGrid::order`]): one range for each of the ring's top and bottom rows of
+    /// cells, and one per cell on its sides.
+    pub fn for_each_range_in_ring(&self, p: [f64; 2], ring: usize, mut f: impl FnMut(Range<usize>)) -> bool {
         let c = self.cell_of(p);
         let r = ring as isize;
         let (cx, cy) = (c[0] as isize, c[1] as isize);
@@ -128,19 +140,23 @@ impl SiteGrid {
         if cx - r < 0 && cy - r < 0 && cx + r >= nx && cy + r >= ny && ring > 0 {
             return false;
         }
-        for y in (cy - r)..=(cy + r) {
-            if y < 0 || y >= ny {
-                continue;
+        let (x0, x1) = ((cx - r).max(0), (cx + r).min(nx - 1));
+        let mut cells = |y: isize, a: isize, b: isize| {
+            let start = self.offsets[self.cell_id([a as usize, y as usize])] as usize;
+            let end = self.offsets[self.cell_id([b as usize, y as usize]) + 1] as usize;
+            if start < end {
+                f(start..end);
             }
-            let full_row = y == cy - r || y == cy + r;
-            let mut x = cx - r;
-            while x <= cx + r {
-                if x >= 0 && x < nx {
-                    for &i in self.cell_items([x as usize, y as usize]) {
-                        f(i as usize);
+        };
+        for y in (cy - r).max(0)..=(cy + r).min(ny - 1) {
+            if y == cy - r || y == cy + r {
+                cells(y, x0, x1);
+            } else {
+                for x in [cx - r, cx + r] {
+                    if x >= 0 && x < nx {
+                        cells(y, x, x);
                     }
                 }
-                x += if full_row || r == 0 { 1 } else { 2 * r };
             }
         }
         true
@@ -242,6 +258,37 @@ mod tests {
         }
         assert_eq!(pruning_radius(1.0, 0.0), f64::INFINITY);
         assert_eq!(pruning_radius(f64::INFINITY, 1.0), f64::INFINITY);
+    }
+
+    /// Rings `0..=k` hold exactly the points whose cell is within Chebyshev distance
+    /// `k` of the query's cell, each once, and the ranges give the same points as the
+    /// ring.
+    #[test]
+    fn rings_hold_the_cells_at_each_chebyshev_distance() {
+        let pts: Vec<[f64; 2]> = (0..500)
+            .map(|i| [((i * 37) % 101) as f64 / 100.0, ((i * 53) % 97) as f64 / 96.0])
+            .collect();
+        let g = SiteGrid::new([0.0, 0.0], [1.0, 1.0], &pts);
+        for p in [[0.5, 0.5], [0.0, 0.0], [1.0, 0.3], [0.02, 0.97]] {
+            let c = g.cell_of(p);
+            for ring in 0..6 {
+                let mut got = Vec::new();
+                let inside = g.for_each_in_ring(p, ring, |i| got.push(i));
+                let mut by_range = Vec::new();
+                g.for_each_range_in_ring(p, ring, |r| by_range.extend(r.map(|k| g.order()[k] as usize)));
+                assert_eq!(got, by_range);
+                got.sort_unstable();
+                let mut want: Vec<usize> = (0..pts.len())
+                    .filter(|&i| {
+                        let d = g.cell_of(pts[i]);
+                        c[0].abs_diff(d[0]).max(c[1].abs_diff(d[1])) == ring
+                    })
+                    .collect();
+                want.sort_unstable();
+                assert_eq!(got, want, "{p:?} ring {ring}");
+                assert!(inside || want.is_empty());
+            }
+        }
     }
 
     #[test]

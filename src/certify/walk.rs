@@ -13,7 +13,7 @@ use crate::metric::MetricField;
 use crate::predicates::{
     clip_to_triangle, compare_param_value, dw_piece, dw_quadratic_approx, dw_quadratic_exact, dw_sign_at,
     ls_quadratic_approx, ls_segment, ls_sign_at, ls_vertex_exact, param_approx, param_exact, Along, AlongSource,
-    AlongTensor, DipAt, FartherOnSegment, LsOwned, ParamSource, ParamValue, TensorBox,
+    AlongTensor, DipAt, FartherOnSegment, LsFastSegment, LsOwned, ParamSource, ParamValue, TensorBox,
 };
 use crate::site_grid::pruning_radius;
 use rayon::prelude::*;
@@ -92,6 +92,10 @@ fn with_no_pruning_if<R>(on: bool, f: impl FnOnce() -> R) -> R {
     }
 }
 
+/// Labelle/Shewchuk: site neighborhoods are used from sample `HOODS_PER_SITE * sites`
+/// on (building one costs about as much as a few grid searches).
+const HOODS_PER_SITE: usize = 4;
+
 /// Samples per parallel task of [`walk`].
 const CHUNK: usize = 1024;
 
@@ -114,7 +118,12 @@ fn walk_chunk(diagram: &Diagram, chunk: &[[f64; 2]], first: usize) -> ChunkRepor
     let mut competitors = 0;
     let mut scratch = Scratch::default();
     let mut owners = Vec::new();
+    let hoods_from = HOODS_PER_SITE * diagram.sites().len();
+    let unpruned = no_pruning();
     for (k, &q) in chunk.iter().enumerate() {
+        // neighborhoods pay once there are several samples per site; switching them
+        // on by the sample's index keeps the counters the same for every batching
+        scratch.near.use_hoods = first + k >= hoods_from && !unpruned;
         diagram.nearest_with(q, &mut scratch.near, &mut owners);
         for &v in &owners {
             segments += 1;
@@ -128,11 +137,13 @@ fn walk_chunk(diagram: &Diagram, chunk: &[[f64; 2]], first: usize) -> ChunkRepor
             }
         }
     }
+    let mut stages = stage_counts().since(&before);
+    stages.static_filter += scratch.fast_signs;
     ChunkReport {
         segments,
         competitors,
         violations,
-        stages: stage_counts().since(&before),
+        stages,
     }
 }
 
@@ -308,7 +319,12 @@ pub(crate) fn segment_verdict(diagram: &Diagram, v: usize, q: [f64; 2]) -> Segme
 #[derive(Debug, Default)]
 struct Scratch {
     near: NearScratch,
+    /// The competitors of the current segment (Labelle/Shewchuk: when no
+    /// neighborhood applies).
+    ls_competitors: Vec<u32>,
     competitors: Vec<usize>,
+    /// Signs the semi-static filter decided (added to the chunk's stage counts).
+    fast_signs: u64,
 }
 
 /// [`segment_verdict`] with reusable buffers, adding to `tested` the competitors
@@ -339,6 +355,12 @@ fn segment_verdict_with(
 }
 
 /// The Labelle/Shewchuk part of [`segment_verdict_with`].
+///
+/// Each competitor is first tried with the semi-static filter
+/// ([`LsFastSegment::stays`], which only ever proves that the segment stays), then
+/// with `LsOwned` (filter, then exact). The witness is for the lowest-index competitor
+/// that dips, as the exact predicates decide, whatever order the grid proposes
+/// competitors in: once one dips, only lower indices are still decided.
 fn ls_verdict(
     diagram: &Diagram,
     v: usize,
@@ -348,30 +370,63 @@ fn ls_verdict(
     unpruned: bool,
 ) -> SegmentVerdict {
     let vp = diagram.sites()[v];
-    let radius = if unpruned {
-        f64::INFINITY
-    } else {
-        ls_radius(diagram, v, q)
+    let fast_sites = diagram.ls_fast_sites();
+    let fast = !unpruned && !is_exact_only();
+    // the neighborhood of v, when its ball holds q, holds the segment too (a convex
+    // ball around v), so every other site is strictly farther on the whole segment
+    let hood = scratch
+        .near
+        .use_hoods
+        .then(|| diagram.ls_neighborhood(v))
+        .flatten()
+        .filter(|h| fast_sites[v].distance_upper(q) <= h.rho);
+    let competitors: &[u32] = match hood {
+        Some(h) => &h.sites,
+        None => {
+            let radius = if unpruned {
+                f64::INFINITY
+            } else {
+                ls_radius(diagram, v, q)
+            };
+            proposed_into(diagram, v, q, radius, &mut scratch.competitors);
+            scratch.ls_competitors.clear();
+            scratch
+                .ls_competitors
+                .extend(scratch.competitors.iter().map(|&w| w as u32));
+            &scratch.ls_competitors
+        }
     };
-    competitors_into(diagram, v, q, radius, &mut scratch.competitors);
-    let competitors = &scratch.competitors;
     *tested += competitors.len() as u64;
-    // v owns q (the walk's precondition), which LsOwned relies on
-    let segment = LsOwned::new(vp, q, diagram.site_tensor(v), diagram.site_entries(v));
+    let quick = LsFastSegment::new(&fast_sites[v], q);
+    // v owns q (the walk's precondition), which both one-sided tests rely on
+    let mut segment = None;
+    let mut first_dip: Option<usize> = None;
     for &w in competitors {
+        let w = w as usize;
+        if first_dip.is_some_and(|d| w > d) {
+            continue;
+        }
+        if fast && quick.stays(&fast_sites[w]) {
+            scratch.fast_signs += 1;
+            continue;
+        }
         let (tw, mw) = (diagram.site_tensor(w), diagram.site_entries(w));
         let wp = diagram.sites()[w];
         let along = if unpruned {
             ls_segment(vp, q, diagram.site_tensor(v), wp, tw)
         } else {
-            segment.along(wp, tw, mw)
+            segment
+                .get_or_insert_with(|| LsOwned::new(vp, q, diagram.site_tensor(v), diagram.site_entries(v)))
+                .along(wp, tw, mw)
         };
         if let Along::Dips(_) = along {
-            let witness = ls_witness(diagram, v, q, w);
-            return SegmentVerdict::Leaves(checked(diagram, witness));
+            first_dip = Some(w);
         }
     }
-    SegmentVerdict::Inside
+    match first_dip {
+        Some(w) => SegmentVerdict::Leaves(checked(diagram, ls_witness(diagram, v, q, w))),
+        None => SegmentVerdict::Inside,
+    }
 }
 
 /// The Du/Wang part of [`segment_verdict_with`].
@@ -473,10 +528,16 @@ fn competitors(diagram: &Diagram, v: usize, q: [f64; 2]) -> Vec<usize> {
 
 /// The Labelle/Shewchuk pruning radius of `[v, q]`: `d_v(p(t)) = t^2 d_v(q) <= d_v(q)
 /// <= U` on the segment, and `d_w(p) >= lambda_lo |p - w|^2` for every site `w`.
+/// The bound `U` is the semi-static filter's, or the dynamic filter's where that one is
+/// off (out of its range).
 fn ls_radius(diagram: &Diagram, v: usize, q: [f64; 2]) -> f64 {
-    diagram
-        .distance_upper(&crate::diagram::View::PerSite, q, v)
-        .map_or(f64::INFINITY, |u| pruning_radius(u, diagram.site_lambda_lo()))
+    let fast = diagram.ls_fast_sites()[v].distance_upper(q);
+    let upper = if fast.is_finite() {
+        Some(fast)
+    } else {
+        diagram.distance_upper(&crate::diagram::View::PerSite, q, v)
+    };
+    upper.map_or(f64::INFINITY, |u| pruning_radius(u, diagram.site_lambda_lo()))
 }
 
 /// The Du/Wang pruning radius of `[v, q]`, given rigorous bounds `(lo, hi)` on the
@@ -494,6 +555,12 @@ fn dw_radius(vp: [f64; 2], q: [f64; 2], (lo, hi): (f64, f64)) -> f64 {
 /// index order, `v` excluded, into `out` (cleared first): the sites within `radius` of
 /// the segment's bounding box. The caller proves every other site farther.
 fn competitors_into(diagram: &Diagram, v: usize, q: [f64; 2], radius: f64, out: &mut Vec<usize>) {
+    proposed_into(diagram, v, q, radius, out);
+    out.sort_unstable();
+}
+
+/// [`competitors_into`] in the grid's order.
+fn proposed_into(diagram: &Diagram, v: usize, q: [f64; 2], radius: f64, out: &mut Vec<usize>) {
     let vp = diagram.sites()[v];
     out.clear();
     if radius.is_finite() {
@@ -504,7 +571,6 @@ fn competitors_into(diagram: &Diagram, v: usize, q: [f64; 2], radius: f64, out: 
                 out.push(w)
             }
         });
-        out.sort_unstable();
     } else {
         out.extend((0..diagram.sites().len()).filter(|&w| w != v));
     }
@@ -699,6 +765,48 @@ mod tests {
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
         (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// With many samples per site the Labelle/Shewchuk walk answers from site
+    /// neighborhoods and the semi-static filter; its violations are the unpruned
+    /// walk's, witness for witness, on a field with orphans and one without.
+    #[test]
+    fn neighborhood_walk_matches_the_unpruned_walk() {
+        let mut s = 17u64;
+        for case in 0..2 {
+            let n = 60;
+            let sites: Vec<[f64; 2]> = (0..n).map(|_| [rng(&mut s), rng(&mut s)]).collect();
+            let tensors = sites
+                .iter()
+                .map(|p| {
+                    // a mild, slowly turning metric (case 0), or crossing anisotropy,
+                    // which makes regions that are not star-shaped
+                    let (th, l1) = if case == 0 {
+                        (0.3 * p[0], 2.0)
+                    } else {
+                        (3.2 * rng(&mut s), 1.0 + 20.0 * rng(&mut s))
+                    };
+                    let (l2, c, n) = (1.0, th.cos(), th.sin());
+                    Tensor::new(l1 * c * c + l2 * n * n, (l1 - l2) * c * n, l1 * n * n + l2 * c * c).unwrap()
+                })
+                .collect();
+            let d = Diagram::new(
+                Distance::LabelleShewchuk,
+                Domain::unit(),
+                sites,
+                MetricField::PerSite(tensors),
+            )
+            .unwrap();
+            let samples = crate::jittered_grid(d.domain(), 70, 3 + case);
+            let fast = walk(&d, &samples, |_| {}).unwrap();
+            let built = d.ls_neighborhoods_built();
+            assert!(built > n / 2, "case {case}: {built} neighborhoods built");
+            let slow = with_no_pruning(|| walk(&d, &samples, |_| {}).unwrap());
+            assert_eq!(fast.violations, slow.violations, "case {case}");
+            assert_eq!(fast.segments, slow.segments, "case {case}");
+            assert!(fast.competitors < slow.competitors / 3, "case {case}");
+            assert_eq!(fast.no_violation(), case == 0, "case {case}");
+        }
     }
 
     /// Pruning never drops a competitor the brute-force walk needs: every competitor

@@ -17,8 +17,10 @@ pub mod forms;
 pub mod static_filter;
 
 pub use edge_cover::{edge_cover, EdgeCover};
+mod ls_fast;
 mod owned;
 
+pub(crate) use ls_fast::{LsFastSegment, LsFastSite, MAX_FAST};
 pub(crate) use owned::{FartherOnSegment, LsOwned};
 
 use crate::arith::{decide, decide_all, decide_staged, Approx, Exact, Scalar, Sign};

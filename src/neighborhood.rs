@@ -1,0 +1,421 @@
+//! Site neighborhoods: for a site `b`, a metric ball `E_b(rho)` around it and the few
+//! sites that can be at least as close as `b` somewhere in that ball. Every other site
+//! is proven strictly farther than `b` at every point of the ball, so for a point `q`
+//! of the ball the nearest sites of `q` are among `b` and its neighbors, and for a
+//! segment `[b, q]` (which the ball, being convex, contains) so are its competitors.
+//! The walk uses this to replace a grid search per sample by a short list per site.
+//!
+//! # The exclusion (Labelle/Shewchuk)
+//!
+//! Write `|y|_b^2 = y^T X_b y` for `b`'s tensor and `E_b(rho) = { p : |p - b|_b^2 <= rho }`
+//! (`d_b(p) = |p - b|_b^2`). For another site `s` with tensor `X_s`, let `mu` be a lower
+//! bound of the generalized eigenvalues of `(X_s, X_b)`, so `X_s >= mu X_b` and
+//! `d_s(p) >= mu |p - s|_b^2` for every `p`. Let `D = |s - b|_b` and `r = |p - b|_b <=
+//! sqrt(rho)`. By the triangle inequality `|p - s|_b >= D - r`, so for `r <= D`
+//!
+//! ```text
+//! d_s(p) - d_b(p) >= mu (D - r)^2 - r^2,
+//! ```
+//!
+//! which decreases in `r` on `[0, D]`; at `r = sqrt(rho)` it is positive exactly when
+//! `sqrt(mu) D > (1 + sqrt(mu)) sqrt(rho)`, that is `mu D^2 > (1 + sqrt(mu))^2 rho`.
+//! Since `2 sqrt(mu) <= 1 + mu`, it suffices that `mu D^2 > 2 (1 + mu) rho` (which
+//! also implies `sqrt(rho) < D`), and as this is increasing in `mu` once it holds, a
+//! lower bound of `mu` and of `D^2` and an upper bound of `rho` suffice. Then `s` is
+//! strictly farther than `b` at every point of `E_b(rho)`.
+//!
+//! The generalized eigenvalues are the roots of `det(X_s - m X_b) = det_b m^2 - T m +
+//! det_s` with `T = a_b c_s + c_b a_s - 2 b_b b_s`; the smaller one is
+//! `mu = 2 det_s / (T + sqrt(T^2 - 4 det_b det_s))`, evaluated in interval arithmetic
+//! on enclosures of the entries (the filter leaves of the site tensors, widened by their
+//! error bounds), which gives a rigorous lower bound.
+//!
+//! Sites far from `b` are excluded without that test: on the ball,
+//! `|p - b| <= sqrt(rho / lambda_b)` with `lambda_b` a lower bound of `X_b`'s smallest
+//! eigenvalue, and `d_s(p) >= lambda_lo |p - s|^2` with `lambda_lo` the field's, so a
+//! site more than `sqrt(rho / lambda_b) + sqrt(rho / lambda_lo)` from `b` (Euclidean) is
+//! strictly farther than `b` on the whole ball; the grid proposes every other site.
+//!
+//! # The radius
+//!
+//! `rho` only decides how often a neighborhood applies and how long its list is, never
+//! what is proven: it is taken as a fixed fraction of the squared metric distance to
+//! `b`'s third-nearest site (in `b`'s metric), so that in a well-spaced point set the
+//! ball holds `b`'s whole region and the list holds its Voronoi neighbors.
+
+use crate::arith::{Approx, Interval, Scalar};
+use crate::predicates::LsFastSite;
+use crate::site_grid::{pruning_radius, SiteGrid};
+use std::sync::OnceLock;
+
+/// `sqrt(rho)` as a fraction of the metric distance to the third-nearest site.
+const RADIUS_FRACTION: f64 = 0.75;
+
+/// One site's neighborhood.
+#[derive(Debug)]
+pub(crate) struct Neighborhood {
+    /// An upper bound on `d_b(q)` under which `q` lies in the ball.
+    pub(crate) rho: f64,
+    /// The sites not proven strictly farther than `b` on the ball, `b` excluded, in
+    /// increasing index order.
+    pub(crate) sites: Box<[u32]>,
+}
+
+/// The neighborhoods of every site of a Labelle/Shewchuk diagram, each built the first
+/// time it is asked for (so what a query finds does not depend on earlier queries).
+#[derive(Debug)]
+pub(crate) struct Neighborhoods {
+    hoods: Box<[OnceLock<Option<Neighborhood>>]>,
+}
+
+/// A clone starts empty: neighborhoods are a cache, rebuilt on demand.
+impl Clone for Neighborhoods {
+    fn clone(&self) -> Neighborhoods {
+        Neighborhoods::new(self.hoods.len())
+    }
+}
+
+impl Neighborhoods {
+    pub(crate) fn new(sites: usize) -> Neighborhoods {
+        Neighborhoods {
+            hoods: (0..sites).map(|_| OnceLock::new()).collect(),
+        }
+    }
+
+    /// How many neighborhoods have been built.
+    #[cfg(test)]
+    pub(crate) fn built(&self) -> usize {
+        self.hoods.iter().filter(|h| h.get().is_some()).count()
+    }
+
+    /// The neighborhood of site `b`, built by `build` on first use (`None` when no
+    /// useful ball exists, e.g. out of the filter's range).
+    pub(crate) fn get(&self, b: usize, build: impl FnOnce() -> Option<Neighborhood>) -> Option<&Neighborhood> {
+        self.hoods[b].get_or_init(build).as_ref()
+    }
+}
+
+/// An enclosure of an entry given as a filter leaf.
+fn entry(e: &Approx) -> Option<Interval> {
+    let r = e.error_bound()?;
+    let x = e.value();
+    Some(Interval::new((x - r).next_down(), (x + r).next_up()))
+}
+
+/// Enclosures of a site tensor's entries `[a, b, c]`.
+fn entries(e: &[Approx; 3]) -> Option<[Interval; 3]> {
+    let [a, b, c] = [entry(&e[0])?, entry(&e[1])?, entry(&e[2])?];
+    Some([a, b, c])
+}
+
+/// `y^T X y` over intervals.
+fn form(x: &[Interval; 3], y: [Interval; 2]) -> Interval {
+    let two = Interval::from_f64(2.0);
+    x[0].mul(&y[0].square())
+        .add(&two.mul(&x[1]).mul(&y[0].mul(&y[1])))
+        .add(&x[2].mul(&y[1].square()))
+}
+
+/// A rigorous lower bound of the smallest generalized eigenvalue of `(X_s, X_b)` (see
+/// the module docs), or 0 when none is available.
+fn mu_lower(xs: &[Interval; 3], xb: &[Interval; 3]) -> f64 {
+    let det = |x: &[Interval; 3]| x[0].mul(&x[2]).sub(&x[1].square());
+    let (det_s, det_b) = (det(xs), det(xb));
+    let two = Interval::from_f64(2.0);
+    let t = xb[0]
+        .mul(&xs[2])
+        .add(&xb[2].mul(&xs[0]))
+        .sub(&two.mul(&xb[1]).mul(&xs[1]));
+    let disc = t.square().sub(&Interval::from_f64(4.0).mul(&det_b).mul(&det_s));
+    let root_hi = disc.hi().max(0.0).sqrt().next_up();
+    let den_hi = (t.hi() + root_hi).next_up();
+    let num_lo = (2.0 * det_s.lo()).next_down();
+    if !(num_lo > 0.0 && den_hi > 0.0 && den_hi.is_finite()) {
+        return 0.0;
+    }
+    (num_lo / den_hi).next_down().max(0.0)
+}
+
+/// The smallest `rho` for the quick exclusion: `2^-900`, so that `2 (1 + mu) rho` stays
+/// normal in [`quick_excluded`] (or overflows, which claims nothing).
+const QUICK_MIN: f64 = f64::from_bits((1023 - 900) << 52);
+
+/// A rigorous lower bound of the smallest eigenvalue of a site tensor given by its
+/// filter leaves (0 when none is available).
+pub(crate) fn lambda_lower(leaves: &[Approx; 3]) -> f64 {
+    let identity = [
+        Interval::from_f64(1.0),
+        Interval::from_f64(0.0),
+        Interval::from_f64(1.0),
+    ];
+    entries(leaves).map_or(0.0, |x| mu_lower(&x, &identity))
+}
+
+/// The exclusion test of the module docs in `f64` with cheaper bounds, for the many
+/// sites far from `b`:
+///
+/// - `mu >= 1 - |X_b - X_s|_2 / lambda_b`, since `X_b^{-1/2} X_s X_b^{-1/2} = I -
+///   X_b^{-1/2} (X_b - X_s) X_b^{-1/2}` and `|X_b^{-1/2}|_2^2 = 1 / lambda_min(X_b)`; the
+///   norm of a symmetric `[[p, q], [q, r]]` is at most `max(|p|, |r|) + |q|`, and each
+///   entry difference is the rounded one (relative error `u`) plus both entries' error
+///   bounds;
+/// - `mu >= lambda_s / tr_b`, since `X_s >= lambda_s I` and `X_b <= tr_b I`;
+/// - `D^2` at least the semi-static filter's estimate minus its error bound.
+///
+/// The last comparison `mu D^2 (1 - 16u) > 2 (1 + mu) rho (1 + 16u)` covers its own
+/// roundings (two on the left, three on the right, all normal for `rho >= 2^-900`, the
+/// caller's condition; underflow on the left only lowers it). `true` only when proven.
+fn quick_excluded(hood: &QuickBall, s: &LsFastSite, s_err: f64, lambda_s: f64) -> bool {
+    const U: f64 = crate::arith::UNIT_ROUNDOFF;
+    let b = &hood.site;
+    let diff = |k: usize| (b.m[k] - s.m[k]).abs() * (1.0 + 2.0 * U) + (hood.err + s_err);
+    let norm = (diff(0).max(diff(2)) + diff(1)) * (1.0 + 8.0 * U);
+    let near = 1.0 - (norm / hood.lambda).next_up();
+    let mu = near.next_down().max((lambda_s / hood.trace).next_down()).max(0.0);
+    let (d, err) = b.distance_with_error(s.p);
+    let d2 = (d - err) * (1.0 - 2.0 * U);
+    mu * d2 * (1.0 - 16.0 * U) > 2.0 * (1.0 + mu) * hood.rho * (1.0 + 16.0 * U)
+}
+
+/// What [`quick_excluded`] reads of the site `b` being built.
+struct QuickBall {
+    site: LsFastSite,
+    /// The largest error bound of `b`'s entries.
+    err: f64,
+    /// A lower bound of `lambda_min(X_b)`.
+    lambda: f64,
+    /// An upper bound of `tr X_b`.
+    trace: f64,
+    rho: f64,
+}
+
+/// The largest error bound of a tensor's filter leaves (infinite when one is
+/// unavailable).
+fn leaf_error(leaves: &[Approx; 3]) -> f64 {
+    leaves
+        .iter()
+        .map(|e| e.error_bound().unwrap_or(f64::INFINITY))
+        .fold(0.0, f64::max)
+}
+
+/// What building a Labelle/Shewchuk neighborhood reads.
+pub(crate) struct LsInputs<'a> {
+    pub(crate) sites: &'a [[f64; 2]],
+    pub(crate) entries: &'a [[Approx; 3]],
+    pub(crate) fast: &'a [LsFastSite],
+    /// Per site, a lower bound of its tensor's smallest eigenvalue ([`lambda_lower`]).
+    pub(crate) lambdas: &'a [f64],
+    pub(crate) grid: &'a SiteGrid,
+    /// A lower bound of the smallest eigenvalue of every site tensor.
+    pub(crate) lambda_lo: f64,
+}
+
+/// Builds the Labelle/Shewchuk neighborhood of site `b` (see the module docs).
+pub(crate) fn build_ls(inputs: &LsInputs, b: usize) -> Option<Neighborhood> {
+    let LsInputs {
+        sites,
+        entries: leaves,
+        fast,
+        lambdas,
+        grid,
+        lambda_lo,
+    } = *inputs;
+    let xb = entries(&leaves[b])?;
+    let bp = sites[b];
+    // the radius: from the third-nearest site in b's metric among the first rings
+    let mut near: Vec<f64> = Vec::new();
+    let mut ring = 0;
+    while near.len() < 3 {
+        let more = grid.for_each_in_ring(bp, ring, |s| {
+            if s != b {
+                near.push(fast[b].distance_with_error(sites[s]).0);
+            }
+        });
+        if !more {
+            break;
+        }
+        ring += 1;
+    }
+    // one more ring: the third-nearest may lie there
+    grid.for_each_in_ring(bp, ring, |s| near.push(fast[b].distance_with_error(sites[s]).0));
+    near.sort_unstable_by(f64::total_cmp);
+    let third = *near.get(2).or(near.last())?;
+    let rho = RADIUS_FRACTION * RADIUS_FRACTION * third;
+    if !(rho.is_finite() && rho > 0.0) {
+        return None;
+    }
+    // every site outside this Euclidean radius is strictly farther on the ball
+    let lambda_b = lambdas[b];
+    let reach = (pruning_radius(rho, lambda_b) + pruning_radius(rho, lambda_lo)).next_up();
+    if !reach.is_finite() {
+        return None;
+    }
+    let rho_i = Interval::from_f64(rho);
+    // the quick exclusion's right side, `2 (1 + mu) rho` with `mu` at most `mu_quick`'s
+    // bound, is formed per site below; it needs `rho` in the normal range
+    let quick = rho >= QUICK_MIN;
+    let ball = QuickBall {
+        site: fast[b],
+        err: leaf_error(&leaves[b]),
+        lambda: lambda_b,
+        trace: (xb[0].hi() + xb[2].hi()).next_up(),
+        rho,
+    };
+    let mut kept = Vec::new();
+    grid.for_each_in_box([bp[0] - reach, bp[1] - reach], [bp[0] + reach, bp[1] + reach], |s| {
+        if s == b {
+            return;
+        }
+        if quick && quick_excluded(&ball, &fast[s], leaf_error(&leaves[s]), lambdas[s]) {
+            return;
+        }
+        let excluded = entries(&leaves[s]).is_some_and(|xs| {
+            let mu = mu_lower(&xs, &xb);
+            let d2 = form(&xb, [0, 1].map(|k| Interval::difference(sites[s][k], bp[k]))).lo();
+            // mu D^2 > 2 (1 + mu) rho, with the left side rounded down, the right up
+            let lhs = Interval::from_f64(mu).mul(&Interval::from_f64(d2.max(0.0))).lo();
+            let rhs = Interval::from_f64(2.0)
+                .mul(&Interval::from_f64(1.0).add(&Interval::from_f64(mu)))
+                .mul(&rho_i)
+                .hi();
+            mu > 0.0 && lhs > rhs
+        });
+        if !excluded {
+            kept.push(s as u32);
+        }
+    });
+    kept.sort_unstable();
+    Some(Neighborhood {
+        rho,
+        sites: kept.into_boxed_slice(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::arith::Sign;
+    use crate::{Diagram, Distance, Domain, MetricField, Tensor};
+    use std::cmp::Ordering;
+
+    fn rng(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn tensor(s: &mut u64, ratio: f64, th: f64) -> Tensor {
+        let (l1, l2) = (1.0 + ratio * rng(s), 1.0 + rng(s));
+        let (c, n) = (th.cos(), th.sin());
+        Tensor::new(l1 * c * c + l2 * n * n, (l1 - l2) * c * n, l1 * n * n + l2 * c * c).unwrap()
+    }
+
+    /// At random points of each ball (decided exactly), every site left out of the
+    /// neighborhood is strictly farther than its site, and the lists are short.
+    #[test]
+    fn sites_left_out_are_strictly_farther_everywhere_in_the_ball() {
+        let mut s = 3u64;
+        let (mut points, mut left_out, mut total) = (0, 0, 0);
+        for case in 0..6 {
+            let n = 150;
+            let sites: Vec<[f64; 2]> = (0..n).map(|_| [rng(&mut s), rng(&mut s)]).collect();
+            // slowly rotating anisotropy (ratio up to 30), or random per site
+            let tensors = sites
+                .iter()
+                .map(|p| {
+                    let th = if case % 2 == 0 {
+                        2.0 * p[0] + p[1]
+                    } else {
+                        3.2 * rng(&mut s)
+                    };
+                    tensor(&mut s, 30.0, th)
+                })
+                .collect();
+            let d = Diagram::new(
+                Distance::LabelleShewchuk,
+                Domain::unit(),
+                sites.clone(),
+                MetricField::PerSite(tensors),
+            )
+            .unwrap();
+            let ls = d.ls_sites();
+            let inputs = LsInputs {
+                sites: d.sites(),
+                entries: &ls.entries,
+                fast: &ls.fast,
+                lambdas: &ls.lambdas,
+                grid: d.grid(),
+                lambda_lo: d.field_eigenvalue_bounds().0,
+            };
+            for (b, site) in sites.iter().enumerate() {
+                let hood = build_ls(&inputs, b).expect("a neighborhood for an in-range site");
+                total += hood.sites.len();
+                let half = pruning_radius(hood.rho, ls.lambdas[b]);
+                for _ in 0..20 {
+                    let p = [
+                        (site[0] + half * (2.0 * rng(&mut s) - 1.0)).clamp(0.0, 1.0),
+                        (site[1] + half * (2.0 * rng(&mut s) - 1.0)).clamp(0.0, 1.0),
+                    ];
+                    if d.compare_distance(b, p, hood.rho).unwrap() == Ordering::Greater {
+                        continue;
+                    }
+                    points += 1;
+                    for w in (0..n).filter(|&w| w != b && !hood.sites.contains(&(w as u32))) {
+                        left_out += 1;
+                        let view = crate::diagram::View::PerSite;
+                        assert_eq!(d.gap_in_view(&view, p, b, w), Sign::Positive, "case {case} b {b} w {w}");
+                    }
+                }
+            }
+        }
+        assert!(points > 2000, "{points} points in balls");
+        assert!(left_out > 100 * points, "{left_out} exclusions");
+        let mean = total as f64 / 900.0;
+        assert!(mean < 30.0, "lists hold {mean} sites on average");
+    }
+
+    /// The quick test claims an exclusion only where the interval test (the module
+    /// docs' criterion with tight bounds) does too, on random pairs; it does claim many.
+    #[test]
+    fn the_quick_exclusion_implies_the_interval_one() {
+        let mut s = 8u64;
+        let (mut quick, mut both) = (0, 0);
+        for _ in 0..20_000 {
+            let th = 3.2 * rng(&mut s);
+            let tb = tensor(&mut s, 10.0, th);
+            let turn = 0.2 * rng(&mut s);
+            let ts = tensor(&mut s, 10.0, th + turn);
+            let leaves = |t: &Tensor| t.entries().map(<Approx as Scalar>::from_f64);
+            let (b, p) = (
+                [0.5, 0.5],
+                [0.5 + 0.2 * rng(&mut s) - 0.1, 0.5 + 0.2 * rng(&mut s) - 0.1],
+            );
+            let (fb, fs) = (
+                LsFastSite::new(b, &leaves(&tb), true),
+                LsFastSite::new(p, &leaves(&ts), true),
+            );
+            let rho = 1e-3 * rng(&mut s);
+            let xb = entries(&leaves(&tb)).unwrap();
+            let xs = entries(&leaves(&ts)).unwrap();
+            let ball = QuickBall {
+                site: fb,
+                err: 0.0,
+                lambda: lambda_lower(&leaves(&tb)),
+                trace: (xb[0].hi() + xb[2].hi()).next_up(),
+                rho,
+            };
+            if quick_excluded(&ball, &fs, 0.0, lambda_lower(&leaves(&ts))) {
+                quick += 1;
+                let mu = mu_lower(&xs, &xb);
+                let d2 = form(&xb, [0, 1].map(|k| Interval::difference(p[k], b[k]))).lo();
+                // the quick bounds are weaker than these, so these must exclude too
+                if mu * d2 > 2.0 * (1.0 + mu) * rho * (1.0 + 1e-12) {
+                    both += 1;
+                }
+            }
+        }
+        assert!(quick > 2000, "{quick}");
+        assert_eq!(quick, both);
+    }
+}

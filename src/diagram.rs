@@ -581,7 +581,8 @@ impl Diagram {
     }
 
     /// The nearest sites of `p` from the neighborhood of a site `b` of `p`'s grid cell
-    /// (the first, in the grid's order, whose ball holds `p`): every site outside it
+    /// or of the ring of cells around it (the first, in the grid's order, whose ball
+    /// holds `p`): every site outside it
     /// is then strictly farther than `b` at `p` ([`crate::neighborhood`]), so the
     /// nearest sites are among `b` and its neighbors. Returns `false` (with `out`
     /// untouched) when no such site exists. Which site is tried depends only on `p`.
@@ -590,12 +591,19 @@ impl Diagram {
             return false;
         }
         let fast = self.ls_fast_sites();
-        let found = self.grid.cell_points(p).iter().find_map(|&b| {
-            let b = b as usize;
+        let holds = |b: usize| {
             let hood = self.ls_neighborhood(b)?;
             let (bd, berr) = fast[b].distance_with_error(p);
             (fast_upper(bd, berr) <= hood.rho).then_some((b, hood, bd, berr))
-        });
+        };
+        let mut found = self.grid.cell_points(p).iter().find_map(|&b| holds(b as usize));
+        if found.is_none() {
+            self.grid.for_each_in_ring(p, 1, |b| {
+                if found.is_none() {
+                    found = holds(b);
+                }
+            });
+        }
         let Some((b, hood, bd, berr)) = found else {
             return false;
         };

@@ -49,7 +49,7 @@ use crate::site_grid::{pruning_radius, SiteGrid};
 use std::sync::OnceLock;
 
 /// `sqrt(rho)` as a fraction of the metric distance to the third-nearest site.
-const RADIUS_FRACTION: f64 = 0.75;
+const RADIUS_FRACTION: f64 = 0.7;
 
 /// One site's neighborhood.
 #[derive(Debug)]

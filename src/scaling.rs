@@ -222,6 +222,13 @@ impl Scale {
         )
     }
 
+    /// An input point in the rescaled diagram's coordinates, if that is exact (it is
+    /// not when the point is so small that scaling it down leaves the normal range).
+    pub fn to_work_exact(self, p: [f64; 2]) -> Option<[f64; 2]> {
+        let q = p.map(|x| mul_pow2(x, self.coords));
+        (self.to_input(q) == p).then_some(q)
+    }
+
     /// A point of the rescaled diagram mapped back to the input's coordinates (exact for
     /// points that [`Scale::snap`] returned).
     pub fn to_input(self, p: [f64; 2]) -> [f64; 2] {

@@ -491,3 +491,39 @@ fn the_walk_equals_its_unpruned_run_witness_for_witness() {
         "the test must see violations: {violated} diagrams had some"
     );
 }
+
+/// The walk rescales a diagram exactly before walking it, so at extreme magnitudes it
+/// finds the same violations (at the same sites, parameters and input samples) with no
+/// more exact signs than at scale 1: the cost does not explode.
+#[test]
+fn extreme_magnitudes_cost_what_scale_one_costs() {
+    let sites = vec![[0.45, 0.5], [0.55, 0.5], [0.3, 0.2]];
+    let metric = MetricField::PerSite(vec![
+        Tensor::new(1.0, 0.0, 50.0).unwrap(),
+        Tensor::new(50.0, 0.0, 1.0).unwrap(),
+        Tensor::new(3.0, 1.0, 2.0).unwrap(),
+    ]);
+    let d = unit_diagram(Distance::LabelleShewchuk, sites, metric);
+    let samples = orphanfree::jittered_grid(d.domain(), 40, 5);
+    let base = walk(&d, &samples, |_| {}).unwrap();
+    assert!(base.violations.len() > 100, "{}", base.violations.len());
+    for (k, e) in [(-997, 0), (997, 0), (-997, 997), (0, -997)] {
+        let scaled_samples: Vec<[f64; 2]> = samples.iter().map(|q| q.map(|x| pow2_scaled(x, k))).collect();
+        let r = walk(&scaled(&d, k, e), &scaled_samples, |_| {}).unwrap();
+        assert_eq!(r.violations.len(), base.violations.len(), "2^{k}, 2^{e}");
+        for (a, b) in base.violations.iter().zip(&r.violations) {
+            assert_eq!(
+                (a.sample, a.witness.site, a.witness.competitor),
+                (b.sample, b.witness.site, b.witness.competitor)
+            );
+            assert_eq!(a.witness.t, b.witness.t, "2^{k}, 2^{e}");
+            assert_eq!(b.witness.point, scaled_samples[b.sample], "the input's sample");
+        }
+        assert!(
+            r.stages.exact <= base.stages.exact,
+            "2^{k}, 2^{e}: {:?} against {:?}",
+            r.stages,
+            base.stages
+        );
+    }
+}

@@ -15,6 +15,7 @@ use crate::predicates::{
     ls_quadratic_approx, ls_segment, ls_sign_at, ls_vertex_exact, param_approx, param_exact, Along, AlongSource,
     AlongTensor, DipAt, FartherOnSegment, LsFastSegment, LsOwned, ParamSource, ParamValue, TensorBox,
 };
+use crate::scaling::Scale;
 use crate::site_grid::pruning_radius;
 use rayon::prelude::*;
 use std::cmp::Ordering;
@@ -147,10 +148,39 @@ fn walk_chunk(diagram: &Diagram, chunk: &[[f64; 2]], first: usize) -> ChunkRepor
     }
 }
 
+/// [`walk_chunk`] on the rescaled diagram `work` (`scale` of `diagram`), when every
+/// sample of the chunk maps to it exactly, else on `diagram` itself. A witness found on
+/// `work` (and verified there) holds for `diagram` with the same sites, parameter and
+/// the input's sample: the rescaling multiplies every point of the segment by the same
+/// power of two and every squared distance by another, so no sign changes.
+fn walk_chunk_rescaled(
+    diagram: &Diagram,
+    work: &Diagram,
+    scale: Scale,
+    chunk: &[[f64; 2]],
+    first: usize,
+) -> ChunkReport {
+    let Some(mapped) = chunk
+        .iter()
+        .map(|&q| scale.to_work_exact(q))
+        .collect::<Option<Vec<_>>>()
+    else {
+        return walk_chunk(diagram, chunk, first);
+    };
+    let mut report = walk_chunk(work, &mapped, first);
+    for v in &mut report.violations {
+        v.witness.point = chunk[v.sample - first];
+    }
+    report
+}
+
 /// Walks every sample (see the module docs). Samples must lie in the domain.
 ///
 /// Samples are walked in parallel (rayon) in chunks of fixed size, and the report is
-/// assembled in sample order, so it is the same for every number of threads.
+/// assembled in sample order, so it is the same for every number of threads. A diagram
+/// whose magnitudes are far from 1 is walked on an exact power-of-two rescaling of it
+/// (as the certificate does), so the cost does not grow at the ends of the `f64` range;
+/// the witnesses are the same, with the input's samples.
 /// `progress(done)` is called on the calling thread every 65,536 samples and at the end.
 /// The stage counters of the report add up every thread's decisions; a walk inside
 /// [`crate::arith::with_exact_only`] is exact-only on every thread. An invalid sample
@@ -249,6 +279,15 @@ where
     E: From<InputError>,
 {
     let (exact_only, unpruned) = (is_exact_only(), no_pruning());
+    // walk an exact power-of-two rescaling whose magnitudes are near 1, as the
+    // certificate does: every sign is the same there, and the filters keep their
+    // precision (module `scaling`)
+    let scale = Scale::normalizing(diagram);
+    let rescaled = if scale.is_identity() {
+        None
+    } else {
+        scale.apply(diagram).ok()
+    };
     let mut summary = WalkSummary {
         samples: 0,
         segments: 0,
@@ -277,7 +316,10 @@ where
             .enumerate()
             .map(|(c, chunk)| {
                 with_exact_only_if(exact_only, || {
-                    with_no_pruning_if(unpruned, || walk_chunk(diagram, chunk, first + c * CHUNK))
+                    with_no_pruning_if(unpruned, || match &rescaled {
+                        Some(work) => walk_chunk_rescaled(diagram, work, scale, chunk, first + c * CHUNK),
+                        None => walk_chunk(diagram, chunk, first + c * CHUNK),
+                    })
                 })
             })
             .collect();

@@ -66,9 +66,12 @@ fn main() {
     println!("|---|---|---|---|---|---|---|");
     for (name, distance, (sites, metric)) in configs {
         let d = Diagram::new(distance, domain, sites, metric).unwrap();
+        // every timed run walks a fresh copy, so each pays what the walk builds on
+        // first use (the site tensors' filter data, the site neighborhoods)
         let timed = |pool: &rayon::ThreadPool| {
+            let fresh = d.clone();
             let start = Instant::now();
-            let r = pool.install(|| walk(&d, &samples, |_| {}).unwrap());
+            let r = pool.install(|| walk(&fresh, &samples, |_| {}).unwrap());
             (r, start.elapsed().as_secs_f64())
         };
         let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();

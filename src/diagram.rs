@@ -883,7 +883,7 @@ fn ls_site_tensors(sites: &[[f64; 2]], metric: &MetricField) -> Result<Vec<Tenso
 /// entry ([`Approx::within_ulps`]), from the filter's enclosures of `N` and `den`, or
 /// from the exact rationals when those are too loose. Lets filters skip the
 /// interpolation's denominator.
-fn site_entries(t: &TensorAt) -> [Approx; 3] {
+pub(crate) fn site_entries(t: &TensorAt) -> [Approx; 3] {
     if let crate::metric::TensorSource::Plain(t) = &t.source {
         return t.entries().map(<Approx as crate::arith::Scalar>::from_f64);
     }

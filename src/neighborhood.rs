@@ -44,6 +44,7 @@
 //! ball holds `b`'s whole region and the list holds its Voronoi neighbors.
 
 use crate::arith::{Approx, Interval, Scalar};
+use crate::metric::{MetricField, RefLambda, Tensor, TensorAt, TensorRef};
 use crate::predicates::LsFastSite;
 use crate::site_grid::{pruning_radius, SiteGrid};
 use std::sync::OnceLock;
@@ -54,11 +55,24 @@ const RADIUS_FRACTION: f64 = 0.7;
 /// One site's neighborhood.
 #[derive(Debug)]
 pub(crate) struct Neighborhood {
-    /// An upper bound on `d_b(q)` under which `q` lies in the ball.
+    /// The ball's centre `b` and metric `X` (Labelle/Shewchuk: `b`'s tensor; Du/Wang:
+    /// the field's tensor at `b`), for [`Neighborhood::holds`].
+    pub(crate) ball: LsFastSite,
+    /// The ball is `{ p : |p - b|_X^2 <= rho }`.
     pub(crate) rho: f64,
     /// The sites not proven strictly farther than `b` on the ball, `b` excluded, in
     /// increasing index order.
     pub(crate) sites: Box<[u32]>,
+    /// Du/Wang: the mesh triangle whose interior holds the whole ball.
+    pub(crate) triangle: Option<u32>,
+}
+
+impl Neighborhood {
+    /// Whether the ball holds `q` (proven; `false` claims nothing).
+    #[inline(always)]
+    pub(crate) fn holds(&self, q: [f64; 2]) -> bool {
+        self.ball.distance_upper(q) <= self.rho
+    }
 }
 
 /// The neighborhoods of every site of a Labelle/Shewchuk diagram, each built the first
@@ -210,6 +224,167 @@ pub(crate) struct LsInputs<'a> {
     pub(crate) lambda_lo: f64,
 }
 
+/// The ball's `rho` for site `b` measured with `ball`'s metric: [`RADIUS_FRACTION`]
+/// squared times the squared distance to the third-nearest other site among the first
+/// grid rings that hold three (and one ring more). `None` when it is not a positive
+/// finite number.
+fn ball_radius(ball: &LsFastSite, grid: &SiteGrid, sites: &[[f64; 2]], b: usize) -> Option<f64> {
+    let bp = sites[b];
+    let mut near: Vec<f64> = Vec::new();
+    let mut ring = 0;
+    while near.len() < 3 {
+        let more = grid.for_each_in_ring(bp, ring, |s| {
+            if s != b {
+                near.push(ball.distance_with_error(sites[s]).0);
+            }
+        });
+        if !more {
+            break;
+        }
+        ring += 1;
+    }
+    // one more ring: the third-nearest may lie there
+    grid.for_each_in_ring(bp, ring, |s| near.push(ball.distance_with_error(sites[s]).0));
+    near.sort_unstable_by(f64::total_cmp);
+    let third = *near.get(2).or(near.last())?;
+    let rho = RADIUS_FRACTION * RADIUS_FRACTION * third;
+    (rho.is_finite() && rho > 0.0).then_some(rho)
+}
+
+/// Whether the filter proves `mu D^2 > 2 (1 + mu) rho` (the module docs' exclusion)
+/// with `D^2` the ball metric's squared distance from its centre to `s`, estimated
+/// with error bound: `D^2 >= d - err`, the difference rounded once more, and the
+/// comparison's own roundings covered by `1 -+ 16u` (normal for `rho >= 2^-900`).
+fn ball_excludes(ball: &LsFastSite, mu: f64, rho: f64, s: [f64; 2]) -> bool {
+    const U: f64 = crate::arith::UNIT_ROUNDOFF;
+    let (d, err) = ball.distance_with_error(s);
+    let d2 = (d - err) * (1.0 - 2.0 * U);
+    rho >= QUICK_MIN && mu * d2 * (1.0 - 16.0 * U) > 2.0 * (1.0 + mu) * rho * (1.0 + 16.0 * U)
+}
+
+/// A rigorous upper bound of the largest generalized eigenvalue of `(X_s, X_b)`:
+/// `(T + sqrt(T^2 - 4 det_b det_s)) / (2 det_b)` (see [`mu_lower`]), infinite when none
+/// is available.
+fn mu_upper(xs: &[Interval; 3], xb: &[Interval; 3]) -> f64 {
+    let det = |x: &[Interval; 3]| x[0].mul(&x[2]).sub(&x[1].square());
+    let (det_s, det_b) = (det(xs), det(xb));
+    let two = Interval::from_f64(2.0);
+    let t = xb[0]
+        .mul(&xs[2])
+        .add(&xb[2].mul(&xs[0]))
+        .sub(&two.mul(&xb[1]).mul(&xs[1]));
+    let disc = t.square().sub(&Interval::from_f64(4.0).mul(&det_b).mul(&det_s));
+    let root_hi = disc.hi().max(0.0).sqrt().next_up();
+    let num_hi = (t.hi() + root_hi).next_up();
+    let den_lo = (2.0 * det_b.lo()).next_down();
+    if !(den_lo > 0.0 && num_hi.is_finite()) {
+        return f64::INFINITY;
+    }
+    (num_hi / den_lo).next_up()
+}
+
+/// What building a Du/Wang neighborhood reads.
+pub(crate) struct DwInputs<'a> {
+    pub(crate) sites: &'a [[f64; 2]],
+    pub(crate) grid: &'a SiteGrid,
+    pub(crate) metric: &'a MetricField,
+    pub(crate) ref_lambda: &'a RefLambda,
+    /// Whether the domain lies within the semi-static filter's range.
+    pub(crate) in_range: bool,
+}
+
+/// Builds the Du/Wang neighborhood of site `b`, for a mesh field: the ball is taken in
+/// the metric `X` of the field at `b`, and only when `b` lies inside a triangle `T`
+/// whose interior holds the ball's bounding box (`None` otherwise). On the ball the
+/// tensor is then `T`'s alone: piecewise-constant, `Q_T`; piecewise-linear, a convex
+/// combination of `T`'s corner tensors `M_i`. So `m_lo X <= Q_p <= m_hi X` with
+/// `m_lo` the smallest lower and `m_hi` the largest upper bound of the generalized
+/// eigenvalues of the `(M_i, X)` ([`mu_lower`], [`mu_upper`]), and for `p` in the ball
+/// `d_s(p) >= m_lo |p - s|_X^2` and `d_b(p) <= m_hi |p - b|_X^2`: the module docs'
+/// argument with `mu = m_lo / m_hi` (one for the whole ball) excludes every site `s`
+/// with `mu D^2 > 2 (1 + mu) rho`. Sites far away need no test: on the ball
+/// `|p - b| <= sqrt(rho / lambda_X)`, `d_b(p) <= m_hi rho` and
+/// `d_s(p) >= lambda_T |p - s|^2`.
+pub(crate) fn build_dw(inputs: &DwInputs, b: usize) -> Option<Neighborhood> {
+    let DwInputs {
+        sites,
+        grid,
+        metric,
+        ref_lambda,
+        in_range,
+    } = *inputs;
+    let mesh = metric.mesh()?;
+    let bp = sites[b];
+    let crate::metric::Location::Triangle(t) = mesh.locate(bp) else {
+        return None;
+    };
+    let at_b = TensorAt::new(metric.source_at(TensorRef::Triangle(t as u32), bp));
+    let leaves = crate::diagram::site_entries(&at_b);
+    let ball = LsFastSite::new(bp, &leaves, in_range);
+    let x = entries(&leaves)?;
+    let lambda_x = lambda_lower(&leaves);
+    let rho = ball_radius(&ball, grid, sites, b)?;
+    // the ball's bounding box, rounded outward, strictly inside T (filter signs only,
+    // uncounted: an uncertain one gives no neighborhood): the ellipse
+    // `y^T X y <= rho` reaches `sqrt(rho (X^-1)_kk)` along axis k, `X^-1 = [c, -b; -b,
+    // a] / det`
+    let det = x[0].mul(&x[2]).sub(&x[1].square());
+    let reach_along = |diag: &Interval| {
+        let r = Interval::from_f64(rho).mul(diag).div_positive(&det).hi();
+        (det.lo() > 0.0 && r.is_finite()).then(|| r.max(0.0).sqrt().next_up())
+    };
+    let (hx, hy) = (reach_along(&x[2])?, reach_along(&x[0])?);
+    let half = pruning_radius(rho, lambda_x);
+    let (lo, hi) = ([bp[0] - hx, bp[1] - hy], [bp[0] + hx, bp[1] + hy]);
+    let (lo, hi) = (lo.map(f64::next_down), hi.map(f64::next_up));
+    let corners = mesh.triangle_corners(t);
+    let inside = [[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]]
+        .iter()
+        .all(|&c| {
+            (0..3).all(|k| {
+                let o = crate::metric::orient(
+                    &crate::metric::lift2::<Approx>(corners[k]),
+                    &crate::metric::lift2(corners[(k + 1) % 3]),
+                    &crate::metric::lift2(c),
+                );
+                o.certain_sign() == Some(crate::arith::Sign::Positive)
+            })
+        });
+    if !(half.is_finite() && inside) {
+        return None;
+    }
+    let tensors: Vec<Tensor> = match metric {
+        MetricField::PiecewiseConstant(f) => vec![*f.tensor(t)],
+        MetricField::PiecewiseLinear(f) => f.corner_tensors(t).to_vec(),
+        _ => return None,
+    };
+    let (mut m_lo, mut m_hi) = (f64::INFINITY, 0.0f64);
+    for m in &tensors {
+        let xm = m.entries().map(Interval::from_f64);
+        m_lo = m_lo.min(mu_lower(&xm, &x));
+        m_hi = m_hi.max(mu_upper(&xm, &x));
+    }
+    let mu = (m_lo / m_hi).next_down();
+    let lambda_t = ref_lambda.get(TensorRef::Triangle(t as u32));
+    let reach = (half + pruning_radius((m_hi * rho).next_up(), lambda_t)).next_up();
+    if !(mu > 0.0 && reach.is_finite()) {
+        return None;
+    }
+    let mut kept = Vec::new();
+    grid.for_each_in_box([bp[0] - reach, bp[1] - reach], [bp[0] + reach, bp[1] + reach], |s| {
+        if s != b && !ball_excludes(&ball, mu, rho, sites[s]) {
+            kept.push(s as u32);
+        }
+    });
+    kept.sort_unstable();
+    Some(Neighborhood {
+        ball,
+        rho,
+        sites: kept.into_boxed_slice(),
+        triangle: Some(t as u32),
+    })
+}
+
 /// Builds the Labelle/Shewchuk neighborhood of site `b` (see the module docs).
 pub(crate) fn build_ls(inputs: &LsInputs, b: usize) -> Option<Neighborhood> {
     let LsInputs {
@@ -222,28 +397,7 @@ pub(crate) fn build_ls(inputs: &LsInputs, b: usize) -> Option<Neighborhood> {
     } = *inputs;
     let xb = entries(&leaves[b])?;
     let bp = sites[b];
-    // the radius: from the third-nearest site in b's metric among the first rings
-    let mut near: Vec<f64> = Vec::new();
-    let mut ring = 0;
-    while near.len() < 3 {
-        let more = grid.for_each_in_ring(bp, ring, |s| {
-            if s != b {
-                near.push(fast[b].distance_with_error(sites[s]).0);
-            }
-        });
-        if !more {
-            break;
-        }
-        ring += 1;
-    }
-    // one more ring: the third-nearest may lie there
-    grid.for_each_in_ring(bp, ring, |s| near.push(fast[b].distance_with_error(sites[s]).0));
-    near.sort_unstable_by(f64::total_cmp);
-    let third = *near.get(2).or(near.last())?;
-    let rho = RADIUS_FRACTION * RADIUS_FRACTION * third;
-    if !(rho.is_finite() && rho > 0.0) {
-        return None;
-    }
+    let rho = ball_radius(&fast[b], grid, sites, b)?;
     // every site outside this Euclidean radius is strictly farther on the ball
     let lambda_b = lambdas[b];
     let reach = (pruning_radius(rho, lambda_b) + pruning_radius(rho, lambda_lo)).next_up();
@@ -286,8 +440,10 @@ pub(crate) fn build_ls(inputs: &LsInputs, b: usize) -> Option<Neighborhood> {
     });
     kept.sort_unstable();
     Some(Neighborhood {
+        ball: fast[b],
         rho,
         sites: kept.into_boxed_slice(),
+        triangle: None,
     })
 }
 
@@ -373,6 +529,77 @@ mod tests {
         assert!(left_out > 100 * points, "{left_out} exclusions");
         let mean = total as f64 / 900.0;
         assert!(mean < 30.0, "lists hold {mean} sites on average");
+    }
+
+    /// Du/Wang on piecewise-linear and piecewise-constant fields: at random points of
+    /// each ball, every site left out is strictly farther than the ball's site; balls
+    /// exist for most sites, and the lists are short.
+    #[test]
+    fn du_wang_sites_left_out_are_strictly_farther_everywhere_in_the_ball() {
+        let mut s = 29u64;
+        let (mut points, mut left_out, mut built, mut total) = (0, 0, 0, 0);
+        for case in 0..4 {
+            let mesh = crate::Mesh::grid([0.0, 0.0], [1.0, 1.0], 3, 3).unwrap();
+            let tensors: Vec<Tensor> = mesh
+                .vertices()
+                .iter()
+                .map(|p| tensor(&mut s, 10.0, 1.5 * p[0] + 0.7 * p[1]))
+                .collect();
+            let metric = if case % 2 == 0 {
+                MetricField::PiecewiseLinear(crate::PiecewiseLinear::new(mesh, tensors).unwrap())
+            } else {
+                let per = (0..mesh.num_triangles())
+                    .map(|t| tensors[mesh.triangle(t)[0]])
+                    .collect();
+                MetricField::PiecewiseConstant(crate::PiecewiseConstant::new(mesh, per).unwrap())
+            };
+            let n = 600;
+            let sites: Vec<[f64; 2]> = (0..n).map(|_| [rng(&mut s), rng(&mut s)]).collect();
+            let d = Diagram::new(Distance::DuWang, Domain::unit(), sites.clone(), metric).unwrap();
+            let ref_lambda = RefLambda::new(d.metric());
+            let inputs = DwInputs {
+                sites: d.sites(),
+                grid: d.grid(),
+                metric: d.metric(),
+                ref_lambda: &ref_lambda,
+                in_range: true,
+            };
+            for (b, site) in sites.iter().enumerate() {
+                let Some(hood) = build_dw(&inputs, b) else {
+                    continue;
+                };
+                built += 1;
+                total += hood.sites.len();
+                let half = pruning_radius(
+                    hood.rho,
+                    lambda_lower(&crate::diagram::site_entries(&TensorAt::new(
+                        d.metric().source_at(TensorRef::Triangle(hood.triangle.unwrap()), *site),
+                    ))),
+                );
+                for _ in 0..10 {
+                    let p = [
+                        site[0] + half * (2.0 * rng(&mut s) - 1.0),
+                        site[1] + half * (2.0 * rng(&mut s) - 1.0),
+                    ];
+                    if !hood.holds(p) {
+                        continue;
+                    }
+                    points += 1;
+                    assert!(d.domain().contains(p));
+                    for w in (0..n).filter(|&w| w != b && !hood.sites.contains(&(w as u32))) {
+                        left_out += 1;
+                        assert_eq!(d.compare(p, b, w).unwrap(), Ordering::Less, "case {case} b {b} w {w}");
+                    }
+                }
+            }
+        }
+        assert!(built > 800, "{built} of 2400 sites have a neighborhood");
+        assert!(
+            points > 3000 && left_out > 200 * points,
+            "{points} points, {left_out} exclusions"
+        );
+        let mean = total as f64 / built as f64;
+        assert!(mean < 25.0, "lists hold {mean} sites on average");
     }
 
     /// The quick test claims an exclusion only where the interval test (the module

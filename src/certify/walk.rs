@@ -421,7 +421,7 @@ fn ls_verdict(
         .use_hoods
         .then(|| diagram.ls_neighborhood(v))
         .flatten()
-        .filter(|h| fast_sites[v].distance_upper(q) <= h.rho);
+        .filter(|h| h.holds(q));
     let competitors: &[u32] = match hood {
         Some(h) => &h.sites,
         None => {

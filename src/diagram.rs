@@ -66,13 +66,55 @@ impl Domain {
     }
 }
 
-/// Reusable buffers of a nearest-site search ([`Diagram::nearest_with`]).
+/// Reusable buffers of a nearest-site search ([`Diagram::nearest_with`]), and what the
+/// last Du/Wang query on a mesh field found about its point (for the walk, which asks
+/// about the same point next).
 #[derive(Debug, Default)]
 pub(crate) struct NearScratch {
     /// Sites met in the grid rings, with their squared Euclidean distance to the query.
     seen: Vec<(usize, f64)>,
     /// The candidates that survive the pruning, best estimate first.
     candidates: Vec<usize>,
+    /// The mesh vertex where the next point location starts
+    /// ([`crate::Mesh::locate_with_hint`]): a vertex of the last simplex found.
+    pub(crate) hint: usize,
+    /// The last Du/Wang query on a mesh field: its point, the point's exact location and
+    /// the views at it (see [`Located`]).
+    located: Option<Located>,
+    /// The views' buffer while no query is recorded (kept to reuse its allocation).
+    views: Vec<View>,
+}
+
+/// What a Du/Wang nearest query on a mesh field established about its point `at`.
+#[derive(Debug)]
+pub(crate) struct Located {
+    /// The point.
+    pub(crate) at: [f64; 2],
+    /// Where it lies on the mesh ([`crate::Mesh::locate`]'s answer, exact).
+    pub(crate) location: crate::metric::Location,
+    /// The views at it, as [`Diagram::views_at`] gives them.
+    pub(crate) views: Vec<View>,
+}
+
+impl NearScratch {
+    /// The recorded facts about `p` if the last Du/Wang query on a mesh field was at
+    /// `p` (an exact comparison of coordinates; `-0.0` and `0.0` are one point, and
+    /// location and tensors depend only on the point).
+    pub(crate) fn located(&self, p: [f64; 2]) -> Option<&Located> {
+        self.located.as_ref().filter(|l| l.at == p)
+    }
+}
+
+/// Du/Wang on a mesh field: where a site lies on the mesh.
+#[derive(Clone, Debug)]
+pub(crate) struct SiteCell {
+    /// The triangle whose interior holds the site; `None` for a site on an edge or a
+    /// vertex of the mesh.
+    pub(crate) triangle: Option<usize>,
+    /// Piecewise-linear, with a triangle: the filter's values of the tensor at the site,
+    /// `N / den` the interpolation on that triangle (the only tensor there;
+    /// [`crate::metric::interpolate`], `den = 2 area` of the triangle).
+    pub(crate) tensor: Option<crate::metric::ScaledTensor<Approx>>,
 }
 
 /// How distances are compared at one point: per-site tensors (Labelle/Shewchuk) or one
@@ -113,6 +155,10 @@ pub struct Diagram {
     /// ([`site_entries`]), formed on first use (only the walk reads them, so building
     /// a diagram for the certificate or the net does not pay for them).
     site_entries: std::sync::OnceLock<Vec<[Approx; 3]>>,
+    /// Du/Wang on a mesh field: per site, the triangle whose interior holds it (and,
+    /// piecewise-linear, its tensor there), each formed on first use by the walk.
+    /// Empty otherwise.
+    site_cells: Vec<std::sync::OnceLock<SiteCell>>,
     /// Rigorous bounds over every tensor the field takes (so over the site tensors too).
     field_lambda: (f64, f64),
     /// Per tensor reference, a rigorous lower bound of `lambda_min` (Du/Wang views).
@@ -159,6 +205,10 @@ impl Diagram {
         let field_lambda = metric.eigenvalue_bounds();
         let ref_lambda = RefLambda::new(&metric);
         let grid = SiteGrid::new(domain.min, domain.max, &sites);
+        let site_cells = match (distance, metric.mesh()) {
+            (Distance::DuWang, Some(_)) => sites.iter().map(|_| std::sync::OnceLock::new()).collect(),
+            _ => Vec::new(),
+        };
         Ok(Diagram {
             distance,
             domain,
@@ -166,6 +216,7 @@ impl Diagram {
             metric,
             site_tensors,
             site_entries: std::sync::OnceLock::new(),
+            site_cells,
             field_lambda,
             ref_lambda,
             grid,
@@ -213,6 +264,32 @@ impl Diagram {
             .get_or_init(|| self.site_tensors.iter().map(site_entries).collect())[v]
     }
 
+    /// Du/Wang on a mesh field: where site `v` lies ([`SiteCell`]), located exactly on
+    /// first use (starting at `*hint`, see [`crate::Mesh::locate_with_hint`]).
+    pub(crate) fn site_cell(&self, v: usize, hint: &mut usize) -> &SiteCell {
+        self.site_cells[v].get_or_init(|| {
+            let mesh = self
+                .metric
+                .mesh()
+                .expect("site cells exist for mesh fields only: this is a bug in orphanfree");
+            let p = self.sites[v];
+            let crate::metric::Location::Triangle(t) = mesh.locate_with_hint(p, hint) else {
+                return SiteCell {
+                    triangle: None,
+                    tensor: None,
+                };
+            };
+            let tensor = match &self.metric {
+                MetricField::PiecewiseLinear(f) => Some(f.at::<Approx>(t, &lift2(p))),
+                _ => None,
+            };
+            SiteCell {
+                triangle: Some(t),
+                tensor,
+            }
+        })
+    }
+
     /// The Labelle/Shewchuk tensor of site `v`.
     pub(crate) fn site_tensor(&self, v: usize) -> &TensorAt {
         &self.site_tensors[v]
@@ -230,8 +307,17 @@ impl Diagram {
         if self.distance == Distance::LabelleShewchuk {
             return vec![View::PerSite];
         }
+        let location = self.metric.mesh().map(|m| m.locate(p));
         let mut views = Vec::new();
-        self.metric.for_each_ref_at(p, |r| {
+        self.shared_views_into(p, location.as_ref(), &mut views);
+        views
+    }
+
+    /// The Du/Wang views at `p` into `views` (cleared first), given `p`'s location on
+    /// the mesh (`None` without a mesh): [`Diagram::views_at`] without locating again.
+    fn shared_views_into(&self, p: [f64; 2], location: Option<&crate::metric::Location>, views: &mut Vec<View>) {
+        views.clear();
+        self.metric.for_each_ref_located(location, |r| {
             views.push(View::Shared {
                 tensor: TensorAt::new(self.metric.source_at(r, p)),
                 lambda_lo: self.ref_lambda.get(r),
@@ -241,7 +327,6 @@ impl Diagram {
             !views.is_empty(),
             "point outside a mesh that covers the domain: this is a bug in orphanfree"
         );
-        views
     }
 
     /// The sign of `g_vw(p) = d_w(p) - d_v(p)` in one view.
@@ -403,11 +488,23 @@ impl Diagram {
         if self.distance == Distance::LabelleShewchuk {
             self.nearest_in_view_with(&View::PerSite, p, scratch, out);
         } else {
-            for view in self.views_at(p) {
-                self.nearest_in_view_with(&view, p, scratch, out);
+            // the same views as `views_at(p)`: the hinted location is the same exact
+            // location, and it is kept with the views for the walk's next question
+            let mut views = match scratch.located.take() {
+                Some(l) => l.views,
+                None => std::mem::take(&mut scratch.views),
+            };
+            let location = self.metric.mesh().map(|m| m.locate_with_hint(p, &mut scratch.hint));
+            self.shared_views_into(p, location.as_ref(), &mut views);
+            for view in &views {
+                self.nearest_in_view_with(view, p, scratch, out);
             }
             out.sort_unstable();
             out.dedup();
+            match location {
+                Some(location) => scratch.located = Some(Located { at: p, location, views }),
+                None => scratch.views = views,
+            }
         }
     }
 

@@ -6,14 +6,15 @@
 //! orphan. No violation on a set of samples proves nothing about other points.
 
 use super::witness::{candidates, verify_witness, Witness};
+use crate::arith::Approx;
 use crate::arith::{is_exact_only, stage_counts, with_exact_only_if, Interval, Scalar, Sign, StageCounts};
-use crate::diagram::{Diagram, Distance, NearScratch};
+use crate::diagram::{Diagram, Distance, NearScratch, View};
 use crate::error::InputError;
-use crate::metric::MetricField;
+use crate::metric::{lift2, Location, MetricField};
 use crate::predicates::{
     clip_to_triangle, compare_param_value, dw_piece, dw_quadratic_approx, dw_quadratic_exact, dw_sign_at,
     ls_quadratic_approx, ls_segment, ls_sign_at, ls_vertex_exact, param_approx, param_exact, Along, AlongSource,
-    AlongTensor, DipAt, FartherOnSegment, LsOwned, ParamSource, ParamValue, TensorBox,
+    AlongTensor, DipAt, DwOwned, FartherOnSegment, LsOwned, ParamSource, ParamValue, TensorBox,
 };
 use crate::site_grid::pruning_radius;
 use rayon::prelude::*;
@@ -309,6 +310,9 @@ pub(crate) fn segment_verdict(diagram: &Diagram, v: usize, q: [f64; 2]) -> Segme
 struct Scratch {
     near: NearScratch,
     competitors: Vec<usize>,
+    /// Segments decided by a single-triangle shortcut of [`dw_verdict`] (tests read it).
+    #[cfg(test)]
+    one_triangle: u64,
 }
 
 /// [`segment_verdict`] with reusable buffers, adding to `tested` the competitors
@@ -384,6 +388,13 @@ fn dw_verdict(
     unpruned: bool,
 ) -> SegmentVerdict {
     let vp = diagram.sites()[v];
+    if !unpruned && !is_exact_only() && one_triangle_inside(diagram, v, q, scratch, tested) {
+        #[cfg(test)]
+        {
+            scratch.one_triangle += 1;
+        }
+        return SegmentVerdict::Inside;
+    }
     let (triangles, bounds) = triangles_met(diagram, vp, q);
     let radius = if unpruned {
         f64::INFINITY
@@ -432,6 +443,78 @@ fn dw_verdict(
         }
     }
     SegmentVerdict::Inside
+}
+
+/// The single-triangle shortcuts of [`dw_verdict`]: `true` only when `[v, q]` is proven
+/// to lie in `R_v` because `v` and `q` lie in one mesh triangle `T`; `false` claims
+/// nothing (the general path then decides, so the verdict and any witness are those of
+/// the general path in every case: a proof of `Inside` here excludes a dip there, since
+/// both are exact). Uses the location and tensors of `q` that the walk's nearest query
+/// recorded in `scratch`, and adds the competitors it decided to `tested`.
+///
+/// Piecewise-constant, `v` and `q` both strictly inside `T`: every point of the closed
+/// segment is strictly inside `T` (the open triangle is convex), where `Q_T` is the only
+/// tensor, so `g_vw(v + t e) = f^T Q_T f + 2t f^T Q_T e` (`f = v - w`, `e = q - v`) is
+/// affine in `t`, positive at `t = 0` (`Q_T` is positive definite, `w != v`) and
+/// nonnegative at `t = 1` (`v` owns `q` under `Q_T`, the only tensor at `q`), hence
+/// nonnegative on `[0, 1]`, for every `w`: no competitor needs a test.
+///
+/// Piecewise-linear, `v` strictly inside `T` and `q` in the closed `T`: the segment lies
+/// in the closed `T`, where the metric is `T`'s interpolant `N(p) / den`, and
+/// [`DwOwned`] proves competitors stay (see its docs) from the numerators `N(v)` and
+/// `N(q)` on `T`, which share `T`'s denominator. `v` owns `q` under the tensor the
+/// nearest query used, the interpolation on the lowest-numbered closed triangle holding
+/// `q`; its exact value is `N(q) / den` on `T` too (the field is continuous: on a shared
+/// edge or vertex both interpolations are the same combination of the shared corners'
+/// tensors). When that triangle is `T` (`q` strictly inside it) the query's own filter
+/// values of `N(q)` are reused. Competitors are the sites within the pruning radius of
+/// `T`'s eigenvalue bounds ([`dw_radius`]), which cover every tensor on the segment;
+/// all of them must be proven to stay.
+fn one_triangle_inside(diagram: &Diagram, v: usize, q: [f64; 2], scratch: &mut Scratch, tested: &mut u64) -> bool {
+    let piecewise_linear = match diagram.metric() {
+        MetricField::PiecewiseConstant(_) => false,
+        MetricField::PiecewiseLinear(_) => true,
+        _ => return false,
+    };
+    let cell = diagram.site_cell(v, &mut scratch.near.hint);
+    let (Some(t), Some(at_q)) = (cell.triangle, scratch.near.located(q)) else {
+        return false;
+    };
+    if !piecewise_linear {
+        return at_q.location == Location::Triangle(t);
+    }
+    let (MetricField::PiecewiseLinear(field), Some(tv)) = (diagram.metric(), &cell.tensor) else {
+        return false;
+    };
+    let Some(den) = &tv.den else {
+        return false;
+    };
+    let nq: [Approx; 3] = match (&at_q.location, &at_q.views[..]) {
+        // the query's tensor is T's interpolation at q
+        (Location::Triangle(s), [View::Shared { tensor, .. }]) if *s == t => tensor.fast.n,
+        (Location::Edge(ts) | Location::Vertex(ts), _) if ts.contains(&t) => field.at(t, &lift2(q)).n,
+        _ => return false,
+    };
+    let vp = diagram.sites()[v];
+    let owned = DwOwned::new(vp, q, &tv.n, &nq);
+    // lambda_lo bounds the eigenvalues of every tensor on T's closure, Q(v)'s included
+    let lambda_lo = diagram.triangle_eigenvalue_bounds(Some(t)).0;
+    let radius = pruning_radius(owned.reach(q, den, lambda_lo), lambda_lo);
+    if !radius.is_finite() {
+        return false;
+    }
+    // a site outside the box [v - R, v + R] (computed in f64, which needs no margin,
+    // see `pruning_radius`) has lambda_lo |v - w|^2 > u and stays (`DwOwned::reach`)
+    let (lo, hi) = ([vp[0] - radius, vp[1] - radius], [vp[0] + radius, vp[1] + radius]);
+    let (mut all_stay, mut count) = (true, 0);
+    diagram.grid().for_each_in_box(lo, hi, |w| {
+        if all_stay && w != v {
+            count += 1;
+            all_stay = owned.stays(diagram.sites()[w]);
+        }
+    });
+    *tested += count;
+    all_stay
 }
 
 fn pieces_on_edges(pieces: &[Piece]) -> Vec<super::edge::EdgePiece> {

@@ -5,7 +5,8 @@
 //! and over the whole field.
 
 use super::{
-    interpolate, lambda_max_upper, lambda_min_lower, lift2, MetricField, PiecewiseLinear, Tensor, TensorSource,
+    interpolate, lambda_max_upper, lambda_min_lower, lift2, Location, MetricField, PiecewiseLinear, Tensor,
+    TensorSource,
 };
 use crate::error::InputError;
 
@@ -34,17 +35,31 @@ impl MetricField {
     }
 
     /// Calls `f` with each of [`MetricField::refs_at`], in order, without collecting them.
-    pub(crate) fn for_each_ref_at(&self, p: [f64; 2], mut f: impl FnMut(TensorRef)) {
+    pub(crate) fn for_each_ref_at(&self, p: [f64; 2], f: impl FnMut(TensorRef)) {
+        let location = self.mesh().map(|m| m.locate(p));
+        self.for_each_ref_located(location.as_ref(), f)
+    }
+
+    /// [`MetricField::for_each_ref_at`] for a point whose location on the field's mesh is
+    /// already known (`location` is [`crate::Mesh::locate`]'s answer at that point; `None` for
+    /// a field without a mesh): the references depend on the point only through it.
+    pub(crate) fn for_each_ref_located(&self, location: Option<&Location>, mut f: impl FnMut(TensorRef)) {
+        let triangles = || location.map(Location::triangles).unwrap_or_default();
         match self {
             MetricField::Uniform(_) => f(TensorRef::Uniform),
             MetricField::PerSite(_) => {}
-            MetricField::PiecewiseLinear(field) => {
-                if let Some(&t) = field.mesh().locate(p).triangles().first() {
+            MetricField::PiecewiseLinear(_) => {
+                let first = match location {
+                    // the common case, without building a list
+                    Some(Location::Triangle(t)) => Some(*t),
+                    _ => triangles().first().copied(),
+                };
+                if let Some(t) = first {
                     f(TensorRef::Triangle(t as u32));
                 }
             }
             MetricField::PiecewiseConstant(field) => {
-                let triangles = field.mesh().locate(p).triangles();
+                let triangles = triangles();
                 for (k, &t) in triangles.iter().enumerate() {
                     // a tensor an earlier triangle has is already given
                     if !triangles[..k].iter().any(|&s| field.tensor(s) == field.tensor(t)) {

@@ -305,7 +305,31 @@ impl Mesh {
     /// Exact point location. `p` must satisfy the mesh coordinate range (checked at
     /// the door by [`crate::Diagram::new`] and the walk's inputs).
     pub fn locate(&self, p: [f64; 2]) -> Location {
-        match self.cdt.locate(Point2::new(p[0], p[1])) {
+        self.location_of(self.cdt.locate(Point2::new(p[0], p[1])))
+    }
+
+    /// [`Mesh::locate`] starting the search at mesh vertex `*hint` (any index; one out
+    /// of range starts at vertex 0), which is then set to a vertex of the simplex
+    /// found, so that a run of nearby queries each walks a short way. The answer is the
+    /// same as [`Mesh::locate`]'s: both are spade's one location walk
+    /// (`locate_with_hint_fixed_core`), which decides with exact orientation tests only
+    /// and stops at the unique face, edge or vertex holding `p`; the start changes the
+    /// path, never the answer.
+    pub(crate) fn locate_with_hint(&self, p: [f64; 2], hint: &mut usize) -> Location {
+        let start = spade::handles::FixedVertexHandle::from_index(*hint);
+        let position = self.cdt.locate_with_hint(Point2::new(p[0], p[1]), start);
+        *hint = match position {
+            PositionInTriangulation::OnFace(f) => self.cdt.face(f).vertices()[0].fix().index(),
+            PositionInTriangulation::OnEdge(e) => self.cdt.directed_edge(e).from().fix().index(),
+            PositionInTriangulation::OnVertex(v) => v.index(),
+            PositionInTriangulation::OutsideOfConvexHull(e) => self.cdt.directed_edge(e).from().fix().index(),
+            PositionInTriangulation::NoTriangulation => 0,
+        };
+        self.location_of(position)
+    }
+
+    fn location_of(&self, position: PositionInTriangulation) -> Location {
+        match position {
             PositionInTriangulation::OnFace(f) => Location::Triangle(self.face_to_triangle(f)),
             PositionInTriangulation::OnEdge(e) => {
                 let e = self.cdt.directed_edge(e);

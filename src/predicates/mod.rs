@@ -17,8 +17,10 @@ pub mod forms;
 pub mod static_filter;
 
 pub use edge_cover::{edge_cover, EdgeCover};
+mod dw_owned;
 mod owned;
 
+pub(crate) use dw_owned::DwOwned;
 pub(crate) use owned::{FartherOnSegment, LsOwned};
 
 use crate::arith::{decide, decide_all, decide_staged, Approx, Exact, Scalar, Sign};

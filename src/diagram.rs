@@ -75,9 +75,8 @@ pub(crate) struct NearScratch {
     seen: Vec<(usize, f64)>,
     /// The candidates that survive the pruning, best estimate first.
     candidates: Vec<usize>,
-    /// The mesh vertex where the next point location starts
-    /// ([`crate::Mesh::locate_with_hint`]): a vertex of the last simplex found.
-    pub(crate) hint: usize,
+    /// Where the next point location starts ([`crate::Mesh::locate_with_hint`]).
+    pub(crate) hint: crate::metric::LocateHint,
     /// The last Du/Wang query on a mesh field: its point, the point's exact location and
     /// the views at it (see [`Located`]).
     located: Option<Located>,
@@ -266,7 +265,7 @@ impl Diagram {
 
     /// Du/Wang on a mesh field: where site `v` lies ([`SiteCell`]), located exactly on
     /// first use (starting at `*hint`, see [`crate::Mesh::locate_with_hint`]).
-    pub(crate) fn site_cell(&self, v: usize, hint: &mut usize) -> &SiteCell {
+    pub(crate) fn site_cell(&self, v: usize, hint: &mut crate::metric::LocateHint) -> &SiteCell {
         self.site_cells[v].get_or_init(|| {
             let mesh = self
                 .metric

@@ -504,13 +504,17 @@ fn one_triangle_inside(diagram: &Diagram, v: usize, q: [f64; 2], scratch: &mut S
         return false;
     }
     // a site outside the box [v - R, v + R] (computed in f64, which needs no margin,
-    // see `pruning_radius`) has lambda_lo |v - w|^2 > u and stays (`DwOwned::reach`)
+    // see `pruning_radius`) has lambda_lo |v - w|^2 > u and stays (`DwOwned::reach`);
+    // the grid proposes the sites of the cells meeting the box, and exact comparisons
+    // of coordinates keep those inside it
     let (lo, hi) = ([vp[0] - radius, vp[1] - radius], [vp[0] + radius, vp[1] + radius]);
     let (mut all_stay, mut count) = (true, 0);
     diagram.grid().for_each_in_box(lo, hi, |w| {
-        if all_stay && w != v {
+        let wp = diagram.sites()[w];
+        let in_box = (0..2).all(|k| lo[k] <= wp[k] && wp[k] <= hi[k]);
+        if all_stay && in_box && w != v {
             count += 1;
-            all_stay = owned.stays(diagram.sites()[w]);
+            all_stay = owned.stays(wp);
         }
     });
     *tested += count;

@@ -40,6 +40,15 @@ impl Location {
     }
 }
 
+/// Where the last of a run of point locations ended ([`Mesh::locate_with_hint`]): a
+/// mesh vertex of the simplex found, and the triangle when the point was strictly
+/// inside one. Any value is valid (a wrong hint only costs time).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct LocateHint {
+    vertex: usize,
+    triangle: Option<usize>,
+}
+
 /// A conforming triangle mesh whose union is convex.
 #[derive(Clone)]
 pub struct Mesh {
@@ -308,14 +317,34 @@ impl Mesh {
         self.location_of(self.cdt.locate(Point2::new(p[0], p[1])))
     }
 
+    /// [`Mesh::locate`] for a run of nearby queries, with the same answer (see
+    /// [`LocateHint`]): first, whether `p` lies strictly inside the triangle the last
+    /// query found, decided by three exact orientation signs ([`orientation`]: strictly
+    /// left of each counter-clockwise edge is the open triangle, the one location of
+    /// such a point); otherwise spade's walk started at the last query's vertex. Both
+    /// are exact, so the hint changes the cost, never the answer.
+    pub(crate) fn locate_with_hint(&self, p: [f64; 2], hint: &mut LocateHint) -> Location {
+        if let Some(t) = hint.triangle {
+            let c = self.triangle_corners(t);
+            if (0..3).all(|k| orientation(c[k], c[(k + 1) % 3], p) == Sign::Positive) {
+                return Location::Triangle(t);
+            }
+        }
+        let location = self.locate_from(p, &mut hint.vertex);
+        hint.triangle = match location {
+            Location::Triangle(t) => Some(t),
+            _ => None,
+        };
+        location
+    }
+
     /// [`Mesh::locate`] starting the search at mesh vertex `*hint` (any index; one out
     /// of range starts at vertex 0), which is then set to a vertex of the simplex
-    /// found, so that a run of nearby queries each walks a short way. The answer is the
-    /// same as [`Mesh::locate`]'s: both are spade's one location walk
-    /// (`locate_with_hint_fixed_core`), which decides with exact orientation tests only
-    /// and stops at the unique face, edge or vertex holding `p`; the start changes the
-    /// path, never the answer.
-    pub(crate) fn locate_with_hint(&self, p: [f64; 2], hint: &mut usize) -> Location {
+    /// found. The answer is the same as [`Mesh::locate`]'s: both are spade's one
+    /// location walk (`locate_with_hint_fixed_core`), which decides with exact
+    /// orientation tests only and stops at the unique face, edge or vertex holding
+    /// `p`; the start changes the path, never the answer.
+    fn locate_from(&self, p: [f64; 2], hint: &mut usize) -> Location {
         let start = spade::handles::FixedVertexHandle::from_index(*hint);
         let position = self.cdt.locate_with_hint(Point2::new(p[0], p[1]), start);
         *hint = match position {

@@ -9,6 +9,6 @@ pub(crate) use at_point::{approx_entries, triangle_lambda_lo, RefLambda, TensorR
 pub use field::{
     interpolate, lift2, orient, MetricField, PiecewiseConstant, PiecewiseLinear, ScaledTensor, TensorAt, TensorSource,
 };
-pub(crate) use mesh::{check_mesh_range, flush_to_mesh_range, orientation};
+pub(crate) use mesh::{check_mesh_range, flush_to_mesh_range, orientation, LocateHint};
 pub use mesh::{Location, Mesh};
 pub use tensor::{lambda_max_upper, lambda_min_lower, static_magnitude, Tensor, MAX_STATIC_ENTRY};

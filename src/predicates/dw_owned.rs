@@ -40,7 +40,7 @@
 //! `N(q) - N(v)` as the filter evaluates them (rigorous [`Approx`] values of the exact
 //! polynomials), with no division.
 
-use crate::arith::{filter_sign, is_exact_only, Approx, Interval, Scalar, Sign};
+use crate::arith::{filter_sign, is_exact_only, step_down, step_up, Approx, Scalar, Sign};
 
 /// A Du/Wang segment `[v, q]` inside one closed piecewise-linear triangle, from a site
 /// `v` to a sample `q` it owns (the caller has proven both exactly). See the module docs;
@@ -100,19 +100,24 @@ impl DwOwned {
     /// from the filter's rigorous enclosures; infinite when they are unavailable or
     /// `den` is not proven positive (then nothing is excluded).
     pub(crate) fn reach(&self, q: [f64; 2], den: &Approx, lambda_lo: f64) -> f64 {
-        let enclosure = |x: &Approx| match (x.lower(), x.upper()) {
-            (Some(lo), Some(hi)) => Interval::new(lo, hi),
-            _ => Interval::ENTIRE,
-        };
-        // |N(q) - N(v)|_F^2 = d0^2 + 2 d1^2 + d2^2
-        let [d0, d1, d2] = self.d.each_ref().map(|x| enclosure(x).square_range());
-        let frobenius2 = d0.add(&d1.double()).add(&d2);
-        let e2 = [0, 1].map(|k| Interval::difference(q[k], self.v[k]).square_range());
-        let numerator = frobenius2.mul(&e2[0].add(&e2[1])).scale(4.0);
-        let denominator = enclosure(den).square_range().scale(lambda_lo);
-        let u = numerator.div_positive(&denominator).hi();
-        if lambda_lo > 0.0 && u.is_finite() {
-            u.max(0.0)
+        // Rounding: for nonnegative `x`, `y` bounding exact values from above, the exact
+        // `x + y` and `x * y` are at most the rounded result plus half its spacing (also
+        // for subnormal results), so at most the next `f64` up; likewise `x / y` for `y`
+        // a positive lower bound, and `step_down` of a rounded product of positive lower
+        // bounds is a lower bound. A NaN or infinite step makes `u` infinite.
+        let up = step_up;
+        let abs_upper = |x: &Approx| x.error_bound().map_or(f64::INFINITY, |err| up(x.value().abs() + err));
+        // |N(q) - N(v)|_F^2 = d0^2 + 2 d1^2 + d2^2 (the factor 2 is exact)
+        let [d0, d1, d2] = self.d.each_ref().map(abs_upper);
+        let frobenius2 = up(up(up(d0 * d0) + 2.0 * up(d1 * d1)) + up(d2 * d2));
+        // |e_k| is at most the next f64 above the rounded |q_k - v_k|
+        let [ex, ey] = [0, 1].map(|k| up((q[k] - self.v[k]).abs()));
+        let e2 = up(up(ex * ex) + up(ey * ey));
+        let den_lo = den.error_bound().map_or(0.0, |err| step_down(den.value() - err));
+        let denominator = step_down(step_down(den_lo * den_lo) * lambda_lo);
+        let u = up(up(4.0 * up(frobenius2 * e2)) / denominator);
+        if den_lo > 0.0 && lambda_lo > 0.0 && denominator > 0.0 && u.is_finite() {
+            u
         } else {
             f64::INFINITY
         }
@@ -151,6 +156,7 @@ impl DwOwned {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::arith::Interval;
     use crate::metric::{interpolate, lift2, Tensor, TensorAt, TensorSource};
     use crate::predicates::{dw_piece, gap_sign_shared, orientation, Along, AlongSource, AlongTensor, ParamSource};
 

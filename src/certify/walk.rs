@@ -841,4 +841,65 @@ mod tests {
         }
         assert!(pruned > 1000, "the test must exercise pruning: {pruned}");
     }
+
+    /// An anisotropic tensor: eigenvalues in `[1, 1 + ratio]` and `[1, 2]`, at random axes.
+    fn random_tensor(s: &mut u64, ratio: f64) -> Tensor {
+        let (l1, l2, th) = (1.0 + ratio * rng(s), 1.0 + rng(s), 3.2 * rng(s));
+        let (c, n) = (th.cos(), th.sin());
+        Tensor::new(l1 * c * c + l2 * n * n, (l1 - l2) * c * n, l1 * n * n + l2 * c * c).unwrap()
+    }
+
+    /// On piecewise-linear and piecewise-constant fields with many sites, the
+    /// single-triangle shortcuts of `dw_verdict` decide most segments, every verdict
+    /// equals the one without any shortcut or pruning (`with_no_pruning`), and so does
+    /// the whole walk, witness for witness. Both kinds have violations elsewhere, so
+    /// the comparison sees segments that leave their region too.
+    #[test]
+    fn the_single_triangle_shortcuts_decide_most_segments_and_change_no_verdict() {
+        let mut s = 31u64;
+        for piecewise_linear in [true, false] {
+            let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], 4, 4).unwrap();
+            let metric = if piecewise_linear {
+                let tensors = (0..mesh.vertices().len())
+                    .map(|_| random_tensor(&mut s, 60.0))
+                    .collect();
+                MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap())
+            } else {
+                let tensors = (0..mesh.num_triangles()).map(|_| random_tensor(&mut s, 60.0)).collect();
+                MetricField::PiecewiseConstant(crate::PiecewiseConstant::new(mesh, tensors).unwrap())
+            };
+            let sites: Vec<[f64; 2]> = (0..300).map(|_| [rng(&mut s), rng(&mut s)]).collect();
+            let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
+            let samples = crate::jittered_grid(d.domain(), 36, 5);
+            let (mut scratch, mut owners) = (Scratch::default(), Vec::new());
+            let (mut segments, mut tested, mut leaves) = (0u64, 0, 0);
+            for &q in &samples {
+                d.nearest_with(q, &mut scratch.near, &mut owners);
+                let mut left = false;
+                for &v in &owners {
+                    segments += 1;
+                    let verdict = segment_verdict_with(&d, v, q, &mut scratch, &mut tested);
+                    let unpruned = with_no_pruning(|| segment_verdict(&d, v, q));
+                    assert_eq!(verdict, unpruned, "{v} {q:?} (piecewise-linear: {piecewise_linear})");
+                    left |= verdict != SegmentVerdict::Inside;
+                }
+                // samples with a segment that leaves its region
+                leaves += usize::from(left);
+            }
+            let shortcuts = scratch.one_triangle;
+            assert!(
+                shortcuts * 10 > segments * 6,
+                "piecewise-linear {piecewise_linear}: {shortcuts} shortcuts for {segments} segments"
+            );
+            let report = walk(&d, &samples, |_| {}).unwrap();
+            let unpruned = with_no_pruning(|| walk(&d, &samples, |_| {}).unwrap());
+            assert_eq!(report.violations, unpruned.violations);
+            assert_eq!(report.segments, unpruned.segments);
+            assert_eq!(report.violations.len(), leaves);
+            assert!(
+                leaves > 0,
+                "piecewise-linear {piecewise_linear}: the walk must see violations"
+            );
+        }
+    }
 }

@@ -158,7 +158,9 @@ mod tests {
     use super::*;
     use crate::arith::Interval;
     use crate::metric::{interpolate, lift2, Tensor, TensorAt, TensorSource};
-    use crate::predicates::{dw_piece, gap_sign_shared, orientation, Along, AlongSource, AlongTensor, ParamSource};
+    use crate::predicates::{
+        dw_piece, dw_quadratic_exact, gap_sign_shared, orientation, Along, AlongSource, AlongTensor, ParamSource,
+    };
 
     /// A linear congruential generator (the predicates layer sits below `samples`).
     struct Lcg(u64);
@@ -201,8 +203,10 @@ mod tests {
     /// ratio up to 1000), random `v` and `q` in the triangle and random competitors `w`
     /// that do not take `q` from `v` (decided exactly): whenever the one-sided test
     /// proves the segment stays, or the competitor is beyond [`DwOwned::reach`], the
-    /// exact piece predicate agrees. Dips, proven stays and competitors beyond reach must
-    /// all occur.
+    /// exact piece predicate agrees, and every dip it finds has `a > c` exactly (the
+    /// lemma behind the reach, which is loose: in these cases dips come no nearer than
+    /// about 1/60 of `u`, so the lemma is what checks it closely). Dips, proven stays
+    /// and competitors beyond reach must all occur.
     #[test]
     fn a_proven_stay_never_hides_a_dip() {
         let mut rng = Lcg(23);
@@ -267,6 +271,10 @@ mod tests {
             } else if general == Along::Stays {
                 undecided += 1;
             } else {
+                // the lemma behind the reach: a dip needs a > c (exact coefficients of
+                // h, scaled by the denominator)
+                let h = dw_quadratic_exact(v, q, w, &piece);
+                assert!(h.a.0 > h.c.0, "case {case}: a dip with a <= c");
                 dips += 1;
             }
         }

@@ -70,8 +70,8 @@ thread_local! {
 
 /// Runs `f` with the walk's pruning switched off on this thread and on the walk's
 /// worker threads: every other site is a competitor of every segment, no competitor is
-/// dropped by a bound, and no shortcut (uniform fields, one-sided tests) is taken; the
-/// same exact predicates then decide. A test oracle for the pruning: the report must be
+/// dropped by a bound, and no shortcut (uniform fields, one-sided tests, the Du/Wang
+/// single-triangle shortcuts) is taken; the same exact predicates then decide. A test oracle for the pruning: the report must be
 /// the same (the test of it is in `tests/walk_parallel.rs`).
 #[doc(hidden)]
 pub fn with_no_pruning<R>(f: impl FnOnce() -> R) -> R {
@@ -378,7 +378,11 @@ fn ls_verdict(
     SegmentVerdict::Inside
 }
 
-/// The Du/Wang part of [`segment_verdict_with`].
+/// The Du/Wang part of [`segment_verdict_with`]: first the single-triangle shortcuts
+/// ([`one_triangle_inside`], which only ever prove `Inside`), then, if they do not
+/// apply or prove nothing, the general path: the triangles the segment meets, radius
+/// and hull pruning of competitors, the segment's pieces and [`dw_piece`] on each, and
+/// closure semantics along piecewise-constant edges.
 fn dw_verdict(
     diagram: &Diagram,
     v: usize,

@@ -319,14 +319,21 @@ impl Mesh {
 
     /// [`Mesh::locate`] for a run of nearby queries, with the same answer (see
     /// [`LocateHint`]): first, whether `p` lies strictly inside the triangle the last
-    /// query found, decided by three exact orientation signs ([`orientation`]: strictly
-    /// left of each counter-clockwise edge is the open triangle, the one location of
-    /// such a point); otherwise spade's walk started at the last query's vertex. Both
-    /// are exact, so the hint changes the cost, never the answer.
+    /// query found, which holds when the filter proves the three orientation signs of
+    /// `p` against its counter-clockwise edges positive (a certain filter sign is the
+    /// exact sign, and strictly left of every edge is the open triangle, the one
+    /// location of such a point); otherwise, also when a sign is uncertain, spade's walk
+    /// started at the last query's vertex. Both ways are exact, so the hint changes the
+    /// cost, never the answer. The filter signs are not counted as the cascade's
+    /// decisions ([`crate::arith::stage_counts`]) and are skipped under
+    /// [`crate::arith::with_exact_only`]: they only choose between two ways to the same
+    /// answer, and the walk's counts must not depend on where a run of locations
+    /// started, which varies with the order in which threads reach the sites.
     pub(crate) fn locate_with_hint(&self, p: [f64; 2], hint: &mut LocateHint) -> Location {
-        if let Some(t) = hint.triangle {
+        if let Some(t) = hint.triangle.filter(|_| !crate::arith::is_exact_only()) {
             let c = self.triangle_corners(t);
-            if (0..3).all(|k| orientation(c[k], c[(k + 1) % 3], p) == Sign::Positive) {
+            let left = |k: usize| orient(&lift2::<Approx>(c[k]), &lift2(c[(k + 1) % 3]), &lift2(p)).certain_sign();
+            if (0..3).all(|k| left(k) == Some(Sign::Positive)) {
                 return Location::Triangle(t);
             }
         }

@@ -501,17 +501,30 @@ fn one_triangle_inside(diagram: &Diagram, v: usize, q: [f64; 2], scratch: &mut S
     };
     let vp = diagram.sites()[v];
     let owned = DwOwned::new(vp, q, &tv.n, &nq);
-    // lambda_lo bounds the eigenvalues of every tensor on T's closure, Q(v)'s included
-    let lambda_lo = diagram.triangle_eigenvalue_bounds(Some(t)).0;
-    let radius = pruning_radius(owned.reach(q, den, lambda_lo), lambda_lo);
-    if !radius.is_finite() {
+    // (lo, hi) bound the eigenvalues of every tensor on T's closure, Q(v)'s included
+    let bounds = diagram.triangle_eigenvalue_bounds(Some(t));
+    let reach = pruning_radius(owned.reach(q, den, bounds.0), bounds.0);
+    // a site outside the box [v - R, v + R] (computed in f64, which needs no margin,
+    // see `pruning_radius`) has lambda_lo |v - w|^2 > u and stays (`DwOwned::reach`)
+    let (mut lo, mut hi) = ([vp[0] - reach, vp[1] - reach], [vp[0] + reach, vp[1] + reach]);
+    let e2 = (q[0] - vp[0]).powi(2) + (q[1] - vp[1]).powi(2);
+    if !(reach * reach * bounds.0 <= bounds.1 * e2) {
+        // the reach is about the pruning radius `dw_radius` or more (a steep field):
+        // clip the box to that radius's box, outside which every site is strictly
+        // farther than v on the whole segment (see `competitors_into`), so a site
+        // outside the intersection is outside one of the two. Clipping or not is only
+        // a choice between two sound boxes, so this estimate decides nothing.
+        let r = dw_radius(vp, q, bounds);
+        for k in 0..2 {
+            lo[k] = lo[k].max(vp[k].min(q[k]) - r);
+            hi[k] = hi[k].min(vp[k].max(q[k]) + r);
+        }
+    }
+    if !(lo.iter().chain(&hi).all(|x| x.is_finite())) {
         return false;
     }
-    // a site outside the box [v - R, v + R] (computed in f64, which needs no margin,
-    // see `pruning_radius`) has lambda_lo |v - w|^2 > u and stays (`DwOwned::reach`);
     // the grid proposes the sites of the cells meeting the box, and exact comparisons
     // of coordinates keep those inside it
-    let (lo, hi) = ([vp[0] - radius, vp[1] - radius], [vp[0] + radius, vp[1] + radius]);
     let (mut all_stay, mut count) = (true, 0);
     diagram.grid().for_each_in_box(lo, hi, |w| {
         let wp = diagram.sites()[w];

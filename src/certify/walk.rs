@@ -508,7 +508,8 @@ fn one_triangle_inside(diagram: &Diagram, v: usize, q: [f64; 2], scratch: &mut S
     // see `pruning_radius`) has lambda_lo |v - w|^2 > u and stays (`DwOwned::reach`)
     let (mut lo, mut hi) = ([vp[0] - reach, vp[1] - reach], [vp[0] + reach, vp[1] + reach]);
     let e2 = (q[0] - vp[0]).powi(2) + (q[1] - vp[1]).powi(2);
-    if !(reach * reach * bounds.0 <= bounds.1 * e2) {
+    let small = (reach * reach * bounds.0).partial_cmp(&(bounds.1 * e2));
+    if !matches!(small, Some(Ordering::Less | Ordering::Equal)) {
         // the reach is about the pruning radius `dw_radius` or more (a steep field):
         // clip the box to that radius's box, outside which every site is strictly
         // farther than v on the whole segment (see `competitors_into`), so a site

@@ -10,7 +10,7 @@ use crate::arith::Approx;
 use crate::arith::{is_exact_only, stage_counts, with_exact_only_if, Interval, Scalar, Sign, StageCounts};
 use crate::diagram::{Diagram, Distance, NearScratch, View};
 use crate::error::InputError;
-use crate::metric::{lift2, Location, MetricField};
+use crate::metric::{lift2, LocateHint, Location, MetricField};
 use crate::predicates::{
     clip_to_triangle, compare_param_value, dw_piece, dw_quadratic_approx, dw_quadratic_exact, dw_sign_at,
     ls_quadratic_approx, ls_segment, ls_sign_at, ls_vertex_exact, param_approx, param_exact, Along, AlongSource,
@@ -55,6 +55,7 @@ impl WalkReport {
 }
 
 /// A piece of `[v, q]` inside one mesh element (or the whole segment).
+#[derive(Debug)]
 struct Piece {
     tensor: AlongTensor,
     lo: ParamSource,
@@ -310,6 +311,9 @@ pub(crate) fn segment_verdict(diagram: &Diagram, v: usize, q: [f64; 2]) -> Segme
 struct Scratch {
     near: NearScratch,
     competitors: Vec<usize>,
+    /// The general Du/Wang path's triangles met and pieces.
+    triangles: Vec<usize>,
+    pieces: Vec<Piece>,
     /// Segments decided by a single-triangle shortcut of [`dw_verdict`] (tests read it).
     #[cfg(test)]
     one_triangle: u64,
@@ -391,7 +395,6 @@ fn dw_verdict(
     tested: &mut u64,
     unpruned: bool,
 ) -> SegmentVerdict {
-    let vp = diagram.sites()[v];
     if !unpruned && !is_exact_only() && one_triangle_inside(diagram, v, q, scratch, tested) {
         #[cfg(test)]
         {
@@ -399,38 +402,56 @@ fn dw_verdict(
         }
         return SegmentVerdict::Inside;
     }
-    let (triangles, bounds) = triangles_met(diagram, vp, q);
+    // the general path, with the buffers of the triangles and pieces taken out of the
+    // scratch while it runs
+    let (mut triangles, mut pieces) = (
+        std::mem::take(&mut scratch.triangles),
+        std::mem::take(&mut scratch.pieces),
+    );
+    let verdict = dw_general(diagram, v, q, scratch, tested, unpruned, &mut triangles, &mut pieces);
+    (scratch.triangles, scratch.pieces) = (triangles, pieces);
+    verdict
+}
+
+/// The general path of [`dw_verdict`], with buffers for the triangles met and the
+/// pieces.
+#[allow(clippy::too_many_arguments)]
+fn dw_general(
+    diagram: &Diagram,
+    v: usize,
+    q: [f64; 2],
+    scratch: &mut Scratch,
+    tested: &mut u64,
+    unpruned: bool,
+    triangles: &mut Vec<usize>,
+    pieces: &mut Vec<Piece>,
+) -> SegmentVerdict {
+    let vp = diagram.sites()[v];
+    let bounds = triangles_met_into(diagram, vp, q, &mut scratch.near.hint, triangles);
     let radius = if unpruned {
         f64::INFINITY
     } else {
         dw_radius(vp, q, bounds)
     };
     competitors_into(diagram, v, q, radius, &mut scratch.competitors);
-    let competitors = &scratch.competitors;
     let edge_union = matches!(diagram.metric(), MetricField::PiecewiseConstant(_));
     // prune competitors proven farther on the whole segment under the hull of
     // the tensors met, before any piece is built
-    let hull = tensor_hull(diagram, &triangles).filter(|_| !unpruned);
-    let competitors: Vec<usize> = match hull.and_then(|h| TensorBox::new(&h)) {
-        Some(hull) => {
-            let farther = FartherOnSegment::new(&hull, vp, q);
-            competitors
-                .iter()
-                .copied()
-                .filter(|&w| !farther.proven(diagram.sites()[w]))
-                .collect()
-        }
-        None => competitors.clone(),
-    };
+    let hull = tensor_hull(diagram, triangles).filter(|_| !unpruned);
+    if let Some(hull) = hull.and_then(|h| TensorBox::new(&h)) {
+        let farther = FartherOnSegment::new(&hull, vp, q);
+        scratch.competitors.retain(|&w| !farther.proven(diagram.sites()[w]));
+    }
+    let competitors = &scratch.competitors;
     if competitors.is_empty() {
         // every site is proven farther at every point of the segment
         return SegmentVerdict::Inside;
     }
-    let pieces = pieces(diagram, vp, q, triangles);
+    pieces_into(diagram, vp, q, triangles, pieces);
     *tested += competitors.len() as u64;
-    for &w in &competitors {
+    for &w in competitors {
         let wp = diagram.sites()[w];
-        for piece in &pieces {
+        for piece in pieces.iter() {
             if edge_union && piece.on_edge {
                 // handled below with closure semantics across the edge
                 continue;
@@ -442,7 +463,7 @@ fn dw_verdict(
         }
     }
     if edge_union {
-        if let Some(witness) = super::edge::edge_pieces_leave(diagram, v, q, &competitors, &pieces_on_edges(&pieces)) {
+        if let Some(witness) = super::edge::edge_pieces_leave(diagram, v, q, competitors, &pieces_on_edges(pieces)) {
             return SegmentVerdict::Leaves(checked(diagram, witness));
         }
     }
@@ -639,30 +660,54 @@ fn tensor_hull(diagram: &Diagram, triangles: &[usize]) -> Option<[Interval; 3]> 
 /// rigorous bounds `(lo, hi)` on the eigenvalues of every tensor that applies somewhere
 /// on the segment: over those triangles, so the closure semantics at edges and
 /// vertices are covered.
+#[cfg(test)]
 fn triangles_met(diagram: &Diagram, v: [f64; 2], q: [f64; 2]) -> (Vec<usize>, (f64, f64)) {
-    let Some(mesh) = diagram.metric().mesh() else {
-        return (Vec::new(), diagram.triangle_eigenvalue_bounds(None));
-    };
-    let triangles = mesh.triangles_along(v, q);
-    let bounds = triangles
-        .iter()
-        .map(|&t| diagram.triangle_eigenvalue_bounds(Some(t)))
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), (l, h)| (lo.min(l), hi.max(h)));
+    let mut triangles = Vec::new();
+    let bounds = triangles_met_into(diagram, v, q, &mut Default::default(), &mut triangles);
     (triangles, bounds)
+}
+
+/// [`triangles_met`] with the triangles into `out` (cleared first), locating the ends
+/// from `hint` ([`crate::Mesh::locate_with_hint`], the same locations).
+fn triangles_met_into(
+    diagram: &Diagram,
+    v: [f64; 2],
+    q: [f64; 2],
+    hint: &mut LocateHint,
+    out: &mut Vec<usize>,
+) -> (f64, f64) {
+    let Some(mesh) = diagram.metric().mesh() else {
+        out.clear();
+        return diagram.triangle_eigenvalue_bounds(None);
+    };
+    mesh.triangles_along_into(v, q, hint, out);
+    out.iter()
+        .map(|&t| diagram.triangle_eigenvalue_bounds(Some(t)))
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), (l, h)| (lo.min(l), hi.max(h)))
 }
 
 /// The pieces of `[v, q]` on which the Du/Wang metric is a single polynomial, given
 /// the triangles that meet it ([`triangles_met`]).
+#[cfg(test)]
 fn pieces(diagram: &Diagram, v: [f64; 2], q: [f64; 2], triangles: Vec<usize>) -> Vec<Piece> {
+    let mut out = Vec::new();
+    pieces_into(diagram, v, q, &triangles, &mut out);
+    out
+}
+
+/// [`pieces`] into `out` (cleared first).
+fn pieces_into(diagram: &Diagram, v: [f64; 2], q: [f64; 2], triangles: &[usize], out: &mut Vec<Piece>) {
+    out.clear();
     let mesh = match diagram.metric() {
         MetricField::Uniform(t) => {
-            return vec![Piece {
+            out.push(Piece {
                 tensor: AlongTensor::new(AlongSource::Constant(*t)),
                 lo: ParamSource::Zero,
                 hi: ParamSource::One,
                 triangle: None,
                 on_edge: false,
-            }];
+            });
+            return;
         }
         MetricField::PiecewiseConstant(f) => f.mesh(),
         MetricField::PiecewiseLinear(f) => f.mesh(),
@@ -670,30 +715,27 @@ fn pieces(diagram: &Diagram, v: [f64; 2], q: [f64; 2], triangles: Vec<usize>) ->
             unreachable!("per-site metrics are rejected for Du/Wang: this is a bug in orphanfree")
         }
     };
-    triangles
-        .into_iter()
-        .filter_map(|t| {
-            let corners = mesh.triangle_corners(t);
-            let c = clip_to_triangle(v, q, &corners)?;
-            let source = match diagram.metric() {
-                MetricField::PiecewiseConstant(f) => AlongSource::Constant(*f.tensor(t)),
-                MetricField::PiecewiseLinear(f) => AlongSource::Linear {
-                    corners,
-                    tensors: f.corner_tensors(t),
-                    v,
-                    q,
-                },
-                _ => unreachable!("a mesh field: this is a bug in orphanfree"),
-            };
-            Some(Piece {
-                tensor: AlongTensor::new(source),
-                lo: c.lo,
-                hi: c.hi,
-                triangle: Some(t),
-                on_edge: c.on_edge,
-            })
+    out.extend(triangles.iter().filter_map(|&t| {
+        let corners = mesh.triangle_corners(t);
+        let c = clip_to_triangle(v, q, &corners)?;
+        let source = match diagram.metric() {
+            MetricField::PiecewiseConstant(f) => AlongSource::Constant(*f.tensor(t)),
+            MetricField::PiecewiseLinear(f) => AlongSource::Linear {
+                corners,
+                tensors: f.corner_tensors(t),
+                v,
+                q,
+            },
+            _ => unreachable!("a mesh field: this is a bug in orphanfree"),
+        };
+        Some(Piece {
+            tensor: AlongTensor::new(source),
+            lo: c.lo,
+            hi: c.hi,
+            triangle: Some(t),
+            on_edge: c.on_edge,
         })
-        .collect()
+    }));
 }
 
 fn ls_witness(diagram: &Diagram, v: usize, q: [f64; 2], w: usize) -> Witness {

@@ -395,6 +395,31 @@ impl Mesh {
     pub fn triangles_along(&self, a: [f64; 2], b: [f64; 2]) -> Vec<usize> {
         let mut out = self.locate(a).triangles();
         out.extend(self.locate(b).triangles());
+        self.push_crossed(a, b, &mut out);
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// [`Mesh::triangles_along`] into `out` (cleared first), locating the ends with
+    /// [`Mesh::locate_with_hint`] (the same locations), for a run of nearby segments.
+    pub(crate) fn triangles_along_into(&self, a: [f64; 2], b: [f64; 2], hint: &mut LocateHint, out: &mut Vec<usize>) {
+        out.clear();
+        for p in [a, b] {
+            match self.locate_with_hint(p, hint) {
+                Location::Triangle(t) => out.push(t),
+                Location::Edge(ts) | Location::Vertex(ts) => out.extend(ts),
+                Location::Outside => {}
+            }
+        }
+        self.push_crossed(a, b, out);
+        out.sort_unstable();
+        out.dedup();
+    }
+
+    /// Pushes the triangles on both sides of every edge and around every vertex that
+    /// spade's line walk from `a` to `b` meets (with repeats).
+    fn push_crossed(&self, a: [f64; 2], b: [f64; 2], out: &mut Vec<usize>) {
         let from = Point2::new(a[0], a[1]);
         let to = Point2::new(b[0], b[1]);
         if from != to {
@@ -417,9 +442,6 @@ impl Mesh {
                 }
             }
         }
-        out.sort_unstable();
-        out.dedup();
-        out
     }
 
     /// Every edge shared by two triangles, as `(x, y, left, right)`: the vertex indices of

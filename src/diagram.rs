@@ -155,9 +155,9 @@ pub struct Diagram {
     /// a diagram for the certificate or the net does not pay for them).
     site_entries: std::sync::OnceLock<Vec<[Approx; 3]>>,
     /// Du/Wang on a mesh field: per site, the triangle whose interior holds it (and,
-    /// piecewise-linear, its tensor there), each formed on first use by the walk.
-    /// Empty otherwise.
-    site_cells: Vec<std::sync::OnceLock<SiteCell>>,
+    /// piecewise-linear, its tensor there), each formed on first use by the walk (the
+    /// list too, so a diagram that is never walked does not hold it).
+    site_cells: std::sync::OnceLock<Vec<std::sync::OnceLock<SiteCell>>>,
     /// Rigorous bounds over every tensor the field takes (so over the site tensors too).
     field_lambda: (f64, f64),
     /// Per tensor reference, a rigorous lower bound of `lambda_min` (Du/Wang views).
@@ -204,10 +204,6 @@ impl Diagram {
         let field_lambda = metric.eigenvalue_bounds();
         let ref_lambda = RefLambda::new(&metric);
         let grid = SiteGrid::new(domain.min, domain.max, &sites);
-        let site_cells = match (distance, metric.mesh()) {
-            (Distance::DuWang, Some(_)) => sites.iter().map(|_| std::sync::OnceLock::new()).collect(),
-            _ => Vec::new(),
-        };
         Ok(Diagram {
             distance,
             domain,
@@ -215,7 +211,7 @@ impl Diagram {
             metric,
             site_tensors,
             site_entries: std::sync::OnceLock::new(),
-            site_cells,
+            site_cells: std::sync::OnceLock::new(),
             field_lambda,
             ref_lambda,
             grid,
@@ -263,14 +259,17 @@ impl Diagram {
             .get_or_init(|| self.site_tensors.iter().map(site_entries).collect())[v]
     }
 
-    /// Du/Wang on a mesh field: where site `v` lies ([`SiteCell`]), located exactly on
-    /// first use (starting at `*hint`, see [`crate::Mesh::locate_with_hint`]).
+    /// A mesh field: where site `v` lies ([`SiteCell`]), located exactly on first use
+    /// (starting at `*hint`, see [`crate::Mesh::locate_with_hint`]).
     pub(crate) fn site_cell(&self, v: usize, hint: &mut crate::metric::LocateHint) -> &SiteCell {
-        self.site_cells[v].get_or_init(|| {
+        let cells = self
+            .site_cells
+            .get_or_init(|| self.sites.iter().map(|_| std::sync::OnceLock::new()).collect());
+        cells[v].get_or_init(|| {
             let mesh = self
                 .metric
                 .mesh()
-                .expect("site cells exist for mesh fields only: this is a bug in orphanfree");
+                .expect("site cells are asked for mesh fields only: this is a bug in orphanfree");
             let p = self.sites[v];
             let crate::metric::Location::Triangle(t) = mesh.locate_with_hint(p, hint) else {
                 return SiteCell {

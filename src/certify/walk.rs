@@ -492,26 +492,25 @@ fn dw_general(
 /// `q`; its exact value is `N(q) / den` on `T` too (the field is continuous: on a shared
 /// edge or vertex both interpolations are the same combination of the shared corners'
 /// tensors). When that triangle is `T` (`q` strictly inside it) the query's own filter
-/// values of `N(q)` are reused. Competitors are the sites within the pruning radius of
-/// `T`'s eigenvalue bounds ([`dw_radius`]), which cover every tensor on the segment;
-/// all of them must be proven to stay.
+/// values of `N(q)` are reused. Competitors are the sites within the reach of
+/// [`DwOwned::reach`] from `v`, with `T`'s eigenvalue bounds (which cover `Q(v)`), and,
+/// when that reach is large, also within the pruning radius [`dw_radius`] of the
+/// segment; each of them must be proven to stay.
 fn one_triangle_inside(diagram: &Diagram, v: usize, q: [f64; 2], scratch: &mut Scratch, tested: &mut u64) -> bool {
-    let piecewise_linear = match diagram.metric() {
-        MetricField::PiecewiseConstant(_) => false,
-        MetricField::PiecewiseLinear(_) => true,
+    let field = match diagram.metric() {
+        MetricField::PiecewiseConstant(_) => None,
+        MetricField::PiecewiseLinear(f) => Some(f),
         _ => return false,
     };
     let cell = diagram.site_cell(v, &mut scratch.near.hint);
     let (Some(t), Some(at_q)) = (cell.triangle, scratch.near.located(q)) else {
         return false;
     };
-    if !piecewise_linear {
+    let Some(field) = field else {
+        // piecewise-constant
         return at_q.location == Location::Triangle(t);
-    }
-    let (MetricField::PiecewiseLinear(field), Some(tv)) = (diagram.metric(), &cell.tensor) else {
-        return false;
     };
-    let Some(den) = &tv.den else {
+    let Some((tv, Some(den))) = cell.tensor.as_ref().map(|tv| (tv, &tv.den)) else {
         return false;
     };
     let nq: [Approx; 3] = match (&at_q.location, &at_q.views[..]) {
@@ -656,10 +655,7 @@ fn tensor_hull(diagram: &Diagram, triangles: &[usize]) -> Option<[Interval; 3]> 
     }
 }
 
-/// The mesh triangles whose closure meets `[v, q]` (none for a uniform field), and
-/// rigorous bounds `(lo, hi)` on the eigenvalues of every tensor that applies somewhere
-/// on the segment: over those triangles, so the closure semantics at edges and
-/// vertices are covered.
+/// [`triangles_met_into`] into a new list, returned with the bounds.
 #[cfg(test)]
 fn triangles_met(diagram: &Diagram, v: [f64; 2], q: [f64; 2]) -> (Vec<usize>, (f64, f64)) {
     let mut triangles = Vec::new();
@@ -667,8 +663,11 @@ fn triangles_met(diagram: &Diagram, v: [f64; 2], q: [f64; 2]) -> (Vec<usize>, (f
     (triangles, bounds)
 }
 
-/// [`triangles_met`] with the triangles into `out` (cleared first), locating the ends
-/// from `hint` ([`crate::Mesh::locate_with_hint`], the same locations).
+/// The mesh triangles whose closure meets `[v, q]` (none for a uniform field) into
+/// `out` (cleared first), and rigorous bounds `(lo, hi)` on the eigenvalues of every
+/// tensor that applies somewhere on the segment: over those triangles, so the closure
+/// semantics at edges and vertices are covered. The ends are located from `hint`
+/// ([`crate::Mesh::locate_with_hint`], the same locations).
 fn triangles_met_into(
     diagram: &Diagram,
     v: [f64; 2],
@@ -686,8 +685,7 @@ fn triangles_met_into(
         .fold((f64::INFINITY, 0.0f64), |(lo, hi), (l, h)| (lo.min(l), hi.max(h)))
 }
 
-/// The pieces of `[v, q]` on which the Du/Wang metric is a single polynomial, given
-/// the triangles that meet it ([`triangles_met`]).
+/// [`pieces_into`] into a new list.
 #[cfg(test)]
 fn pieces(diagram: &Diagram, v: [f64; 2], q: [f64; 2], triangles: Vec<usize>) -> Vec<Piece> {
     let mut out = Vec::new();
@@ -695,7 +693,8 @@ fn pieces(diagram: &Diagram, v: [f64; 2], q: [f64; 2], triangles: Vec<usize>) ->
     out
 }
 
-/// [`pieces`] into `out` (cleared first).
+/// The pieces of `[v, q]` on which the Du/Wang metric is a single polynomial, given
+/// the triangles that meet it ([`triangles_met_into`]), into `out` (cleared first).
 fn pieces_into(diagram: &Diagram, v: [f64; 2], q: [f64; 2], triangles: &[usize], out: &mut Vec<Piece>) {
     out.clear();
     let mesh = match diagram.metric() {

@@ -81,7 +81,9 @@ pub(crate) struct LsSites {
     pub(crate) lambdas: Vec<f64>,
 }
 
-/// Reusable buffers of a nearest-site search ([`Diagram::nearest_with`]).
+/// Reusable buffers of a nearest-site search ([`Diagram::nearest_with`]), and what the
+/// last Du/Wang query on a mesh field found about its point (for the walk, which asks
+/// about the same point next).
 #[derive(Debug, Default)]
 pub(crate) struct NearScratch {
     /// Sites met in the grid rings, with their squared Euclidean distance to the query.
@@ -93,7 +95,47 @@ pub(crate) struct NearScratch {
     /// Labelle/Shewchuk: whether to try site neighborhoods first (the walk switches it
     /// on once there are several samples per site, so that building them pays).
     pub(crate) use_hoods: bool,
+    /// Where the next point location starts ([`crate::Mesh::locate_with_hint`]).
+    pub(crate) hint: crate::metric::LocateHint,
+    /// The last Du/Wang query on a mesh field: its point, the point's exact location and
+    /// the views at it (see [`Located`]).
+    located: Option<Located>,
+    /// The views' buffer while no query is recorded (kept to reuse its allocation).
+    views: Vec<View>,
 }
+
+/// What a Du/Wang nearest query on a mesh field established about its point `at`.
+#[derive(Debug)]
+pub(crate) struct Located {
+    /// The point.
+    pub(crate) at: [f64; 2],
+    /// Where it lies on the mesh ([`crate::Mesh::locate`]'s answer, exact).
+    pub(crate) location: crate::metric::Location,
+    /// The views at it, as [`Diagram::views_at`] gives them.
+    pub(crate) views: Vec<View>,
+}
+
+impl NearScratch {
+    /// The recorded facts about `p` if the last Du/Wang query on a mesh field was at
+    /// `p` (an exact comparison of coordinates; `-0.0` and `0.0` are one point, and
+    /// location and tensors depend only on the point).
+    pub(crate) fn located(&self, p: [f64; 2]) -> Option<&Located> {
+        self.located.as_ref().filter(|l| l.at == p)
+    }
+}
+
+/// Du/Wang on a mesh field: where a site lies on the mesh.
+#[derive(Clone, Debug)]
+pub(crate) struct SiteCell {
+    /// The triangle whose interior holds the site; `None` for a site on an edge or a
+    /// vertex of the mesh.
+    pub(crate) triangle: Option<usize>,
+    /// Piecewise-linear, with a triangle: the filter's values of the tensor at the site,
+    /// `N / den` the interpolation on that triangle (the only tensor there;
+    /// [`crate::metric::interpolate`], `den = 2 area` of the triangle).
+    pub(crate) tensor: Option<crate::metric::ScaledTensor<Approx>>,
+}
+
 
 /// A site met by [`Diagram::ls_candidates`], with the semi-static filter's estimate of
 /// its distance to the query and the error bound.
@@ -165,9 +207,13 @@ pub struct Diagram {
     /// first use (only the walk and the nearest-site query read them, so building a
     /// diagram for the certificate or the net does not pay for them).
     ls_sites: std::sync::OnceLock<LsSites>,
-    /// Labelle/Shewchuk: the site neighborhoods, each built once asked for often
-    /// enough ([`crate::neighborhood`]).
+    /// Labelle/Shewchuk: the site neighborhoods, each built on first use
+    /// ([`crate::neighborhood`]).
     ls_hoods: std::sync::OnceLock<Neighborhoods>,
+    /// Du/Wang on a mesh field: per site, the triangle whose interior holds it (and,
+    /// piecewise-linear, its tensor there), each formed on first use by the walk (the
+    /// list too, so a diagram that is never walked does not hold it).
+    site_cells: std::sync::OnceLock<Vec<std::sync::OnceLock<SiteCell>>>,
     /// Rigorous bounds over every tensor the field takes (so over the site tensors too).
     field_lambda: (f64, f64),
     /// Per tensor reference, a rigorous lower bound of `lambda_min` (Du/Wang views).
@@ -222,6 +268,7 @@ impl Diagram {
             site_tensors,
             ls_sites: std::sync::OnceLock::new(),
             ls_hoods: std::sync::OnceLock::new(),
+            site_cells: std::sync::OnceLock::new(),
             field_lambda,
             ref_lambda,
             grid,
@@ -319,6 +366,35 @@ impl Diagram {
         &self.ls_sites().fast
     }
 
+    /// A mesh field: where site `v` lies ([`SiteCell`]), located exactly on first use
+    /// (starting at `*hint`, see [`crate::Mesh::locate_with_hint`]).
+    pub(crate) fn site_cell(&self, v: usize, hint: &mut crate::metric::LocateHint) -> &SiteCell {
+        let cells = self
+            .site_cells
+            .get_or_init(|| self.sites.iter().map(|_| std::sync::OnceLock::new()).collect());
+        cells[v].get_or_init(|| {
+            let mesh = self
+                .metric
+                .mesh()
+                .expect("site cells are asked for mesh fields only: this is a bug in orphanfree");
+            let p = self.sites[v];
+            let crate::metric::Location::Triangle(t) = mesh.locate_with_hint(p, hint) else {
+                return SiteCell {
+                    triangle: None,
+                    tensor: None,
+                };
+            };
+            let tensor = match &self.metric {
+                MetricField::PiecewiseLinear(f) => Some(f.at::<Approx>(t, &lift2(p))),
+                _ => None,
+            };
+            SiteCell {
+                triangle: Some(t),
+                tensor,
+            }
+        })
+    }
+
     /// The Labelle/Shewchuk tensor of site `v`.
     pub(crate) fn site_tensor(&self, v: usize) -> &TensorAt {
         &self.site_tensors[v]
@@ -336,8 +412,17 @@ impl Diagram {
         if self.distance == Distance::LabelleShewchuk {
             return vec![View::PerSite];
         }
+        let location = self.metric.mesh().map(|m| m.locate(p));
         let mut views = Vec::new();
-        self.metric.for_each_ref_at(p, |r| {
+        self.shared_views_into(p, location.as_ref(), &mut views);
+        views
+    }
+
+    /// The Du/Wang views at `p` into `views` (cleared first), given `p`'s location on
+    /// the mesh (`None` without a mesh): [`Diagram::views_at`] without locating again.
+    fn shared_views_into(&self, p: [f64; 2], location: Option<&crate::metric::Location>, views: &mut Vec<View>) {
+        views.clear();
+        self.metric.for_each_ref_located(location, |r| {
             views.push(View::Shared {
                 tensor: TensorAt::new(self.metric.source_at(r, p)),
                 lambda_lo: self.ref_lambda.get(r),
@@ -347,7 +432,6 @@ impl Diagram {
             !views.is_empty(),
             "point outside a mesh that covers the domain: this is a bug in orphanfree"
         );
-        views
     }
 
     /// The sign of `g_vw(p) = d_w(p) - d_v(p)` in one view.
@@ -511,11 +595,23 @@ impl Diagram {
                 self.nearest_in_view_with(&View::PerSite, p, scratch, out);
             }
         } else {
-            for view in self.views_at(p) {
-                self.nearest_in_view_with(&view, p, scratch, out);
+            // the same views as `views_at(p)`: the hinted location is the same exact
+            // location, and it is kept with the views for the walk's next question
+            let mut views = match scratch.located.take() {
+                Some(l) => l.views,
+                None => std::mem::take(&mut scratch.views),
+            };
+            let location = self.metric.mesh().map(|m| m.locate_with_hint(p, &mut scratch.hint));
+            self.shared_views_into(p, location.as_ref(), &mut views);
+            for view in &views {
+                self.nearest_in_view_with(view, p, scratch, out);
             }
             out.sort_unstable();
             out.dedup();
+            match location {
+                Some(location) => scratch.located = Some(Located { at: p, location, views }),
+                None => scratch.views = views,
+            }
         }
     }
 

@@ -6,14 +6,15 @@
 //! orphan. No violation on a set of samples proves nothing about other points.
 
 use super::witness::{candidates, verify_witness, Witness};
+use crate::arith::Approx;
 use crate::arith::{is_exact_only, stage_counts, with_exact_only_if, Interval, Scalar, Sign, StageCounts};
-use crate::diagram::{Diagram, Distance, NearScratch};
+use crate::diagram::{Diagram, Distance, NearScratch, View};
 use crate::error::InputError;
-use crate::metric::MetricField;
+use crate::metric::{lift2, LocateHint, Location, MetricField};
 use crate::predicates::{
     clip_to_triangle, compare_param_value, dw_piece, dw_quadratic_approx, dw_quadratic_exact, dw_sign_at,
     ls_quadratic_approx, ls_segment, ls_sign_at, ls_vertex_exact, param_approx, param_exact, Along, AlongSource,
-    AlongTensor, DipAt, FartherOnSegment, LsFastSegment, LsOwned, ParamSource, ParamValue, TensorBox,
+    AlongTensor, DipAt, DwOwned, FartherOnSegment, LsFastSegment, LsOwned, ParamSource, ParamValue, TensorBox,
 };
 use crate::scaling::Scale;
 use crate::site_grid::pruning_radius;
@@ -55,6 +56,7 @@ impl WalkReport {
 }
 
 /// A piece of `[v, q]` inside one mesh element (or the whole segment).
+#[derive(Debug)]
 struct Piece {
     tensor: AlongTensor,
     lo: ParamSource,
@@ -70,8 +72,8 @@ thread_local! {
 
 /// Runs `f` with the walk's pruning switched off on this thread and on the walk's
 /// worker threads: every other site is a competitor of every segment, no competitor is
-/// dropped by a bound, and no shortcut (uniform fields, one-sided tests) is taken; the
-/// same exact predicates then decide. A test oracle for the pruning: the report must be
+/// dropped by a bound, and no shortcut (uniform fields, one-sided tests, the Du/Wang
+/// single-triangle shortcuts) is taken; the same exact predicates then decide. A test oracle for the pruning: the report must be
 /// the same (the test of it is in `tests/walk_parallel.rs`).
 #[doc(hidden)]
 pub fn with_no_pruning<R>(f: impl FnOnce() -> R) -> R {
@@ -367,6 +369,12 @@ struct Scratch {
     competitors: Vec<usize>,
     /// Signs the semi-static filter decided (added to the chunk's stage counts).
     fast_signs: u64,
+    /// The general Du/Wang path's triangles met and pieces.
+    triangles: Vec<usize>,
+    pieces: Vec<Piece>,
+    /// Segments decided by a single-triangle shortcut of [`dw_verdict`] (tests read it).
+    #[cfg(test)]
+    one_triangle: u64,
 }
 
 /// [`segment_verdict`] with reusable buffers, adding to `tested` the competitors
@@ -471,7 +479,11 @@ fn ls_verdict(
     }
 }
 
-/// The Du/Wang part of [`segment_verdict_with`].
+/// The Du/Wang part of [`segment_verdict_with`]: first the single-triangle shortcuts
+/// ([`one_triangle_inside`], which only ever prove `Inside`), then, if they do not
+/// apply or prove nothing, the general path: the triangles the segment meets, radius
+/// and hull pruning of competitors, the segment's pieces and [`dw_piece`] on each, and
+/// closure semantics along piecewise-constant edges.
 fn dw_verdict(
     diagram: &Diagram,
     v: usize,
@@ -480,39 +492,63 @@ fn dw_verdict(
     tested: &mut u64,
     unpruned: bool,
 ) -> SegmentVerdict {
+    if !unpruned && !is_exact_only() && one_triangle_inside(diagram, v, q, scratch, tested) {
+        #[cfg(test)]
+        {
+            scratch.one_triangle += 1;
+        }
+        return SegmentVerdict::Inside;
+    }
+    // the general path, with the buffers of the triangles and pieces taken out of the
+    // scratch while it runs
+    let (mut triangles, mut pieces) = (
+        std::mem::take(&mut scratch.triangles),
+        std::mem::take(&mut scratch.pieces),
+    );
+    let verdict = dw_general(diagram, v, q, scratch, tested, unpruned, &mut triangles, &mut pieces);
+    (scratch.triangles, scratch.pieces) = (triangles, pieces);
+    verdict
+}
+
+/// The general path of [`dw_verdict`], with buffers for the triangles met and the
+/// pieces.
+#[allow(clippy::too_many_arguments)]
+fn dw_general(
+    diagram: &Diagram,
+    v: usize,
+    q: [f64; 2],
+    scratch: &mut Scratch,
+    tested: &mut u64,
+    unpruned: bool,
+    triangles: &mut Vec<usize>,
+    pieces: &mut Vec<Piece>,
+) -> SegmentVerdict {
     let vp = diagram.sites()[v];
-    let (triangles, bounds) = triangles_met(diagram, vp, q);
+    let bounds = triangles_met_into(diagram, vp, q, &mut scratch.near.hint, triangles);
     let radius = if unpruned {
         f64::INFINITY
     } else {
         dw_radius(vp, q, bounds)
     };
     competitors_into(diagram, v, q, radius, &mut scratch.competitors);
-    let competitors = &scratch.competitors;
     let edge_union = matches!(diagram.metric(), MetricField::PiecewiseConstant(_));
     // prune competitors proven farther on the whole segment under the hull of
     // the tensors met, before any piece is built
-    let hull = tensor_hull(diagram, &triangles).filter(|_| !unpruned);
-    let competitors: Vec<usize> = match hull.and_then(|h| TensorBox::new(&h)) {
-        Some(hull) => {
-            let farther = FartherOnSegment::new(&hull, vp, q);
-            competitors
-                .iter()
-                .copied()
-                .filter(|&w| !farther.proven(diagram.sites()[w]))
-                .collect()
-        }
-        None => competitors.clone(),
-    };
+    let hull = tensor_hull(diagram, triangles).filter(|_| !unpruned);
+    if let Some(hull) = hull.and_then(|h| TensorBox::new(&h)) {
+        let farther = FartherOnSegment::new(&hull, vp, q);
+        scratch.competitors.retain(|&w| !farther.proven(diagram.sites()[w]));
+    }
+    let competitors = &scratch.competitors;
     if competitors.is_empty() {
         // every site is proven farther at every point of the segment
         return SegmentVerdict::Inside;
     }
-    let pieces = pieces(diagram, vp, q, triangles);
+    pieces_into(diagram, vp, q, triangles, pieces);
     *tested += competitors.len() as u64;
-    for &w in &competitors {
+    for &w in competitors {
         let wp = diagram.sites()[w];
-        for piece in &pieces {
+        for piece in pieces.iter() {
             if edge_union && piece.on_edge {
                 // handled below with closure semantics across the edge
                 continue;
@@ -524,11 +560,100 @@ fn dw_verdict(
         }
     }
     if edge_union {
-        if let Some(witness) = super::edge::edge_pieces_leave(diagram, v, q, &competitors, &pieces_on_edges(&pieces)) {
+        if let Some(witness) = super::edge::edge_pieces_leave(diagram, v, q, competitors, &pieces_on_edges(pieces)) {
             return SegmentVerdict::Leaves(checked(diagram, witness));
         }
     }
     SegmentVerdict::Inside
+}
+
+/// The single-triangle shortcuts of [`dw_verdict`]: `true` only when `[v, q]` is proven
+/// to lie in `R_v` because `v` and `q` lie in one mesh triangle `T`; `false` claims
+/// nothing (the general path then decides, so the verdict and any witness are those of
+/// the general path in every case: a proof of `Inside` here excludes a dip there, since
+/// both are exact). Uses the location and tensors of `q` that the walk's nearest query
+/// recorded in `scratch`, and adds the competitors it decided to `tested`.
+///
+/// Piecewise-constant, `v` and `q` both strictly inside `T`: every point of the closed
+/// segment is strictly inside `T` (the open triangle is convex), where `Q_T` is the only
+/// tensor, so `g_vw(v + t e) = f^T Q_T f + 2t f^T Q_T e` (`f = v - w`, `e = q - v`) is
+/// affine in `t`, positive at `t = 0` (`Q_T` is positive definite, `w != v`) and
+/// nonnegative at `t = 1` (`v` owns `q` under `Q_T`, the only tensor at `q`), hence
+/// nonnegative on `[0, 1]`, for every `w`: no competitor needs a test.
+///
+/// Piecewise-linear, `v` strictly inside `T` and `q` in the closed `T`: the segment lies
+/// in the closed `T`, where the metric is `T`'s interpolant `N(p) / den`, and
+/// [`DwOwned`] proves competitors stay (see its docs) from the numerators `N(v)` and
+/// `N(q)` on `T`, which share `T`'s denominator. `v` owns `q` under the tensor the
+/// nearest query used, the interpolation on the lowest-numbered closed triangle holding
+/// `q`; its exact value is `N(q) / den` on `T` too (the field is continuous: on a shared
+/// edge or vertex both interpolations are the same combination of the shared corners'
+/// tensors). When that triangle is `T` (`q` strictly inside it) the query's own filter
+/// values of `N(q)` are reused. Competitors are the sites within the reach of
+/// [`DwOwned::reach`] from `v`, with `T`'s eigenvalue bounds (which cover `Q(v)`), and,
+/// when that reach is large, also within the pruning radius [`dw_radius`] of the
+/// segment; each of them must be proven to stay.
+fn one_triangle_inside(diagram: &Diagram, v: usize, q: [f64; 2], scratch: &mut Scratch, tested: &mut u64) -> bool {
+    let field = match diagram.metric() {
+        MetricField::PiecewiseConstant(_) => None,
+        MetricField::PiecewiseLinear(f) => Some(f),
+        _ => return false,
+    };
+    let cell = diagram.site_cell(v, &mut scratch.near.hint);
+    let (Some(t), Some(at_q)) = (cell.triangle, scratch.near.located(q)) else {
+        return false;
+    };
+    let Some(field) = field else {
+        // piecewise-constant
+        return at_q.location == Location::Triangle(t);
+    };
+    let Some((tv, Some(den))) = cell.tensor.as_ref().map(|tv| (tv, &tv.den)) else {
+        return false;
+    };
+    let nq: [Approx; 3] = match (&at_q.location, &at_q.views[..]) {
+        // the query's tensor is T's interpolation at q
+        (Location::Triangle(s), [View::Shared { tensor, .. }]) if *s == t => tensor.fast.n,
+        (Location::Edge(ts) | Location::Vertex(ts), _) if ts.contains(&t) => field.at(t, &lift2(q)).n,
+        _ => return false,
+    };
+    let vp = diagram.sites()[v];
+    let owned = DwOwned::new(vp, q, &tv.n, &nq);
+    // (lo, hi) bound the eigenvalues of every tensor on T's closure, Q(v)'s included
+    let bounds = diagram.triangle_eigenvalue_bounds(Some(t));
+    let reach = pruning_radius(owned.reach(q, den, bounds.0), bounds.0);
+    // a site outside the box [v - R, v + R] (computed in f64, which needs no margin,
+    // see `pruning_radius`) has lambda_lo |v - w|^2 > u and stays (`DwOwned::reach`)
+    let (mut lo, mut hi) = ([vp[0] - reach, vp[1] - reach], [vp[0] + reach, vp[1] + reach]);
+    let e2 = (q[0] - vp[0]).powi(2) + (q[1] - vp[1]).powi(2);
+    let small = (reach * reach * bounds.0).partial_cmp(&(bounds.1 * e2));
+    if !matches!(small, Some(Ordering::Less | Ordering::Equal)) {
+        // the reach is about the pruning radius `dw_radius` or more (a steep field):
+        // clip the box to that radius's box, outside which every site is strictly
+        // farther than v on the whole segment (see `competitors_into`), so a site
+        // outside the intersection is outside one of the two. Clipping or not is only
+        // a choice between two sound boxes, so this estimate decides nothing.
+        let r = dw_radius(vp, q, bounds);
+        for k in 0..2 {
+            lo[k] = lo[k].max(vp[k].min(q[k]) - r);
+            hi[k] = hi[k].min(vp[k].max(q[k]) + r);
+        }
+    }
+    if !(lo.iter().chain(&hi).all(|x| x.is_finite())) {
+        return false;
+    }
+    // the grid proposes the sites of the cells meeting the box, and exact comparisons
+    // of coordinates keep those inside it
+    let (mut all_stay, mut count) = (true, 0);
+    diagram.grid().for_each_in_box(lo, hi, |w| {
+        let wp = diagram.sites()[w];
+        let in_box = (0..2).all(|k| lo[k] <= wp[k] && wp[k] <= hi[k]);
+        if all_stay && in_box && w != v {
+            count += 1;
+            all_stay = owned.stays(wp);
+        }
+    });
+    *tested += count;
+    all_stay
 }
 
 fn pieces_on_edges(pieces: &[Piece]) -> Vec<super::edge::EdgePiece> {
@@ -638,34 +763,58 @@ fn tensor_hull(diagram: &Diagram, triangles: &[usize]) -> Option<[Interval; 3]> 
     }
 }
 
-/// The mesh triangles whose closure meets `[v, q]` (none for a uniform field), and
-/// rigorous bounds `(lo, hi)` on the eigenvalues of every tensor that applies somewhere
-/// on the segment: over those triangles, so the closure semantics at edges and
-/// vertices are covered.
+/// [`triangles_met_into`] into a new list, returned with the bounds.
+#[cfg(test)]
 fn triangles_met(diagram: &Diagram, v: [f64; 2], q: [f64; 2]) -> (Vec<usize>, (f64, f64)) {
-    let Some(mesh) = diagram.metric().mesh() else {
-        return (Vec::new(), diagram.triangle_eigenvalue_bounds(None));
-    };
-    let triangles = mesh.triangles_along(v, q);
-    let bounds = triangles
-        .iter()
-        .map(|&t| diagram.triangle_eigenvalue_bounds(Some(t)))
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), (l, h)| (lo.min(l), hi.max(h)));
+    let mut triangles = Vec::new();
+    let bounds = triangles_met_into(diagram, v, q, &mut Default::default(), &mut triangles);
     (triangles, bounds)
 }
 
-/// The pieces of `[v, q]` on which the Du/Wang metric is a single polynomial, given
-/// the triangles that meet it ([`triangles_met`]).
+/// The mesh triangles whose closure meets `[v, q]` (none for a uniform field) into
+/// `out` (cleared first), and rigorous bounds `(lo, hi)` on the eigenvalues of every
+/// tensor that applies somewhere on the segment: over those triangles, so the closure
+/// semantics at edges and vertices are covered. The ends are located from `hint`
+/// ([`crate::Mesh::locate_with_hint`], the same locations).
+fn triangles_met_into(
+    diagram: &Diagram,
+    v: [f64; 2],
+    q: [f64; 2],
+    hint: &mut LocateHint,
+    out: &mut Vec<usize>,
+) -> (f64, f64) {
+    let Some(mesh) = diagram.metric().mesh() else {
+        out.clear();
+        return diagram.triangle_eigenvalue_bounds(None);
+    };
+    mesh.triangles_along_into(v, q, hint, out);
+    out.iter()
+        .map(|&t| diagram.triangle_eigenvalue_bounds(Some(t)))
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), (l, h)| (lo.min(l), hi.max(h)))
+}
+
+/// [`pieces_into`] into a new list.
+#[cfg(test)]
 fn pieces(diagram: &Diagram, v: [f64; 2], q: [f64; 2], triangles: Vec<usize>) -> Vec<Piece> {
+    let mut out = Vec::new();
+    pieces_into(diagram, v, q, &triangles, &mut out);
+    out
+}
+
+/// The pieces of `[v, q]` on which the Du/Wang metric is a single polynomial, given
+/// the triangles that meet it ([`triangles_met_into`]), into `out` (cleared first).
+fn pieces_into(diagram: &Diagram, v: [f64; 2], q: [f64; 2], triangles: &[usize], out: &mut Vec<Piece>) {
+    out.clear();
     let mesh = match diagram.metric() {
         MetricField::Uniform(t) => {
-            return vec![Piece {
+            out.push(Piece {
                 tensor: AlongTensor::new(AlongSource::Constant(*t)),
                 lo: ParamSource::Zero,
                 hi: ParamSource::One,
                 triangle: None,
                 on_edge: false,
-            }];
+            });
+            return;
         }
         MetricField::PiecewiseConstant(f) => f.mesh(),
         MetricField::PiecewiseLinear(f) => f.mesh(),
@@ -673,30 +822,27 @@ fn pieces(diagram: &Diagram, v: [f64; 2], q: [f64; 2], triangles: Vec<usize>) ->
             unreachable!("per-site metrics are rejected for Du/Wang: this is a bug in orphanfree")
         }
     };
-    triangles
-        .into_iter()
-        .filter_map(|t| {
-            let corners = mesh.triangle_corners(t);
-            let c = clip_to_triangle(v, q, &corners)?;
-            let source = match diagram.metric() {
-                MetricField::PiecewiseConstant(f) => AlongSource::Constant(*f.tensor(t)),
-                MetricField::PiecewiseLinear(f) => AlongSource::Linear {
-                    corners,
-                    tensors: f.corner_tensors(t),
-                    v,
-                    q,
-                },
-                _ => unreachable!("a mesh field: this is a bug in orphanfree"),
-            };
-            Some(Piece {
-                tensor: AlongTensor::new(source),
-                lo: c.lo,
-                hi: c.hi,
-                triangle: Some(t),
-                on_edge: c.on_edge,
-            })
+    out.extend(triangles.iter().filter_map(|&t| {
+        let corners = mesh.triangle_corners(t);
+        let c = clip_to_triangle(v, q, &corners)?;
+        let source = match diagram.metric() {
+            MetricField::PiecewiseConstant(f) => AlongSource::Constant(*f.tensor(t)),
+            MetricField::PiecewiseLinear(f) => AlongSource::Linear {
+                corners,
+                tensors: f.corner_tensors(t),
+                v,
+                q,
+            },
+            _ => unreachable!("a mesh field: this is a bug in orphanfree"),
+        };
+        Some(Piece {
+            tensor: AlongTensor::new(source),
+            lo: c.lo,
+            hi: c.hi,
+            triangle: Some(t),
+            on_edge: c.on_edge,
         })
-        .collect()
+    }));
 }
 
 fn ls_witness(diagram: &Diagram, v: usize, q: [f64; 2], w: usize) -> Witness {
@@ -903,5 +1049,66 @@ mod tests {
             }
         }
         assert!(pruned > 1000, "the test must exercise pruning: {pruned}");
+    }
+
+    /// An anisotropic tensor: eigenvalues in `[1, 1 + ratio]` and `[1, 2]`, at random axes.
+    fn random_tensor(s: &mut u64, ratio: f64) -> Tensor {
+        let (l1, l2, th) = (1.0 + ratio * rng(s), 1.0 + rng(s), 3.2 * rng(s));
+        let (c, n) = (th.cos(), th.sin());
+        Tensor::new(l1 * c * c + l2 * n * n, (l1 - l2) * c * n, l1 * n * n + l2 * c * c).unwrap()
+    }
+
+    /// On piecewise-linear and piecewise-constant fields with many sites, the
+    /// single-triangle shortcuts of `dw_verdict` decide most segments, every verdict
+    /// equals the one without any shortcut or pruning (`with_no_pruning`), and so does
+    /// the whole walk, witness for witness. Both kinds have violations elsewhere, so
+    /// the comparison sees segments that leave their region too.
+    #[test]
+    fn the_single_triangle_shortcuts_decide_most_segments_and_change_no_verdict() {
+        let mut s = 31u64;
+        for piecewise_linear in [true, false] {
+            let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], 4, 4).unwrap();
+            let metric = if piecewise_linear {
+                let tensors = (0..mesh.vertices().len())
+                    .map(|_| random_tensor(&mut s, 60.0))
+                    .collect();
+                MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap())
+            } else {
+                let tensors = (0..mesh.num_triangles()).map(|_| random_tensor(&mut s, 60.0)).collect();
+                MetricField::PiecewiseConstant(crate::PiecewiseConstant::new(mesh, tensors).unwrap())
+            };
+            let sites: Vec<[f64; 2]> = (0..300).map(|_| [rng(&mut s), rng(&mut s)]).collect();
+            let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
+            let samples = crate::jittered_grid(d.domain(), 36, 5);
+            let (mut scratch, mut owners) = (Scratch::default(), Vec::new());
+            let (mut segments, mut tested, mut leaves) = (0u64, 0, 0);
+            for &q in &samples {
+                d.nearest_with(q, &mut scratch.near, &mut owners);
+                let mut left = false;
+                for &v in &owners {
+                    segments += 1;
+                    let verdict = segment_verdict_with(&d, v, q, &mut scratch, &mut tested);
+                    let unpruned = with_no_pruning(|| segment_verdict(&d, v, q));
+                    assert_eq!(verdict, unpruned, "{v} {q:?} (piecewise-linear: {piecewise_linear})");
+                    left |= verdict != SegmentVerdict::Inside;
+                }
+                // samples with a segment that leaves its region
+                leaves += usize::from(left);
+            }
+            let shortcuts = scratch.one_triangle;
+            assert!(
+                shortcuts * 10 > segments * 6,
+                "piecewise-linear {piecewise_linear}: {shortcuts} shortcuts for {segments} segments"
+            );
+            let report = walk(&d, &samples, |_| {}).unwrap();
+            let unpruned = with_no_pruning(|| walk(&d, &samples, |_| {}).unwrap());
+            assert_eq!(report.violations, unpruned.violations);
+            assert_eq!(report.segments, unpruned.segments);
+            assert_eq!(report.violations.len(), leaves);
+            assert!(
+                leaves > 0,
+                "piecewise-linear {piecewise_linear}: the walk must see violations"
+            );
+        }
     }
 }

@@ -40,6 +40,15 @@ impl Location {
     }
 }
 
+/// Where the last of a run of point locations ended ([`Mesh::locate_with_hint`]): a
+/// mesh vertex of the simplex found, and the triangle when the point was strictly
+/// inside one. Any value is valid (a wrong hint only costs time).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct LocateHint {
+    vertex: usize,
+    triangle: Option<usize>,
+}
+
 /// A conforming triangle mesh whose union is convex.
 #[derive(Clone)]
 pub struct Mesh {
@@ -305,7 +314,58 @@ impl Mesh {
     /// Exact point location. `p` must satisfy the mesh coordinate range (checked at
     /// the door by [`crate::Diagram::new`] and the walk's inputs).
     pub fn locate(&self, p: [f64; 2]) -> Location {
-        match self.cdt.locate(Point2::new(p[0], p[1])) {
+        self.location_of(self.cdt.locate(Point2::new(p[0], p[1])))
+    }
+
+    /// [`Mesh::locate`] for a run of nearby queries, with the same answer (see
+    /// [`LocateHint`]): first, whether `p` lies strictly inside the triangle the last
+    /// query found, which holds when the filter proves the three orientation signs of
+    /// `p` against its counter-clockwise edges positive (a certain filter sign is the
+    /// exact sign, and strictly left of every edge is the open triangle, the one
+    /// location of such a point); otherwise, also when a sign is uncertain, spade's walk
+    /// started at the last query's vertex. Both ways are exact, so the hint changes the
+    /// cost, never the answer. The filter signs are not counted as the cascade's
+    /// decisions ([`crate::arith::stage_counts`]) and are skipped under
+    /// [`crate::arith::with_exact_only`]: they only choose between two ways to the same
+    /// answer, and the walk's counts must not depend on where a run of locations
+    /// started, which varies with the order in which threads reach the sites.
+    pub(crate) fn locate_with_hint(&self, p: [f64; 2], hint: &mut LocateHint) -> Location {
+        if let Some(t) = hint.triangle.filter(|_| !crate::arith::is_exact_only()) {
+            let c = self.triangle_corners(t);
+            let left = |k: usize| orient(&lift2::<Approx>(c[k]), &lift2(c[(k + 1) % 3]), &lift2(p)).certain_sign();
+            if (0..3).all(|k| left(k) == Some(Sign::Positive)) {
+                return Location::Triangle(t);
+            }
+        }
+        let location = self.locate_from(p, &mut hint.vertex);
+        hint.triangle = match location {
+            Location::Triangle(t) => Some(t),
+            _ => None,
+        };
+        location
+    }
+
+    /// [`Mesh::locate`] starting the search at mesh vertex `*hint` (any index; one out
+    /// of range starts at vertex 0), which is then set to a vertex of the simplex
+    /// found. The answer is the same as [`Mesh::locate`]'s: both are spade's one
+    /// location walk (`locate_with_hint_fixed_core`), which decides with exact
+    /// orientation tests only and stops at the unique face, edge or vertex holding
+    /// `p`; the start changes the path, never the answer.
+    fn locate_from(&self, p: [f64; 2], hint: &mut usize) -> Location {
+        let start = spade::handles::FixedVertexHandle::from_index(*hint);
+        let position = self.cdt.locate_with_hint(Point2::new(p[0], p[1]), start);
+        *hint = match position {
+            PositionInTriangulation::OnFace(f) => self.cdt.face(f).vertices()[0].fix().index(),
+            PositionInTriangulation::OnEdge(e) => self.cdt.directed_edge(e).from().fix().index(),
+            PositionInTriangulation::OnVertex(v) => v.index(),
+            PositionInTriangulation::OutsideOfConvexHull(e) => self.cdt.directed_edge(e).from().fix().index(),
+            PositionInTriangulation::NoTriangulation => 0,
+        };
+        self.location_of(position)
+    }
+
+    fn location_of(&self, position: PositionInTriangulation) -> Location {
+        match position {
             PositionInTriangulation::OnFace(f) => Location::Triangle(self.face_to_triangle(f)),
             PositionInTriangulation::OnEdge(e) => {
                 let e = self.cdt.directed_edge(e);
@@ -335,6 +395,31 @@ impl Mesh {
     pub fn triangles_along(&self, a: [f64; 2], b: [f64; 2]) -> Vec<usize> {
         let mut out = self.locate(a).triangles();
         out.extend(self.locate(b).triangles());
+        self.push_crossed(a, b, &mut out);
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// [`Mesh::triangles_along`] into `out` (cleared first), locating the ends with
+    /// [`Mesh::locate_with_hint`] (the same locations), for a run of nearby segments.
+    pub(crate) fn triangles_along_into(&self, a: [f64; 2], b: [f64; 2], hint: &mut LocateHint, out: &mut Vec<usize>) {
+        out.clear();
+        for p in [a, b] {
+            match self.locate_with_hint(p, hint) {
+                Location::Triangle(t) => out.push(t),
+                Location::Edge(ts) | Location::Vertex(ts) => out.extend(ts),
+                Location::Outside => {}
+            }
+        }
+        self.push_crossed(a, b, out);
+        out.sort_unstable();
+        out.dedup();
+    }
+
+    /// Pushes the triangles on both sides of every edge and around every vertex that
+    /// spade's line walk from `a` to `b` meets (with repeats).
+    fn push_crossed(&self, a: [f64; 2], b: [f64; 2], out: &mut Vec<usize>) {
         let from = Point2::new(a[0], a[1]);
         let to = Point2::new(b[0], b[1]);
         if from != to {
@@ -357,9 +442,6 @@ impl Mesh {
                 }
             }
         }
-        out.sort_unstable();
-        out.dedup();
-        out
     }
 
     /// Every edge shared by two triangles, as `(x, y, left, right)`: the vertex indices of

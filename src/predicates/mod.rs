@@ -17,9 +17,11 @@ pub mod forms;
 pub mod static_filter;
 
 pub use edge_cover::{edge_cover, EdgeCover};
+mod dw_owned;
 mod ls_fast;
 mod owned;
 
+pub(crate) use dw_owned::DwOwned;
 pub(crate) use ls_fast::{LsFastSegment, LsFastSite, MAX_FAST};
 pub(crate) use owned::{FartherOnSegment, LsOwned};
 

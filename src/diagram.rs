@@ -136,7 +136,6 @@ pub(crate) struct SiteCell {
     pub(crate) tensor: Option<crate::metric::ScaledTensor<Approx>>,
 }
 
-
 /// A site met by [`Diagram::ls_candidates`], with the semi-static filter's estimate of
 /// its distance to the query and the error bound.
 #[derive(Clone, Copy, Debug)]
@@ -207,9 +206,8 @@ pub struct Diagram {
     /// first use (only the walk and the nearest-site query read them, so building a
     /// diagram for the certificate or the net does not pay for them).
     ls_sites: std::sync::OnceLock<LsSites>,
-    /// Labelle/Shewchuk: the site neighborhoods, each built on first use
-    /// ([`crate::neighborhood`]).
-    ls_hoods: std::sync::OnceLock<Neighborhoods>,
+    /// The site neighborhoods, each built on first use ([`crate::neighborhood`]).
+    hoods: std::sync::OnceLock<Neighborhoods>,
     /// Du/Wang on a mesh field: per site, the triangle whose interior holds it (and,
     /// piecewise-linear, its tensor there), each formed on first use by the walk (the
     /// list too, so a diagram that is never walked does not hold it).
@@ -267,7 +265,7 @@ impl Diagram {
             metric,
             site_tensors,
             ls_sites: std::sync::OnceLock::new(),
-            ls_hoods: std::sync::OnceLock::new(),
+            hoods: std::sync::OnceLock::new(),
             site_cells: std::sync::OnceLock::new(),
             field_lambda,
             ref_lambda,
@@ -312,10 +310,7 @@ impl Diagram {
     pub(crate) fn ls_sites(&self) -> &LsSites {
         self.ls_sites.get_or_init(|| {
             let entries: Vec<[Approx; 3]> = self.site_tensors.iter().map(site_entries).collect();
-            let in_range = [self.domain.min, self.domain.max]
-                .iter()
-                .flatten()
-                .all(|x| x.abs() <= crate::predicates::MAX_FAST);
+            let in_range = self.in_fast_range();
             let fast: Vec<LsFastSite> = entries
                 .iter()
                 .zip(&self.sites)
@@ -337,28 +332,49 @@ impl Diagram {
         &self.ls_sites().entries[v]
     }
 
-    /// Labelle/Shewchuk: the neighborhood of site `b` (see [`crate::neighborhood`]),
-    /// built on first use.
-    pub(crate) fn ls_neighborhood(&self, b: usize) -> Option<&Neighborhood> {
-        let hoods = self.ls_hoods.get_or_init(|| Neighborhoods::new(self.sites.len()));
-        hoods.get(b, || {
-            let ls = self.ls_sites();
-            let inputs = crate::neighborhood::LsInputs {
-                sites: &self.sites,
-                entries: &ls.entries,
-                fast: &ls.fast,
-                lambdas: &ls.lambdas,
-                grid: &self.grid,
-                lambda_lo: self.field_lambda.0,
-            };
-            crate::neighborhood::build_ls(&inputs, b)
+    /// The neighborhood of site `b` (see [`crate::neighborhood`]), built on first use:
+    /// Labelle/Shewchuk always, Du/Wang on mesh fields for sites whose ball fits in one
+    /// triangle.
+    pub(crate) fn neighborhood(&self, b: usize) -> Option<&Neighborhood> {
+        let hoods = self.hoods.get_or_init(|| Neighborhoods::new(self.sites.len()));
+        hoods.get(b, || match self.distance {
+            Distance::LabelleShewchuk => {
+                let ls = self.ls_sites();
+                let inputs = crate::neighborhood::LsInputs {
+                    sites: &self.sites,
+                    entries: &ls.entries,
+                    fast: &ls.fast,
+                    lambdas: &ls.lambdas,
+                    grid: &self.grid,
+                    lambda_lo: self.field_lambda.0,
+                };
+                crate::neighborhood::build_ls(&inputs, b)
+            }
+            Distance::DuWang => {
+                let inputs = crate::neighborhood::DwInputs {
+                    sites: &self.sites,
+                    grid: &self.grid,
+                    metric: &self.metric,
+                    ref_lambda: &self.ref_lambda,
+                    in_range: self.in_fast_range(),
+                };
+                crate::neighborhood::build_dw(&inputs, b)
+            }
         })
     }
 
-    /// How many Labelle/Shewchuk neighborhoods have been built.
+    /// Whether the domain lies within the semi-static filter's range.
+    fn in_fast_range(&self) -> bool {
+        [self.domain.min, self.domain.max]
+            .iter()
+            .flatten()
+            .all(|x| x.abs() <= crate::predicates::MAX_FAST)
+    }
+
+    /// How many neighborhoods have been built.
     #[cfg(test)]
-    pub(crate) fn ls_neighborhoods_built(&self) -> usize {
-        self.ls_hoods.get().map_or(0, Neighborhoods::built)
+    pub(crate) fn neighborhoods_built(&self) -> usize {
+        self.hoods.get().map_or(0, Neighborhoods::built)
     }
 
     /// Labelle/Shewchuk: every site as the semi-static filter reads it.
@@ -594,7 +610,7 @@ impl Diagram {
             if !(scratch.use_hoods && self.ls_nearest_in_hood(p, scratch, out)) {
                 self.nearest_in_view_with(&View::PerSite, p, scratch, out);
             }
-        } else {
+        } else if !(scratch.use_hoods && self.dw_nearest_in_hood(p, scratch, out)) {
             // the same views as `views_at(p)`: the hinted location is the same exact
             // location, and it is kept with the views for the walk's next question
             let mut views = match scratch.located.take() {
@@ -688,7 +704,7 @@ impl Diagram {
         }
         let fast = self.ls_fast_sites();
         let holds = |b: usize| {
-            let hood = self.ls_neighborhood(b)?;
+            let hood = self.neighborhood(b)?;
             let (bd, berr) = fast[b].distance_with_error(p);
             (fast_upper(bd, berr) <= hood.rho).then_some((b, hood, bd, berr))
         };
@@ -729,6 +745,103 @@ impl Diagram {
                 .map(|c| c.site),
         );
         self.argmin_into(&View::PerSite, p, &scratch.candidates, out);
+        true
+    }
+
+    /// [`Diagram::ls_nearest_in_hood`] for Du/Wang: the neighborhood of a site `b` of
+    /// `p`'s cell or of the ring around it whose ball holds `p`. Every site outside the
+    /// list is strictly farther than `b` at `p` under every tensor that applies there
+    /// ([`crate::neighborhood::build_dw`]), so in each view the nearest sites are among
+    /// `b` and the list. The views are those of [`Diagram::views_at`]: from the exact
+    /// (hinted) location of `p`, or, when the ball lies strictly inside one triangle,
+    /// that triangle's tensor alone. The filter's estimates use each view's numerators
+    /// as leaves, with `p` as the centre of the form (`d_s(p) = (s - p)^T Q_p (s - p)`).
+    /// Records the location and the views for the walk, as the general query does.
+    /// `false` (with `out` untouched) when no ball holds `p`.
+    fn dw_nearest_in_hood(&self, p: [f64; 2], scratch: &mut NearScratch, out: &mut Vec<usize>) -> bool {
+        if crate::arith::is_exact_only() {
+            return false;
+        }
+        let holds = |b: usize| {
+            let hood = self.neighborhood(b)?;
+            (hood.holds(p)).then_some((b, hood))
+        };
+        let mut found = self.grid.cell_points(p).iter().find_map(|&b| holds(b as usize));
+        if found.is_none() {
+            self.grid.for_each_in_ring(p, 1, |b| {
+                if found.is_none() {
+                    found = holds(b);
+                }
+            });
+        }
+        let Some((b, hood)) = found else {
+            return false;
+        };
+        let mut views = match scratch.located.take() {
+            Some(l) => l.views,
+            None => std::mem::take(&mut scratch.views),
+        };
+        let location = match hood.triangle {
+            // the ball lies strictly inside one triangle: so does p, and that
+            // triangle's tensor is the only one
+            Some(t) => {
+                let r = TensorRef::Triangle(t);
+                views.clear();
+                views.push(View::Shared {
+                    tensor: TensorAt::new(self.metric.source_at(r, p)),
+                    lambda_lo: self.ref_lambda.get(r),
+                });
+                crate::metric::Location::Triangle(t as usize)
+            }
+            None => {
+                let mesh = self
+                    .metric
+                    .mesh()
+                    .expect("Du/Wang neighborhoods exist for mesh fields only: this is a bug in orphanfree");
+                let location = mesh.locate_with_hint(p, &mut scratch.hint);
+                self.shared_views_into(p, Some(&location), &mut views);
+                location
+            }
+        };
+        let in_range = self.in_fast_range();
+        for view in &views {
+            let View::Shared { tensor, .. } = view else {
+                unreachable!("Du/Wang views are shared: this is a bug in orphanfree")
+            };
+            // the numerators of `Q_p = N / den` as leaves: a common positive denominator
+            // scales every estimate and its bound alike, so comparisons are unchanged
+            let at_p = LsFastSite::new(p, &tensor.fast.n, in_range);
+            let (bd, berr) = at_p.distance_with_error(self.sites[b]);
+            let seen = &mut scratch.fast_seen;
+            seen.clear();
+            let mut best = (bd, berr, b);
+            for &s in hood.sites.iter() {
+                let s = s as usize;
+                let (d, err) = at_p.distance_with_error(self.sites[s]);
+                seen.push(FastSeen { site: s, d, err });
+                if d < best.0 || (d == best.0 && s < best.2) {
+                    best = (d, err, s);
+                }
+            }
+            seen.push(FastSeen {
+                site: b,
+                d: bd,
+                err: berr,
+            });
+            let (bd, berr, best) = best;
+            let cands = &mut scratch.candidates;
+            cands.clear();
+            cands.push(best);
+            cands.extend(
+                seen.iter()
+                    .filter(|c| c.site != best && !fast_farther(c.d, c.err, bd, berr))
+                    .map(|c| c.site),
+            );
+            self.argmin_into(view, p, &scratch.candidates, out);
+        }
+        out.sort_unstable();
+        out.dedup();
+        scratch.located = Some(Located { at: p, location, views });
         true
     }
 

@@ -63,7 +63,7 @@ pub(crate) struct Neighborhood {
     /// The sites not proven strictly farther than `b` on the ball, `b` excluded, in
     /// increasing index order.
     pub(crate) sites: Box<[u32]>,
-    /// Du/Wang: the mesh triangle whose interior holds the whole ball.
+    /// Du/Wang: the mesh triangle whose interior holds the whole ball, if one does.
     pub(crate) triangle: Option<u32>,
 }
 
@@ -293,18 +293,33 @@ pub(crate) struct DwInputs<'a> {
     pub(crate) in_range: bool,
 }
 
-/// Builds the Du/Wang neighborhood of site `b`, for a mesh field: the ball is taken in
-/// the metric `X` of the field at `b`, and only when `b` lies inside a triangle `T`
-/// whose interior holds the ball's bounding box (`None` otherwise). On the ball the
-/// tensor is then `T`'s alone: piecewise-constant, `Q_T`; piecewise-linear, a convex
-/// combination of `T`'s corner tensors `M_i`. So `m_lo X <= Q_p <= m_hi X` with
-/// `m_lo` the smallest lower and `m_hi` the largest upper bound of the generalized
-/// eigenvalues of the `(M_i, X)` ([`mu_lower`], [`mu_upper`]), and for `p` in the ball
-/// `d_s(p) >= m_lo |p - s|_X^2` and `d_b(p) <= m_hi |p - b|_X^2`: the module docs'
-/// argument with `mu = m_lo / m_hi` (one for the whole ball) excludes every site `s`
-/// with `mu D^2 > 2 (1 + mu) rho`. Sites far away need no test: on the ball
-/// `|p - b| <= sqrt(rho / lambda_X)`, `d_b(p) <= m_hi rho` and
-/// `d_s(p) >= lambda_T |p - s|^2`.
+/// At most this many mesh triangles under one Du/Wang ball (more means a ball much
+/// larger than the mesh's elements, where the bounds would be loose anyway).
+const MAX_BALL_TRIANGLES: usize = 48;
+
+/// Builds the Du/Wang neighborhood of site `b`, for a mesh field (`None` otherwise).
+///
+/// The ball is taken in the metric `X` of the field at `b` (from one triangle holding
+/// `b`; any positive definite `X` would do). Let `S` be the triangles whose bounding
+/// boxes meet the ball's bounding box: a superset of the triangles whose closures meet
+/// the ball, found by a breadth-first search over shared edges from a triangle holding
+/// `b` (the triangles meeting a convex box form an edge-connected set: a segment
+/// between two of them, inside the box and the convex mesh, passes from triangle to
+/// triangle across edges or around vertices). Every tensor that applies at a point of
+/// the ball, under the closure semantics too, is then a tensor of `S`
+/// (piecewise-constant) or a convex combination of the corner tensors of one triangle
+/// of `S` (piecewise-linear), so `m_lo X <= Q <= m_hi X` with `m_lo` the smallest lower
+/// and `m_hi` the largest upper bound of the generalized eigenvalues of those tensors
+/// against `X` ([`mu_lower`], [`mu_upper`]). For `p` in the ball
+/// `d_s(p) >= m_lo |p - s|_X^2` and `d_b(p) <= m_hi |p - b|_X^2` under every such
+/// tensor, and the module docs' argument with `mu = m_lo / m_hi` (one for the whole
+/// ball) excludes every site with `mu D^2 > 2 (1 + mu) rho`. Sites far away need no
+/// test: on the ball `|p - b| <= sqrt(rho / lambda_X)`, `d_b(p) <= m_hi rho` and
+/// `d_s(p) >= lambda_S |p - s|^2`, `lambda_S` the smallest eigenvalue bound over `S`.
+///
+/// [`Neighborhood::triangle`] is set when the ball's bounding box lies strictly inside
+/// one triangle (proven with filter signs only, uncounted), where that triangle's
+/// tensor is the only one at every point of the ball.
 pub(crate) fn build_dw(inputs: &DwInputs, b: usize) -> Option<Neighborhood> {
     let DwInputs {
         sites,
@@ -315,61 +330,77 @@ pub(crate) fn build_dw(inputs: &DwInputs, b: usize) -> Option<Neighborhood> {
     } = *inputs;
     let mesh = metric.mesh()?;
     let bp = sites[b];
-    let crate::metric::Location::Triangle(t) = mesh.locate(bp) else {
-        return None;
-    };
-    let at_b = TensorAt::new(metric.source_at(TensorRef::Triangle(t as u32), bp));
+    let start = *mesh.locate(bp).triangles().first()?;
+    let at_b = TensorAt::new(metric.source_at(TensorRef::Triangle(start as u32), bp));
     let leaves = crate::diagram::site_entries(&at_b);
     let ball = LsFastSite::new(bp, &leaves, in_range);
     let x = entries(&leaves)?;
     let lambda_x = lambda_lower(&leaves);
     let rho = ball_radius(&ball, grid, sites, b)?;
-    // the ball's bounding box, rounded outward, strictly inside T (filter signs only,
-    // uncounted: an uncertain one gives no neighborhood): the ellipse
-    // `y^T X y <= rho` reaches `sqrt(rho (X^-1)_kk)` along axis k, `X^-1 = [c, -b; -b,
-    // a] / det`
+    // the ball's bounding box, rounded outward: the ellipse `y^T X y <= rho` reaches
+    // `sqrt(rho (X^-1)_kk)` along axis k, `X^-1 = [c, -b; -b, a] / det`
     let det = x[0].mul(&x[2]).sub(&x[1].square());
     let reach_along = |diag: &Interval| {
         let r = Interval::from_f64(rho).mul(diag).div_positive(&det).hi();
         (det.lo() > 0.0 && r.is_finite()).then(|| r.max(0.0).sqrt().next_up())
     };
     let (hx, hy) = (reach_along(&x[2])?, reach_along(&x[0])?);
-    let half = pruning_radius(rho, lambda_x);
-    let (lo, hi) = ([bp[0] - hx, bp[1] - hy], [bp[0] + hx, bp[1] + hy]);
-    let (lo, hi) = (lo.map(f64::next_down), hi.map(f64::next_up));
-    let corners = mesh.triangle_corners(t);
-    let inside = [[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]]
-        .iter()
-        .all(|&c| {
-            (0..3).all(|k| {
-                let o = crate::metric::orient(
-                    &crate::metric::lift2::<Approx>(corners[k]),
-                    &crate::metric::lift2(corners[(k + 1) % 3]),
-                    &crate::metric::lift2(c),
-                );
-                o.certain_sign() == Some(crate::arith::Sign::Positive)
-            })
-        });
-    if !(half.is_finite() && inside) {
-        return None;
-    }
-    let tensors: Vec<Tensor> = match metric {
-        MetricField::PiecewiseConstant(f) => vec![*f.tensor(t)],
-        MetricField::PiecewiseLinear(f) => f.corner_tensors(t).to_vec(),
-        _ => return None,
+    let lo = [(bp[0] - hx).next_down(), (bp[1] - hy).next_down()];
+    let hi = [(bp[0] + hx).next_up(), (bp[1] + hy).next_up()];
+    let meets = |t: usize| {
+        let c = mesh.triangle_corners(t);
+        let tmin = [0, 1].map(|k| c[0][k].min(c[1][k]).min(c[2][k]));
+        let tmax = [0, 1].map(|k| c[0][k].max(c[1][k]).max(c[2][k]));
+        (0..2).all(|k| tmin[k] <= hi[k] && lo[k] <= tmax[k])
     };
-    let (mut m_lo, mut m_hi) = (f64::INFINITY, 0.0f64);
-    for m in &tensors {
-        let xm = m.entries().map(Interval::from_f64);
-        m_lo = m_lo.min(mu_lower(&xm, &x));
-        m_hi = m_hi.max(mu_upper(&xm, &x));
+    let mut set = vec![start];
+    let mut next = 0;
+    while next < set.len() {
+        let t = set[next];
+        next += 1;
+        for n in mesh.triangle_neighbors(t) {
+            if !set.contains(&n) && meets(n) {
+                set.push(n);
+            }
+        }
+        if set.len() > MAX_BALL_TRIANGLES {
+            return None;
+        }
+    }
+    let (mut m_lo, mut m_hi, mut lambda_s) = (f64::INFINITY, 0.0f64, f64::INFINITY);
+    for &t in &set {
+        let tensors: Vec<Tensor> = match metric {
+            MetricField::PiecewiseConstant(f) => vec![*f.tensor(t)],
+            MetricField::PiecewiseLinear(f) => f.corner_tensors(t).to_vec(),
+            _ => return None,
+        };
+        for m in &tensors {
+            let xm = m.entries().map(Interval::from_f64);
+            m_lo = m_lo.min(mu_lower(&xm, &x));
+            m_hi = m_hi.max(mu_upper(&xm, &x));
+        }
+        lambda_s = lambda_s.min(ref_lambda.get(TensorRef::Triangle(t as u32)));
     }
     let mu = (m_lo / m_hi).next_down();
-    let lambda_t = ref_lambda.get(TensorRef::Triangle(t as u32));
-    let reach = (half + pruning_radius((m_hi * rho).next_up(), lambda_t)).next_up();
+    let half = pruning_radius(rho, lambda_x);
+    let reach = (half + pruning_radius((m_hi * rho).next_up(), lambda_s)).next_up();
     if !(mu > 0.0 && reach.is_finite()) {
         return None;
     }
+    let corners = mesh.triangle_corners(start);
+    let strictly_inside = set.len() == 1
+        && [[lo[0], lo[1]], [hi[0], lo[1]], [hi[0], hi[1]], [lo[0], hi[1]]]
+            .iter()
+            .all(|&c| {
+                (0..3).all(|k| {
+                    let o = crate::metric::orient(
+                        &crate::metric::lift2::<Approx>(corners[k]),
+                        &crate::metric::lift2(corners[(k + 1) % 3]),
+                        &crate::metric::lift2(c),
+                    );
+                    o.certain_sign() == Some(crate::arith::Sign::Positive)
+                })
+            });
     let mut kept = Vec::new();
     grid.for_each_in_box([bp[0] - reach, bp[1] - reach], [bp[0] + reach, bp[1] + reach], |s| {
         if s != b && !ball_excludes(&ball, mu, rho, sites[s]) {
@@ -381,7 +412,7 @@ pub(crate) fn build_dw(inputs: &DwInputs, b: usize) -> Option<Neighborhood> {
         ball,
         rho,
         sites: kept.into_boxed_slice(),
-        triangle: Some(t as u32),
+        triangle: strictly_inside.then_some(start as u32),
     })
 }
 
@@ -570,22 +601,19 @@ mod tests {
                 };
                 built += 1;
                 total += hood.sites.len();
-                let half = pruning_radius(
-                    hood.rho,
-                    lambda_lower(&crate::diagram::site_entries(&TensorAt::new(
-                        d.metric().source_at(TensorRef::Triangle(hood.triangle.unwrap()), *site),
-                    ))),
-                );
+                // a box around the ball (for sampling only: `holds` decides)
+                let [a, bb, c] = hood.ball.m;
+                let lambda = crate::metric::lambda_min_lower(&Tensor::new(a, bb, c).unwrap());
+                let half = (hood.rho / lambda).sqrt() * 1.01;
                 for _ in 0..10 {
                     let p = [
                         site[0] + half * (2.0 * rng(&mut s) - 1.0),
                         site[1] + half * (2.0 * rng(&mut s) - 1.0),
                     ];
-                    if !hood.holds(p) {
+                    if !hood.holds(p) || !d.domain().contains(p) {
                         continue;
                     }
                     points += 1;
-                    assert!(d.domain().contains(p));
                     for w in (0..n).filter(|&w| w != b && !hood.sites.contains(&(w as u32))) {
                         left_out += 1;
                         assert_eq!(d.compare(p, b, w).unwrap(), Ordering::Less, "case {case} b {b} w {w}");

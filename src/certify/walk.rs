@@ -427,7 +427,7 @@ fn ls_verdict(
     let hood = scratch
         .near
         .use_hoods
-        .then(|| diagram.ls_neighborhood(v))
+        .then(|| diagram.neighborhood(v))
         .flatten()
         .filter(|h| h.holds(q));
     let competitors: &[u32] = match hood {
@@ -525,12 +525,28 @@ fn dw_general(
 ) -> SegmentVerdict {
     let vp = diagram.sites()[v];
     let bounds = triangles_met_into(diagram, vp, q, &mut scratch.near.hint, triangles);
-    let radius = if unpruned {
-        f64::INFINITY
-    } else {
-        dw_radius(vp, q, bounds)
-    };
-    competitors_into(diagram, v, q, radius, &mut scratch.competitors);
+    // the neighborhood of v, when its ball holds q, holds the segment, and every site
+    // not in its list is strictly farther than v there under every tensor
+    match scratch
+        .near
+        .use_hoods
+        .then(|| diagram.neighborhood(v))
+        .flatten()
+        .filter(|h| h.holds(q))
+    {
+        Some(hood) => {
+            scratch.competitors.clear();
+            scratch.competitors.extend(hood.sites.iter().map(|&w| w as usize));
+        }
+        None => {
+            let radius = if unpruned {
+                f64::INFINITY
+            } else {
+                dw_radius(vp, q, bounds)
+            };
+            competitors_into(diagram, v, q, radius, &mut scratch.competitors);
+        }
+    }
     let edge_union = matches!(diagram.metric(), MetricField::PiecewiseConstant(_));
     // prune competitors proven farther on the whole segment under the hull of
     // the tensors met, before any piece is built
@@ -618,6 +634,18 @@ fn one_triangle_inside(diagram: &Diagram, v: usize, q: [f64; 2], scratch: &mut S
     };
     let vp = diagram.sites()[v];
     let owned = DwOwned::new(vp, q, &tv.n, &nq);
+    // the neighborhood of v, when its ball holds q, holds the segment (the ball is
+    // convex) and every site not in its list is strictly farther than v there
+    if let Some(hood) = scratch
+        .near
+        .use_hoods
+        .then(|| diagram.neighborhood(v))
+        .flatten()
+        .filter(|h| h.triangle == Some(t as u32) && h.holds(q))
+    {
+        *tested += hood.sites.len() as u64;
+        return hood.sites.iter().all(|&w| owned.stays(diagram.sites()[w as usize]));
+    }
     // (lo, hi) bound the eigenvalues of every tensor on T's closure, Q(v)'s included
     let bounds = diagram.triangle_eigenvalue_bounds(Some(t));
     let reach = pruning_radius(owned.reach(q, den, bounds.0), bounds.0);
@@ -987,13 +1015,50 @@ mod tests {
             .unwrap();
             let samples = crate::jittered_grid(d.domain(), 70, 3 + case);
             let fast = walk(&d, &samples, |_| {}).unwrap();
-            let built = d.ls_neighborhoods_built();
+            let built = d.neighborhoods_built();
             assert!(built > n / 2, "case {case}: {built} neighborhoods built");
             let slow = with_no_pruning(|| walk(&d, &samples, |_| {}).unwrap());
             assert_eq!(fast.violations, slow.violations, "case {case}");
             assert_eq!(fast.segments, slow.segments, "case {case}");
             assert!(fast.competitors < slow.competitors / 3, "case {case}");
             assert_eq!(fast.no_violation(), case == 0, "case {case}");
+        }
+    }
+
+    /// The same for Du/Wang on piecewise-linear and piecewise-constant fields: with
+    /// many samples per site most balls are built and the violations are the unpruned
+    /// walk's.
+    #[test]
+    fn du_wang_neighborhood_walk_matches_the_unpruned_walk() {
+        let mut s = 23u64;
+        for case in 0..2 {
+            let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], 2, 2).unwrap();
+            let tensors: Vec<Tensor> = (0..mesh.vertices().len())
+                .map(|_| {
+                    let (l1, th) = (1.0 + 8.0 * rng(&mut s), 3.2 * rng(&mut s));
+                    let (c, n) = (th.cos(), th.sin());
+                    Tensor::new(l1 * c * c + n * n, (l1 - 1.0) * c * n, l1 * n * n + c * c).unwrap()
+                })
+                .collect();
+            let metric = if case == 0 {
+                MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap())
+            } else {
+                let per = (0..mesh.num_triangles())
+                    .map(|t| tensors[mesh.triangle(t)[0]])
+                    .collect();
+                MetricField::PiecewiseConstant(crate::PiecewiseConstant::new(mesh, per).unwrap())
+            };
+            let n = 300;
+            let sites: Vec<[f64; 2]> = (0..n).map(|_| [rng(&mut s), rng(&mut s)]).collect();
+            let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
+            let samples = crate::jittered_grid(d.domain(), 110, 3 + case);
+            let fast = walk(&d, &samples, |_| {}).unwrap();
+            let built = (0..n).filter(|&v| d.neighborhood(v).is_some()).count();
+            assert!(built > n / 3, "case {case}: {built} neighborhoods");
+            let slow = with_no_pruning(|| walk(&d, &samples, |_| {}).unwrap());
+            assert_eq!(fast.violations, slow.violations, "case {case}");
+            assert_eq!(fast.segments, slow.segments, "case {case}");
+            assert!(!slow.no_violation(), "case {case}: the field must have violations");
         }
     }
 

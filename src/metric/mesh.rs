@@ -58,6 +58,9 @@ pub struct Mesh {
     cdt: ConstrainedDelaunayTriangulation<Point2<f64>>,
     /// Spade face index to input triangle index.
     face_triangle: Vec<usize>,
+    /// Per triangle, the triangles sharing an edge with it (`u32::MAX` past the last),
+    /// formed on first use.
+    neighbors: std::sync::OnceLock<Vec<[u32; 3]>>,
 }
 
 impl std::fmt::Debug for Mesh {
@@ -243,6 +246,7 @@ impl Mesh {
             triangles: oriented,
             cdt,
             face_triangle,
+            neighbors: std::sync::OnceLock::new(),
         })
     }
 
@@ -461,6 +465,24 @@ impl Mesh {
                 ))
             })
             .collect()
+    }
+
+    /// The triangles sharing an edge with triangle `t` (one to three).
+    pub fn triangle_neighbors(&self, t: usize) -> impl Iterator<Item = usize> + '_ {
+        let all = self.neighbors.get_or_init(|| {
+            let mut n = vec![[u32::MAX; 3]; self.triangles.len()];
+            let mut add = |a: usize, b: usize| {
+                if let Some(slot) = n[a].iter_mut().find(|x| **x == u32::MAX) {
+                    *slot = b as u32;
+                }
+            };
+            for (_, _, left, right) in self.interior_edges() {
+                add(left, right);
+                add(right, left);
+            }
+            n
+        });
+        all[t].iter().take_while(|&&x| x != u32::MAX).map(|&x| x as usize)
     }
 
     /// The triangles around mesh vertex `i`.

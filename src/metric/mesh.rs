@@ -10,7 +10,13 @@ use super::{lift2, orient};
 use crate::arith::{decide, Approx, Exact, Sign};
 use crate::error::{check_finite, InputError, MeshError};
 use spade::handles::{FixedFaceHandle, InnerTag};
-use spade::{ConstrainedDelaunayTriangulation, Intersection, LineIntersectionIterator, Point2};
+use spade::{ConstrainedDelaunayTriangulation, HierarchyHintGenerator, Intersection, LineIntersectionIterator, Point2};
+
+/// The triangulation holding a mesh. Its hint generator is spade's hierarchy: a
+/// lookup that is given a hint writes nothing, so threads locating points at the same
+/// time share no mutable state (spade's default generator stores the last vertex found
+/// in one atomic, which every lookup writes).
+type Cdt = ConstrainedDelaunayTriangulation<Point2<f64>, (), (), (), HierarchyHintGenerator<f64>>;
 use spade::{PositionInTriangulation, Triangulation};
 use std::collections::HashMap;
 
@@ -55,7 +61,7 @@ pub struct Mesh {
     vertices: Vec<[f64; 2]>,
     /// Counter-clockwise vertex indices.
     triangles: Vec<[usize; 3]>,
-    cdt: ConstrainedDelaunayTriangulation<Point2<f64>>,
+    cdt: Cdt,
     /// Spade face index to input triangle index.
     face_triangle: Vec<usize>,
     /// Per triangle, the triangles sharing an edge with it (`u32::MAX` past the last),
@@ -188,10 +194,7 @@ fn orient_triangles(vertices: &[[f64; 2]], triangles: &[[usize; 3]]) -> Result<O
 
 /// The input triangle of each spade face; an error names a face of the triangulation
 /// that is not among the given triangles (the union is not a convex tiling).
-fn match_faces(
-    cdt: &ConstrainedDelaunayTriangulation<Point2<f64>>,
-    by_vertices: &HashMap<[usize; 3], usize>,
-) -> Result<Vec<usize>, InputError> {
+fn match_faces(cdt: &Cdt, by_vertices: &HashMap<[usize; 3], usize>) -> Result<Vec<usize>, InputError> {
     let mut face_triangle = vec![usize::MAX; cdt.num_all_faces()];
     for face in cdt.inner_faces() {
         let mut key = face.vertices().map(|v| v.fix().index());
@@ -222,7 +225,7 @@ impl Mesh {
         } = orient_triangles(&vertices, &triangles)?;
         let points: Vec<Point2<f64>> = vertices.iter().map(|v| Point2::new(v[0], v[1])).collect();
         let mut conflict = None;
-        let cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::try_bulk_load_cdt(points, edges, |e| {
+        let cdt = Cdt::try_bulk_load_cdt(points, edges, |e| {
             conflict.get_or_insert(e);
         })
         .expect("spade rejects only coordinates, and check_vertices checked them as spade does: this is a bug in orphanfree");

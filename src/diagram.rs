@@ -759,7 +759,8 @@ impl Diagram {
     /// Records the location and the views for the walk, as the general query does.
     /// `false` (with `out` untouched) when no ball holds `p`.
     fn dw_nearest_in_hood(&self, p: [f64; 2], scratch: &mut NearScratch, out: &mut Vec<usize>) -> bool {
-        if crate::arith::is_exact_only() {
+        // Du/Wang neighborhoods exist on mesh fields only
+        if crate::arith::is_exact_only() || self.metric.mesh().is_none() {
             return false;
         }
         let holds = |b: usize| {

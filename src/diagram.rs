@@ -167,6 +167,45 @@ fn fast_farther(d: f64, err: f64, bd: f64, berr: f64) -> bool {
     diff > (err + berr + crate::arith::UNIT_ROUNDOFF * diff.abs()) * (1.0 + 4.0 * crate::arith::UNIT_ROUNDOFF)
 }
 
+/// The candidates for the nearest sites of a point in a neighborhood's ball, into
+/// `scratch.candidates`: the site of smallest estimate among `b` (whose estimate and
+/// bound are `at_b`) and the list, then every other site the filter does not prove
+/// strictly farther than it. `estimate(s)` is the filter's estimate of `d_s` at the
+/// point with its error bound.
+fn hood_candidates(
+    b: usize,
+    at_b: (f64, f64),
+    hood: &Neighborhood,
+    scratch: &mut NearScratch,
+    estimate: impl Fn(usize) -> (f64, f64),
+) {
+    let seen = &mut scratch.fast_seen;
+    seen.clear();
+    let mut best = (at_b.0, at_b.1, b);
+    for &s in hood.sites.iter() {
+        let s = s as usize;
+        let (d, err) = estimate(s);
+        seen.push(FastSeen { site: s, d, err });
+        if d < best.0 || (d == best.0 && s < best.2) {
+            best = (d, err, s);
+        }
+    }
+    seen.push(FastSeen {
+        site: b,
+        d: at_b.0,
+        err: at_b.1,
+    });
+    let (bd, berr, best) = best;
+    let cands = &mut scratch.candidates;
+    cands.clear();
+    cands.push(best);
+    cands.extend(
+        seen.iter()
+            .filter(|c| c.site != best && !fast_farther(c.d, c.err, bd, berr))
+            .map(|c| c.site),
+    );
+}
+
 /// How distances are compared at one point: per-site tensors (Labelle/Shewchuk) or one
 /// tensor shared by every site (Du/Wang; several on a piecewise-constant element
 /// boundary, one view each).
@@ -719,31 +758,7 @@ impl Diagram {
         let Some((b, hood, bd, berr)) = found else {
             return false;
         };
-        let seen = &mut scratch.fast_seen;
-        seen.clear();
-        let mut best = (bd, berr, b);
-        for &s in hood.sites.iter() {
-            let s = s as usize;
-            let (d, err) = fast[s].distance_with_error(p);
-            seen.push(FastSeen { site: s, d, err });
-            if d < best.0 || (d == best.0 && s < best.2) {
-                best = (d, err, s);
-            }
-        }
-        seen.push(FastSeen {
-            site: b,
-            d: bd,
-            err: berr,
-        });
-        let (bd, berr, best) = best;
-        let cands = &mut scratch.candidates;
-        cands.clear();
-        cands.push(best);
-        cands.extend(
-            seen.iter()
-                .filter(|c| c.site != best && !fast_farther(c.d, c.err, bd, berr))
-                .map(|c| c.site),
-        );
+        hood_candidates(b, (bd, berr), hood, scratch, |s| fast[s].distance_with_error(p));
         self.argmin_into(&View::PerSite, p, &scratch.candidates, out);
         true
     }
@@ -812,32 +827,8 @@ impl Diagram {
             // the numerators of `Q_p = N / den` as leaves: a common positive denominator
             // scales every estimate and its bound alike, so comparisons are unchanged
             let at_p = LsFastSite::new(p, &tensor.fast.n, in_range);
-            let (bd, berr) = at_p.distance_with_error(self.sites[b]);
-            let seen = &mut scratch.fast_seen;
-            seen.clear();
-            let mut best = (bd, berr, b);
-            for &s in hood.sites.iter() {
-                let s = s as usize;
-                let (d, err) = at_p.distance_with_error(self.sites[s]);
-                seen.push(FastSeen { site: s, d, err });
-                if d < best.0 || (d == best.0 && s < best.2) {
-                    best = (d, err, s);
-                }
-            }
-            seen.push(FastSeen {
-                site: b,
-                d: bd,
-                err: berr,
-            });
-            let (bd, berr, best) = best;
-            let cands = &mut scratch.candidates;
-            cands.clear();
-            cands.push(best);
-            cands.extend(
-                seen.iter()
-                    .filter(|c| c.site != best && !fast_farther(c.d, c.err, bd, berr))
-                    .map(|c| c.site),
-            );
+            let estimate = |s: usize| at_p.distance_with_error(self.sites[s]);
+            hood_candidates(b, estimate(b), hood, scratch, estimate);
             self.argmin_into(view, p, &scratch.candidates, out);
         }
         out.sort_unstable();

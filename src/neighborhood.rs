@@ -130,9 +130,16 @@ fn form(x: &[Interval; 3], y: [Interval; 2]) -> Interval {
         .add(&x[2].mul(&y[1].square()))
 }
 
-/// A rigorous lower bound of the smallest generalized eigenvalue of `(X_s, X_b)` (see
-/// the module docs), or 0 when none is available.
-fn mu_lower(xs: &[Interval; 3], xb: &[Interval; 3]) -> f64 {
+/// The coefficients of `det(X_s - m X_b) = det_b m^2 - t m + det_s` and its
+/// discriminant `t^2 - 4 det_b det_s`, enclosed.
+struct Pencil {
+    det_s: Interval,
+    det_b: Interval,
+    t: Interval,
+    disc: Interval,
+}
+
+fn pencil(xs: &[Interval; 3], xb: &[Interval; 3]) -> Pencil {
     let det = |x: &[Interval; 3]| x[0].mul(&x[2]).sub(&x[1].square());
     let (det_s, det_b) = (det(xs), det(xb));
     let two = Interval::from_f64(2.0);
@@ -141,6 +148,13 @@ fn mu_lower(xs: &[Interval; 3], xb: &[Interval; 3]) -> f64 {
         .add(&xb[2].mul(&xs[0]))
         .sub(&two.mul(&xb[1]).mul(&xs[1]));
     let disc = t.square().sub(&Interval::from_f64(4.0).mul(&det_b).mul(&det_s));
+    Pencil { det_s, det_b, t, disc }
+}
+
+/// A rigorous lower bound of the smallest generalized eigenvalue of `(X_s, X_b)` (see
+/// the module docs), or 0 when none is available.
+fn mu_lower(xs: &[Interval; 3], xb: &[Interval; 3]) -> f64 {
+    let Pencil { det_s, t, disc, .. } = pencil(xs, xb);
     let root_hi = disc.hi().max(0.0).sqrt().next_up();
     let den_hi = (t.hi() + root_hi).next_up();
     let num_lo = (2.0 * det_s.lo()).next_down();
@@ -266,14 +280,7 @@ fn ball_excludes(ball: &LsFastSite, mu: f64, rho: f64, s: [f64; 2]) -> bool {
 /// `(T + sqrt(T^2 - 4 det_b det_s)) / (2 det_b)` (see [`mu_lower`]), infinite when none
 /// is available.
 fn mu_upper(xs: &[Interval; 3], xb: &[Interval; 3]) -> f64 {
-    let det = |x: &[Interval; 3]| x[0].mul(&x[2]).sub(&x[1].square());
-    let (det_s, det_b) = (det(xs), det(xb));
-    let two = Interval::from_f64(2.0);
-    let t = xb[0]
-        .mul(&xs[2])
-        .add(&xb[2].mul(&xs[0]))
-        .sub(&two.mul(&xb[1]).mul(&xs[1]));
-    let disc = t.square().sub(&Interval::from_f64(4.0).mul(&det_b).mul(&det_s));
+    let Pencil { det_b, t, disc, .. } = pencil(xs, xb);
     let root_hi = disc.hi().max(0.0).sqrt().next_up();
     let num_hi = (t.hi() + root_hi).next_up();
     let den_lo = (2.0 * det_b.lo()).next_down();

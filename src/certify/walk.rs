@@ -404,6 +404,20 @@ fn segment_verdict_with(
     }
 }
 
+/// The neighborhood of site `v` when the walk uses neighborhoods and its ball holds
+/// `q` (then it holds the segment `[v, q]` too: the ball is convex and holds `v`).
+fn neighborhood_holding<'a>(
+    diagram: &'a Diagram,
+    near: &NearScratch,
+    v: usize,
+    q: [f64; 2],
+) -> Option<&'a crate::neighborhood::Neighborhood> {
+    near.use_hoods
+        .then(|| diagram.neighborhood(v))
+        .flatten()
+        .filter(|h| h.holds(q))
+}
+
 /// The Labelle/Shewchuk part of [`segment_verdict_with`].
 ///
 /// Each competitor is first tried with the semi-static filter
@@ -424,12 +438,7 @@ fn ls_verdict(
     let fast = !unpruned && !is_exact_only();
     // the neighborhood of v, when its ball holds q, holds the segment too (a convex
     // ball around v), so every other site is strictly farther on the whole segment
-    let hood = scratch
-        .near
-        .use_hoods
-        .then(|| diagram.neighborhood(v))
-        .flatten()
-        .filter(|h| h.holds(q));
+    let hood = neighborhood_holding(diagram, &scratch.near, v, q);
     let competitors: &[u32] = match hood {
         Some(h) => &h.sites,
         None => {
@@ -527,13 +536,7 @@ fn dw_general(
     let bounds = triangles_met_into(diagram, vp, q, &mut scratch.near.hint, triangles);
     // the neighborhood of v, when its ball holds q, holds the segment, and every site
     // not in its list is strictly farther than v there under every tensor
-    match scratch
-        .near
-        .use_hoods
-        .then(|| diagram.neighborhood(v))
-        .flatten()
-        .filter(|h| h.holds(q))
-    {
+    match neighborhood_holding(diagram, &scratch.near, v, q) {
         Some(hood) => {
             scratch.competitors.clear();
             scratch.competitors.extend(hood.sites.iter().map(|&w| w as usize));
@@ -636,13 +639,7 @@ fn one_triangle_inside(diagram: &Diagram, v: usize, q: [f64; 2], scratch: &mut S
     let owned = DwOwned::new(vp, q, &tv.n, &nq);
     // the neighborhood of v, when its ball holds q, holds the segment (the ball is
     // convex) and every site not in its list is strictly farther than v there
-    if let Some(hood) = scratch
-        .near
-        .use_hoods
-        .then(|| diagram.neighborhood(v))
-        .flatten()
-        .filter(|h| h.triangle == Some(t as u32) && h.holds(q))
-    {
+    if let Some(hood) = neighborhood_holding(diagram, &scratch.near, v, q).filter(|h| h.triangle == Some(t as u32)) {
         *tested += hood.sites.len() as u64;
         return hood.sites.iter().all(|&w| owned.stays(diagram.sites()[w as usize]));
     }

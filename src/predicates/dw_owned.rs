@@ -158,32 +158,13 @@ mod tests {
     use super::*;
     use crate::arith::Interval;
     use crate::metric::{interpolate, lift2, Tensor, TensorAt, TensorSource};
+    use crate::predicates::test_support::{random_tensor, Lcg};
     use crate::predicates::{
         dw_piece, dw_quadratic_exact, gap_sign_shared, orientation, Along, AlongSource, AlongTensor, ParamSource,
     };
 
-    /// A linear congruential generator (the predicates layer sits below `samples`).
-    struct Lcg(u64);
-
-    impl Lcg {
-        fn next_unit(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
-
-    /// A tensor with eigenvalues in `[1, 1 + ratio]` and `[1, 2]`, rotated at random.
     fn tensor(rng: &mut Lcg, ratio: f64) -> Tensor {
-        let (l1, l2, th) = (
-            1.0 + ratio * rng.next_unit(),
-            1.0 + rng.next_unit(),
-            3.2 * rng.next_unit(),
-        );
-        let (c, s) = (th.cos(), th.sin());
-        Tensor::new(l1 * c * c + l2 * s * s, (l1 - l2) * c * s, l1 * s * s + l2 * c * c).unwrap()
+        random_tensor(rng, ratio, 1.0)
     }
 
     /// A random point of the closed triangle (kept only if it is in it exactly).

@@ -203,31 +203,9 @@ mod tests {
     use super::*;
     use crate::arith::{Exact, Scalar};
     use crate::metric::{Tensor, TensorAt, TensorSource};
+    use crate::predicates::test_support::{random_tensor, Lcg};
     use crate::predicates::{gap_sign, ls_segment, Along};
     use rug::Rational;
-
-    struct Lcg(u64);
-
-    impl Lcg {
-        fn unit(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
-
-    fn tensor(rng: &mut Lcg, ratio: f64, scale: f64) -> Tensor {
-        let (l1, l2, th) = (1.0 + ratio * rng.unit(), 1.0 + rng.unit(), 3.2 * rng.unit());
-        let (c, s) = (th.cos(), th.sin());
-        Tensor::new(
-            scale * (l1 * c * c + l2 * s * s),
-            scale * ((l1 - l2) * c * s),
-            scale * (l1 * s * s + l2 * c * c),
-        )
-        .unwrap()
-    }
 
     fn exact_entries(t: &Tensor) -> [Approx; 3] {
         t.entries().map(Approx::from_f64)
@@ -258,9 +236,12 @@ mod tests {
             let ratio = [1.0, 10.0, 1000.0][case % 3];
             let scale = [1.0, 2f64.powi(-90), 2f64.powi(90)][(case / 3) % 3];
             let coord = [1.0, 2f64.powi(-90), 2f64.powi(90)][(case / 9) % 3];
-            let (tv, tw) = (tensor(&mut rng, ratio, scale), tensor(&mut rng, ratio, scale));
+            let (tv, tw) = (
+                random_tensor(&mut rng, ratio, scale),
+                random_tensor(&mut rng, ratio, scale),
+            );
             let tw = if case % 13 == 0 { tv } else { tw };
-            let pt = |rng: &mut Lcg| [coord * rng.unit(), coord * rng.unit()];
+            let pt = |rng: &mut Lcg| [coord * rng.next_unit(), coord * rng.next_unit()];
             let v = pt(&mut rng);
             let w = if case % 11 == 0 {
                 [v[0].next_up(), v[1]]
@@ -310,10 +291,10 @@ mod tests {
         let mut rng = Lcg(21);
         let (mut dips, mut near) = (0, 0);
         for case in 0..3000 {
-            let (tv, tw) = (tensor(&mut rng, 30.0, 1.0), tensor(&mut rng, 30.0, 1.0));
-            let v = [0.3 + 0.1 * rng.unit(), 0.4 + 0.1 * rng.unit()];
-            let q = [0.7 + 0.1 * rng.unit(), 0.6 + 0.1 * rng.unit()];
-            let dir = [rng.unit() - 0.5, rng.unit() - 0.5];
+            let (tv, tw) = (random_tensor(&mut rng, 30.0, 1.0), random_tensor(&mut rng, 30.0, 1.0));
+            let v = [0.3 + 0.1 * rng.next_unit(), 0.4 + 0.1 * rng.next_unit()];
+            let q = [0.7 + 0.1 * rng.next_unit(), 0.6 + 0.1 * rng.next_unit()];
+            let dir = [rng.next_unit() - 0.5, rng.next_unit() - 0.5];
             let at = |s: f64| [0.5 + s * dir[0], 0.5 + s * dir[1]];
             let min_gap = |w: [f64; 2]| {
                 let (e, f) = ([q[0] - v[0], q[1] - v[1]], [v[0] - w[0], v[1] - w[1]]);

@@ -20,6 +20,8 @@ pub use edge_cover::{edge_cover, EdgeCover};
 mod dw_owned;
 mod ls_fast;
 mod owned;
+#[cfg(test)]
+mod test_support;
 
 pub(crate) use dw_owned::DwOwned;
 pub(crate) use ls_fast::{LsFastSegment, LsFastSite, MAX_FAST};

@@ -173,8 +173,9 @@ impl FartherOnSegment {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::metric::{Tensor, TensorSource};
+    use crate::metric::TensorSource;
     use crate::predicates::gap_sign;
+    use crate::predicates::test_support::{random_tensor, Lcg};
 
     /// The entries as exact leaves, or (`rounded`) as leaves within an ulp, as an
     /// interpolated tensor's are (exact values are trivially within an ulp).
@@ -182,28 +183,8 @@ mod tests {
         t.exact().n.map(|x| Approx::within_ulps(x.to_f64(), u32::from(rounded)))
     }
 
-    /// A linear congruential generator (the predicates layer sits below `samples`).
-    struct Lcg(u64);
-
-    impl Lcg {
-        fn next_unit(&mut self) -> f64 {
-            self.0 = self
-                .0
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
-
     fn tensor(rng: &mut Lcg, ratio: f64) -> TensorAt {
-        let (l1, l2, th) = (
-            1.0 + ratio * rng.next_unit(),
-            1.0 + rng.next_unit(),
-            3.2 * rng.next_unit(),
-        );
-        let (c, s) = (th.cos(), th.sin());
-        let t = Tensor::new(l1 * c * c + l2 * s * s, (l1 - l2) * c * s, l1 * s * s + l2 * c * c).unwrap();
-        TensorAt::new(TensorSource::Plain(t))
+        TensorAt::new(TensorSource::Plain(random_tensor(rng, ratio, 1.0)))
     }
 
     /// On random owned segments (some with 1-ulp-apart sites and shared tensors) the

@@ -52,6 +52,23 @@ use std::sync::OnceLock;
 /// `sqrt(rho)` as a fraction of the metric distance to the third-nearest site.
 const RADIUS_FRACTION: f64 = 0.7;
 
+/// At most this many sites in a neighborhood's list: a longer list (very strong or
+/// quickly turning anisotropy, where one bound must cover very different tensors)
+/// would cost more per sample than the grid search it replaces.
+const MAX_LIST: usize = 64;
+
+/// At most this many sites proposed for the exclusion tests of one neighborhood.
+const MAX_SCAN: usize = 1024;
+
+/// Whether the grid cells meeting `[lo, hi]` hold at most [`MAX_SCAN`] sites (counted
+/// from the cell ranges, without visiting them), so that building a neighborhood costs
+/// a bounded amount however the input is spread.
+fn worth_scanning(grid: &SiteGrid, lo: [f64; 2], hi: [f64; 2]) -> bool {
+    let mut count = 0;
+    grid.for_each_range(lo, hi, |r| count += r.len());
+    count <= MAX_SCAN
+}
+
 /// One site's neighborhood.
 #[derive(Debug)]
 pub(crate) struct Neighborhood {
@@ -408,13 +425,20 @@ pub(crate) fn build_dw(inputs: &DwInputs, b: usize) -> Option<Neighborhood> {
                     o.certain_sign() == Some(crate::arith::Sign::Positive)
                 })
             });
+    let (lo, hi) = ([bp[0] - reach, bp[1] - reach], [bp[0] + reach, bp[1] + reach]);
+    if !worth_scanning(grid, lo, hi) {
+        return None;
+    }
     let mut kept = Vec::new();
-    grid.for_each_in_box([bp[0] - reach, bp[1] - reach], [bp[0] + reach, bp[1] + reach], |s| {
+    grid.for_each_in_box(lo, hi, |s| {
         if s != b && !ball_excludes(&ball, mu, rho, sites[s]) {
             kept.push(s as u32);
         }
     });
     kept.sort_unstable();
+    if kept.len() > MAX_LIST {
+        return None;
+    }
     Some(Neighborhood {
         ball,
         rho,
@@ -453,8 +477,12 @@ pub(crate) fn build_ls(inputs: &LsInputs, b: usize) -> Option<Neighborhood> {
         trace: (xb[0].hi() + xb[2].hi()).next_up(),
         rho,
     };
+    let (lo, hi) = ([bp[0] - reach, bp[1] - reach], [bp[0] + reach, bp[1] + reach]);
+    if !worth_scanning(grid, lo, hi) {
+        return None;
+    }
     let mut kept = Vec::new();
-    grid.for_each_in_box([bp[0] - reach, bp[1] - reach], [bp[0] + reach, bp[1] + reach], |s| {
+    grid.for_each_in_box(lo, hi, |s| {
         if s == b {
             return;
         }
@@ -477,6 +505,9 @@ pub(crate) fn build_ls(inputs: &LsInputs, b: usize) -> Option<Neighborhood> {
         }
     });
     kept.sort_unstable();
+    if kept.len() > MAX_LIST {
+        return None;
+    }
     Some(Neighborhood {
         ball: fast[b],
         rho,

@@ -96,7 +96,8 @@ impl Neighborhood {
 /// time it is asked for (so what a query finds does not depend on earlier queries).
 #[derive(Debug)]
 pub(crate) struct Neighborhoods {
-    hoods: Box<[OnceLock<Option<Neighborhood>>]>,
+    /// Boxed, so that the table costs 16 bytes per site until a neighborhood is built.
+    hoods: Box<[OnceLock<Option<Box<Neighborhood>>>]>,
 }
 
 /// A clone starts empty: neighborhoods are a cache, rebuilt on demand.
@@ -122,7 +123,7 @@ impl Neighborhoods {
     /// The neighborhood of site `b`, built by `build` on first use (`None` when no
     /// useful ball exists, e.g. out of the filter's range).
     pub(crate) fn get(&self, b: usize, build: impl FnOnce() -> Option<Neighborhood>) -> Option<&Neighborhood> {
-        self.hoods[b].get_or_init(build).as_ref()
+        self.hoods[b].get_or_init(|| build().map(Box::new)).as_deref()
     }
 }
 

@@ -713,3 +713,83 @@ mod tests {
         assert_eq!(quick, both);
     }
 }
+
+#[cfg(test)]
+mod nearest_tests {
+    use crate::diagram::NearScratch;
+    use crate::{Diagram, Distance, Domain, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor};
+
+    fn rng(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// The nearest-site query through neighborhoods equals the brute-force oracle, for
+    /// both distances and every mesh kind, at random points and at points on the mesh's
+    /// edges (where a piecewise-constant field has several tensors), with most sites
+    /// having a neighborhood.
+    #[test]
+    fn nearest_sites_through_neighborhoods_equal_the_brute_force_ones() {
+        let mut s = 41u64;
+        let mut built = 0;
+        let mut total = 0;
+        for case in 0..6 {
+            let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], 4, 4).unwrap();
+            let tensors: Vec<Tensor> = mesh
+                .vertices()
+                .iter()
+                .map(|p| {
+                    let (l1, th) = (1.0 + 6.0 * rng(&mut s), 2.0 * p[0] + p[1] + 0.3 * rng(&mut s));
+                    let (c, n) = (th.cos(), th.sin());
+                    Tensor::new(l1 * c * c + n * n, (l1 - 1.0) * c * n, l1 * n * n + c * c).unwrap()
+                })
+                .collect();
+            let (distance, metric) = match case % 3 {
+                0 => (
+                    Distance::LabelleShewchuk,
+                    MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap()),
+                ),
+                1 => (
+                    Distance::DuWang,
+                    MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap()),
+                ),
+                _ => {
+                    let per = (0..mesh.num_triangles())
+                        .map(|t| tensors[mesh.triangle(t)[0]])
+                        .collect();
+                    (
+                        Distance::DuWang,
+                        MetricField::PiecewiseConstant(PiecewiseConstant::new(mesh, per).unwrap()),
+                    )
+                }
+            };
+            // sites off the mesh's edges (a Labelle/Shewchuk site on a jump is refused)
+            let sites: Vec<[f64; 2]> = (0..400)
+                .map(|_| [0.01 + 0.98 * rng(&mut s), 0.01 + 0.98 * rng(&mut s)])
+                .filter(|p| p.iter().all(|x| (x * 4.0).fract() != 0.0))
+                .collect();
+            let d = Diagram::new(distance, Domain::unit(), sites, metric).unwrap();
+            let mut scratch = NearScratch::default();
+            scratch.use_hoods = true;
+            let mut out = Vec::new();
+            for k in 0..3000 {
+                let p = match k % 3 {
+                    0 => [rng(&mut s), rng(&mut s)],
+                    // on a grid line, and on a diagonal edge
+                    1 => [0.25 * (1 + k % 3) as f64, rng(&mut s)],
+                    _ => {
+                        let t = rng(&mut s) * 0.25;
+                        [0.5 + t, 0.25 + t]
+                    }
+                };
+                d.nearest_with(p, &mut scratch, &mut out);
+                assert_eq!(out, d.nearest_sites_brute(p).unwrap(), "case {case} point {p:?}");
+                total += 1;
+            }
+            built += (0..d.sites().len()).filter(|&b| d.neighborhood(b).is_some()).count();
+        }
+        assert!(total == 18_000 && built > 1000, "{built} neighborhoods");
+    }
+}

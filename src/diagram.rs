@@ -6,7 +6,7 @@ use crate::error::{check_finite, InputError};
 use crate::metric::{check_mesh_range, lift2, MetricField, RefLambda, TensorAt, TensorRef};
 use crate::neighborhood::{Neighborhood, Neighborhoods};
 use crate::predicates::forms::{diff, quad};
-use crate::predicates::{distance_sign, gap_sign, gap_sign_shared, radius_sign, Lift, LsFastSite};
+use crate::predicates::{distance_sign, gap_sign, gap_sign_shared, radius_sign, upper_bound, Lift, LsFastSite};
 use crate::site_grid::SiteGrid;
 use std::cmp::Ordering;
 
@@ -145,18 +145,6 @@ struct FastSeen {
     err: f64,
 }
 
-/// An upper bound of a distance from the filter's estimate `d` and error bound `err`
-/// (infinite when either is not finite).
-#[inline(always)]
-fn fast_upper(d: f64, err: f64) -> f64 {
-    let up = (d + err) * (1.0 + 4.0 * crate::arith::UNIT_ROUNDOFF);
-    if up.is_finite() {
-        up.max(0.0)
-    } else {
-        f64::INFINITY
-    }
-}
-
 /// Whether the distance estimated as `d` (error bound `err`) is proven strictly larger
 /// than the one estimated as `bd` (`berr`): `d - bd` rounds once, so its error is at
 /// most `u |d - bd|`, and the sum of the three bounds, multiplied by `1 + 4u`, covers
@@ -195,11 +183,15 @@ fn hood_candidates(
         d: at_b.0,
         err: at_b.1,
     });
-    let (bd, berr, best) = best;
-    let cands = &mut scratch.candidates;
-    cands.clear();
-    cands.push(best);
-    cands.extend(
+    keep_unproven(&mut scratch.candidates, seen, best);
+}
+
+/// Into `out` (cleared first): `best` (its estimate, bound and index), then every site
+/// of `seen` the filter does not prove strictly farther than it.
+fn keep_unproven(out: &mut Vec<usize>, seen: &[FastSeen], (bd, berr, best): (f64, f64, usize)) {
+    out.clear();
+    out.push(best);
+    out.extend(
         seen.iter()
             .filter(|c| c.site != best && !fast_farther(c.d, c.err, bd, berr))
             .map(|c| c.site),
@@ -745,7 +737,7 @@ impl Diagram {
         let holds = |b: usize| {
             let hood = self.neighborhood(b)?;
             let (bd, berr) = fast[b].distance_with_error(p);
-            (fast_upper(bd, berr) <= hood.rho).then_some((b, hood, bd, berr))
+            (upper_bound(bd, berr) <= hood.rho).then_some((b, hood, bd, berr))
         };
         let mut found = self.grid.cell_points(p).iter().find_map(|&b| holds(b as usize));
         if found.is_none() {
@@ -863,7 +855,7 @@ impl Diagram {
                 }
             });
             let radius = best.map_or(f64::INFINITY, |(bd, berr, _)| {
-                crate::site_grid::pruning_radius(fast_upper(bd, berr), lambda_lo)
+                crate::site_grid::pruning_radius(upper_bound(bd, berr), lambda_lo)
             });
             if !radius.is_finite() {
                 // the filter is off (or the bound overflowed): the general search
@@ -876,15 +868,8 @@ impl Diagram {
         }
         // every site outside the rings is farther than the radius, so strictly farther
         // than `best`; of those inside, the filter drops the ones it proves farther
-        let (bd, berr, best) = best.expect("a diagram has at least one site: this is a bug in orphanfree");
-        let out = &mut scratch.candidates;
-        out.clear();
-        out.push(best);
-        out.extend(
-            seen.iter()
-                .filter(|c| c.site != best && !fast_farther(c.d, c.err, bd, berr))
-                .map(|c| c.site),
-        );
+        let best = best.expect("a diagram has at least one site: this is a bug in orphanfree");
+        keep_unproven(&mut scratch.candidates, seen, best);
     }
 
     pub(crate) fn nearest_in_view(&self, view: &View, p: [f64; 2]) -> Vec<usize> {

@@ -524,7 +524,7 @@ mod tests {
     use crate::{Diagram, Distance, Domain, MetricField, Tensor};
     use std::cmp::Ordering;
 
-    fn rng(state: &mut u64) -> f64 {
+    pub(super) fn rng(state: &mut u64) -> f64 {
         *state = state
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);
@@ -716,15 +716,9 @@ mod tests {
 
 #[cfg(test)]
 mod nearest_tests {
+    use super::tests::rng;
     use crate::diagram::NearScratch;
     use crate::{Diagram, Distance, Domain, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor};
-
-    fn rng(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*state >> 11) as f64 / (1u64 << 53) as f64
-    }
 
     /// The nearest-site query through neighborhoods equals the brute-force oracle, for
     /// both distances and every mesh kind, at random points and at points on the mesh's

@@ -106,12 +106,20 @@ impl LsFastSite {
     #[inline(always)]
     pub(crate) fn distance_upper(&self, q: [f64; 2]) -> f64 {
         let (d, err) = self.distance_with_error(q);
-        let up = (d + err) * GROW;
-        if up.is_finite() {
-            up.max(0.0)
-        } else {
-            f64::INFINITY
-        }
+        upper_bound(d, err)
+    }
+}
+
+/// A rigorous upper bound of a value the filter computed as `d` with error bound `err`
+/// ([`LsFastSite::distance_with_error`]): `d + err` rounds once, which `GROW` covers.
+/// Infinite when it is not finite; never negative (a squared distance).
+#[inline(always)]
+pub(crate) fn upper_bound(d: f64, err: f64) -> f64 {
+    let up = (d + err) * GROW;
+    if up.is_finite() {
+        up.max(0.0)
+    } else {
+        f64::INFINITY
     }
 }
 

@@ -24,7 +24,7 @@ mod owned;
 mod test_support;
 
 pub(crate) use dw_owned::DwOwned;
-pub(crate) use ls_fast::{LsFastSegment, LsFastSite, MAX_FAST};
+pub(crate) use ls_fast::{upper_bound, LsFastSegment, LsFastSite, MAX_FAST};
 pub(crate) use owned::{FartherOnSegment, LsOwned};
 
 use crate::arith::{decide, decide_all, decide_staged, Approx, Exact, Scalar, Sign};

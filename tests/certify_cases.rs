@@ -393,3 +393,60 @@ fn mildly_varying_du_wang_fields_on_coarse_meshes_are_certified_only_when_a_dens
         "certified: {linear} piecewise-linear, {constant} piecewise-constant"
     );
 }
+
+/// Regions about `2^-1000` of the domain wide (issue: depth is not a budget): a crossing
+/// Labelle/Shewchuk pair with tensors near `1e300`, `10^7` apart, among four sites near
+/// `±1e308` with tensors near `1e-300`. The pair's regions reach about `1.4e8` from the
+/// origin in a domain `3.4e308` wide. Before root cells were sized to such regions the
+/// certificate was `undecided` at every depth the cell budget allowed; now it finds a
+/// witness within the default depth, off the domain's split lines too, and at every
+/// power-of-two scale of the coordinates.
+#[test]
+fn regions_2_to_the_minus_1000_of_the_domain_get_a_witness_at_the_default_depth() {
+    let d = load("tiny_regions_ls.json");
+    let moved = {
+        // the pair off the split lines (which all pass through the origin)
+        let mut sites = d.sites().to_vec();
+        sites[0] = [3.1e21, 7.3e21];
+        sites[1] = [3.1e21 + 1e7, 7.3e21];
+        Diagram::new(d.distance(), *d.domain(), sites, d.metric().clone()).unwrap()
+    };
+    for (name, d) in [
+        ("as given", d.clone()),
+        ("moved", moved),
+        ("coordinates 2^-1000", with_coordinates_scaled(&d, -1000)),
+    ] {
+        let c = run(&d);
+        assert!(
+            matches!(c.verdict, Verdict::NotStarShaped | Verdict::Orphans),
+            "{name}: {:?} {:?}",
+            c.verdict,
+            c.stats
+        );
+        assert_eq!(c.stats.exhausted, None, "{name}: within the budget");
+        assert!(
+            c.witnesses.iter().any(|w| w.site < 2 || w.competitor < 2),
+            "{name}: {:?}",
+            c.witnesses
+        );
+        assert_evidence_verifies(&d, &c);
+    }
+}
+
+/// Two sites `1e-301` apart with crossing anisotropy, among four whose tensors are
+/// `1e-100`: the pair's regions reach about `1e-50` while the sites' own separation is
+/// `2^-1000`. The root cells are sized to what the pair shares with the sites around
+/// it (not to their separation), and the certificate refutes star-shapedness at the
+/// default depth.
+#[test]
+fn a_near_coincident_crossing_pair_far_below_the_domain_scale_is_refuted() {
+    let d = load("coincident_crossing_ls.json");
+    let c = run(&d);
+    assert!(
+        matches!(c.verdict, Verdict::NotStarShaped | Verdict::Orphans),
+        "{:?}",
+        c.stats
+    );
+    assert_eq!(c.stats.exhausted, None);
+    assert_evidence_verifies(&d, &c);
+}

@@ -98,25 +98,30 @@ impl Enclosures<'_> {
             .copied()
             .min_by(|&a, &b| euclid(a).total_cmp(&euclid(b)))
             .map_or(f64::INFINITY, |s| self.distance_range(s, c, h, local).hi());
-        let mut kept: Vec<Candidate> = Vec::with_capacity(cands.len());
-        kept.extend(
-            cands
-                .iter()
-                .filter(|&&s| self.lower_bound(s, cell) <= u0 || u0.is_nan())
-                .map(|&s| self.candidate(s, c, h, local).0),
-        );
-        let u = kept.iter().map(|k| k.range.hi()).fold(u0, f64::min);
-        kept.retain(|k| k.range.lo() <= u);
+        let mut kept: Vec<(Candidate, f64)> = Vec::with_capacity(cands.len());
+        kept.extend(cands.iter().filter_map(|&s| {
+            let lower = self.lower_bound(s, cell);
+            (lower <= u0 || u0.is_nan()).then(|| (self.candidate(s, c, h, local).0, lower))
+        }));
+        let u = kept.iter().map(|k| k.0.range.hi()).fold(u0, f64::min);
+        // both lower bounds are rigorous: the centred form's is loose on a cell next to
+        // its site, the Euclidean one where the tensor is far from round
+        let mut kept: Vec<Candidate> = kept
+            .into_iter()
+            .filter(|(k, lower)| k.range.lo() <= u && *lower <= u)
+            .map(|(k, _)| k)
+            .collect();
         // sites are distinct, so the order is total and an unstable sort is deterministic
         kept.sort_unstable_by(|a, b| a.range.hi().total_cmp(&b.range.hi()).then(a.site.cmp(&b.site)));
         (kept, u)
     }
 
-    /// A rigorous lower bound of `d_s` on the cell: `lambda_lo` times the squared
-    /// Euclidean distance from the site to the box, every step rounded down (0 when no
-    /// positive `lambda_lo` is known).
+    /// A rigorous lower bound of `d_s` on the cell: `lambda_lo` (the site's own under
+    /// Labelle/Shewchuk) times the squared Euclidean distance from the site to the box,
+    /// every step rounded down (0 when no positive `lambda_lo` is known).
     fn lower_bound(&self, s: usize, cell: &Cell) -> f64 {
-        if self.lambda_lo.is_nan() || self.lambda_lo <= 0.0 {
+        let lambda_lo = self.site_lambda_lo.get(s).copied().unwrap_or(self.lambda_lo);
+        if lambda_lo.is_nan() || lambda_lo <= 0.0 {
             return 0.0;
         }
         let p = self.site(s);
@@ -127,8 +132,9 @@ impl Enclosures<'_> {
             let above = step_down(p[k] - cell.hi[k]);
             below.max(above).max(0.0)
         };
-        let (gx, gy) = (gap(0), gap(1));
-        let e2 = step_down(step_down(gx * gx) + step_down(gy * gy));
-        step_down(self.lambda_lo * e2.max(0.0)).max(0.0)
+        // lambda_lo g^2 as (lambda_lo g) g: a huge eigenvalue bound times a tiny gap
+        // does not underflow on the way
+        let part = |g: f64| step_down(step_down(lambda_lo * g).max(0.0) * g).max(0.0);
+        step_down(part(gap(0)) + part(gap(1))).max(0.0)
     }
 }

@@ -1,6 +1,8 @@
 //! The certificate's cells: closed boxes of the domain, refined into quarters.
 
 use crate::diagram::Diagram;
+use crate::metric::approx_entries;
+use crate::Distance;
 
 /// A closed box `[lo, hi]` at a refinement level (root cells are level 0).
 #[derive(Clone, Copy, Debug)]
@@ -72,10 +74,20 @@ impl Cell {
 /// of cells, never a decision.
 const ROOT_SITES: usize = 4;
 
+/// A root cell holding a site whose region is estimated more than `2^TINY_REGION` times
+/// narrower than the cell ([`Layout::radius_outside`]) is split too, down to that ratio: the
+/// depth limit then counts levels below the region's own scale, not the domain's, so a
+/// region `2^-1000` of the domain wide is refined like any other. Eight levels above
+/// the region keep the refinement's usual start for regions of ordinary sizes (an
+/// adapted mesh of anisotropy `10^4` has regions about `2^7` narrower than its root
+/// cells).
+const TINY_REGION: i32 = 8;
+
 /// The root cells: a grid of about one cell per site, shaped like the domain, whose
-/// cells holding more than [`ROOT_SITES`] sites are split in quarters (recursively, while
-/// `f64` can split them) into root cells of their own, in grid order and each cell's
-/// quarters in [`Cell::split`]'s order.
+/// cells holding more than [`ROOT_SITES`] sites, or a site with a tiny region
+/// ([`TINY_REGION`]), are split in quarters (recursively, while `f64` can split them)
+/// into root cells of their own, in grid order and each cell's quarters in
+/// [`Cell::split`]'s order.
 pub(crate) fn root_cells(diagram: &Diagram) -> Vec<Cell> {
     let (lo, hi) = (diagram.domain().min(), diagram.domain().max());
     let sites = diagram.sites();
@@ -93,7 +105,7 @@ pub(crate) fn root_cells(diagram: &Diagram) -> Vec<Cell> {
     };
     // the sites of each grid cell, by a rounded bucket index: a site placed in a
     // neighbouring cell only changes where the grid is split, never what is decided
-    let mut buckets: Vec<Vec<[f64; 2]>> = vec![Vec::new(); nx * ny];
+    let mut buckets: Vec<Vec<usize>> = vec![Vec::new(); nx * ny];
     let index = |x: f64, k: usize, m: usize| -> usize {
         let t = ((x - lo[k]) / (hi[k] - lo[k]) * m as f64).floor();
         if t.is_nan() || t < 0.0 {
@@ -102,9 +114,17 @@ pub(crate) fn root_cells(diagram: &Diagram) -> Vec<Cell> {
             (t as usize).min(m - 1)
         }
     };
-    for p in sites {
-        buckets[index(p[1], 1, ny) * nx + index(p[0], 0, nx)].push(*p);
+    let bucket_of: Vec<(usize, usize)> = sites.iter().map(|p| (index(p[0], 0, nx), index(p[1], 1, ny))).collect();
+    for (v, &(i, j)) in bucket_of.iter().enumerate() {
+        buckets[j * nx + i].push(v);
     }
+    let layout = Layout {
+        diagram,
+        buckets: &buckets,
+        bucket_of: &bucket_of,
+        nx,
+        ny,
+    };
     let mut cells = Vec::with_capacity(nx * ny);
     for j in 0..ny {
         for i in 0..nx {
@@ -113,29 +133,165 @@ pub(crate) fn root_cells(diagram: &Diagram) -> Vec<Cell> {
                 hi: [line(0, i + 1, nx), line(1, j + 1, ny)],
                 depth: 0,
             };
-            split_dense(cell, &buckets[j * nx + i], &mut cells);
+            layout.split(cell, &buckets[j * nx + i], &mut cells);
         }
     }
     cells
 }
 
-/// Pushes `cell` as a root cell, or its quarters' root cells when it holds more than
-/// [`ROOT_SITES`] of `sites` and `f64` splits it (its centre strictly inside).
-fn split_dense(cell: Cell, sites: &[[f64; 2]], out: &mut Vec<Cell>) {
-    if sites.len() <= ROOT_SITES || !cell.splittable() {
-        out.push(cell);
-        return;
+/// What the root layout needs: the sites and the grid's buckets.
+struct Layout<'a> {
+    diagram: &'a Diagram,
+    /// The sites of each grid cell.
+    buckets: &'a [Vec<usize>],
+    /// Each site's grid cell `(i, j)`.
+    bucket_of: &'a [(usize, usize)],
+    nx: usize,
+    ny: usize,
+}
+
+impl Layout<'_> {
+    /// Whether a cell holding `sites` is too coarse for a tiny region ([`TINY_REGION`]).
+    fn tiny(&self, cell: &Cell, sites: &[usize]) -> bool {
+        let side = (cell.hi[0] - cell.lo[0]).min(cell.hi[1] - cell.lo[1]);
+        sites.iter().any(|&v| {
+            let r = self.radius_outside(cell, v);
+            r > 0.0 && crate::scaling::mul_pow2(r, TINY_REGION) < side
+        })
     }
-    for mut quarter in cell.split() {
-        quarter.depth = 0;
-        let inside: Vec<[f64; 2]> = sites
+
+    /// [`region_radius`] of site `v` against the competitors of its 3 x 3 grid cells
+    /// that lie outside `cell`: sites in the cell itself are refined together, whatever
+    /// their regions among themselves (near-coincident sites have tiny regions at their
+    /// own scale but reach as far as the sites around them allow), and the root cell
+    /// should be about the size of what they share.
+    fn radius_outside(&self, cell: &Cell, v: usize) -> f64 {
+        let (i, j) = self.bucket_of[v];
+        let points = self.diagram.sites();
+        let outside = |w: &usize| {
+            let p = points[*w];
+            !(0..2).all(|k| cell.lo[k] <= p[k] && p[k] <= cell.hi[k])
+        };
+        let near = (j.saturating_sub(1)..(j + 2).min(self.ny))
+            .flat_map(|jj| (i.saturating_sub(1)..(i + 2).min(self.nx)).map(move |ii| jj * self.nx + ii))
+            .flat_map(|b| self.buckets[b].iter().copied())
+            .filter(outside);
+        region_radius(self.diagram, v, near)
+    }
+
+    /// Pushes `cell` as a root cell, or its quarters' root cells when it is too coarse
+    /// for its `sites` and `f64` splits it (its centre strictly inside). Quarters of a
+    /// dense cell start at depth 0; quarters split off around a tiny region keep counting
+    /// levels (they are where the refinement would have been anyway) unless they hold
+    /// sites, so that only the cells around the tiny region, and around other sites, get
+    /// the full depth.
+    fn split(&self, mut cell: Cell, sites: &[usize], out: &mut Vec<Cell>) {
+        let dense = sites.len() > ROOT_SITES;
+        if !cell.splittable() || !(dense || self.tiny(&cell, sites)) {
+            if !sites.is_empty() {
+                cell.depth = 0;
+            }
+            out.push(cell);
+            return;
+        }
+        let points = self.diagram.sites();
+        for mut quarter in cell.split() {
+            if dense {
+                quarter.depth = 0;
+            }
+            let inside: Vec<usize> = sites
+                .iter()
+                .copied()
+                .filter(|&v| {
+                    // half-open quarters, closed on the cell's own upper sides
+                    let p = points[v];
+                    (0..2).all(|k| quarter.lo[k] <= p[k] && (p[k] < quarter.hi[k] || quarter.hi[k] == cell.hi[k]))
+                })
+                .collect();
+            self.split(quarter, &inside, out);
+        }
+    }
+}
+
+/// An estimate of how far site `v`'s region reaches at least, under Labelle/Shewchuk:
+/// `sqrt(min_w d_w(v) / tr M_v)` over the competitors `w` in `near` (a competitor's
+/// distance at `v` bounds how far `v`'s distance may grow before `w` takes over, and
+/// `tr M_v` bounds `v`'s largest eigenvalue). In plain `f64` with the offsets
+/// normalised, so that it neither overflows nor underflows on coordinates near the ends
+/// of the range; 0 (no estimate) when it is not a positive finite number, and under
+/// Du/Wang, where every distance at a point uses the point's tensor, so that regions are
+/// tiny only around near-coincident sites, which [`ROOT_SITES`] keeps together. It
+/// chooses root cells only.
+fn region_radius(diagram: &Diagram, v: usize, near: impl Iterator<Item = usize>) -> f64 {
+    if diagram.distance() != Distance::LabelleShewchuk {
+        return 0.0;
+    }
+    let entries = |s: usize| approx_entries(&diagram.site_tensor(s).source);
+    let own = entries(v);
+    let trace = own[0] + own[2];
+    let p = diagram.sites()[v];
+    let mut best = f64::INFINITY;
+    for w in near.filter(|&w| w != v) {
+        let q = diagram.sites()[w];
+        let [a, b, c] = entries(w);
+        let d = [p[0] - q[0], p[1] - q[1]];
+        let scale = d[0].abs().max(d[1].abs());
+        let u = d.map(|x| x / scale);
+        // d_w(v) = scale^2 (u^T M u), so the radius is scale sqrt(u^T M u / tr)
+        let form = a * u[0] * u[0] + 2.0 * b * u[0] * u[1] + c * u[1] * u[1];
+        let r = scale * (form.sqrt() / trace.sqrt());
+        if r < best {
+            best = r;
+        }
+    }
+    if best.is_finite() && best > 0.0 {
+        best
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Domain, MetricField, Tensor};
+
+    fn per_site(sites: Vec<[f64; 2]>, tensors: Vec<Tensor>, half: f64) -> Diagram {
+        let domain = Domain::new([-half, -half], [half, half]).unwrap();
+        Diagram::new(Distance::LabelleShewchuk, domain, sites, MetricField::PerSite(tensors)).unwrap()
+    }
+
+    #[test]
+    fn root_cells_shrink_around_a_tiny_region_and_only_there() {
+        let t = |a: f64, c: f64| Tensor::new(a, 0.0, c).unwrap();
+        let far = vec![[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]];
+        // ordinary regions: the plain grid of about one cell per site
+        let plain = per_site(far.clone(), vec![t(1.0, 1.0); 4], 1.7);
+        assert_eq!(root_cells(&plain).len(), 4);
+        // a site whose tensor is 2^60 times larger: its region is about 2^-30 as wide
+        let mut sites = far;
+        sites.push([0.3, 0.2]);
+        let mut tensors = vec![t(1.0, 1.0); 4];
+        tensors.push(t(2f64.powi(60), 2f64.powi(60)));
+        let tiny = per_site(sites, tensors, 1.7);
+        let roots = root_cells(&tiny);
+        let side = |c: &Cell| (c.hi[0] - c.lo[0]).min(c.hi[1] - c.lo[1]);
+        let around = roots
             .iter()
-            .filter(|p| {
-                // half-open quarters, closed on the cell's own upper sides
-                (0..2).all(|k| quarter.lo[k] <= p[k] && (p[k] < quarter.hi[k] || quarter.hi[k] == cell.hi[k]))
-            })
-            .copied()
-            .collect();
-        split_dense(quarter, &inside, out);
+            .filter(|c| (0..2).all(|k| c.lo[k] <= [0.3, 0.2][k] && [0.3, 0.2][k] <= c.hi[k]))
+            .map(side)
+            .fold(f64::INFINITY, f64::min);
+        // about 2^-30 times TINY_REGION's 2^8 (not the domain's 3.4 / 2)
+        assert!(around < 2f64.powi(-20) && around > 2f64.powi(-26), "{around:e}");
+        // the roots still tile the domain: their areas add up (each split is exact)
+        let area: f64 = roots.iter().map(|c| (c.hi[0] - c.lo[0]) * (c.hi[1] - c.lo[1])).sum();
+        assert!((area - 3.4 * 3.4).abs() < 1e-9, "{area}");
+        // the cells split off around it keep counting levels, the one holding the site
+        // starts again at 0
+        assert!(roots.iter().any(|c| c.depth > 15));
+        assert!(roots
+            .iter()
+            .filter(|c| (0..2).all(|k| c.lo[k] <= [0.3, 0.2][k] && [0.3, 0.2][k] <= c.hi[k]))
+            .all(|c| c.depth == 0));
     }
 }

@@ -233,13 +233,22 @@ pub(crate) fn certify_work<'a>(
 }
 
 /// The depths the second pass tries, shallow first: an orphan proven at a shallow depth
-/// settles the verdict, and the deeper passes (each about four times the work of the one
-/// before along the bisectors) run only while none is.
+/// settles the verdict, and the deeper passes run only while none is. A pass goes
+/// [`ORPHAN_DEPTH_STEP`] levels deeper than the one before, or a quarter deeper once that
+/// is more: where the work per level is constant (regions far smaller than the domain,
+/// refined along a single path) the passes then cost a bounded multiple of the last
+/// one, not a multiple of the depth, and where it doubles per level (along bisectors) a
+/// quarter deeper is what the last pass already paid for.
 const ORPHAN_DEPTH_STEP: u32 = 5;
+
+/// The depth of the second pass after one to `depth` ([`ORPHAN_DEPTH_STEP`]).
+fn next_orphan_depth(depth: u32, max_depth: u32) -> u32 {
+    depth.saturating_add(ORPHAN_DEPTH_STEP.max(depth / 4)).min(max_depth)
+}
 
 /// The second pass: keeps the leaves of the suspect sites (`run.record`) and looks for
 /// cut-off pieces of their regions; proven orphans change the verdict to `Orphans`. It
-/// deepens by [`ORPHAN_DEPTH_STEP`] levels up to the first pass's depth limit and stops
+/// deepens ([`next_orphan_depth`]) up to the first pass's depth limit and stops
 /// at the first depth where some orphan is proven: the verdict is then settled, and the
 /// orphans listed are those that depth separates.
 fn find_orphans(run: &mut Run<'_>, roots: &[Cell], suspects: &HashSet<usize>, certificate: &mut Certificate) {
@@ -264,7 +273,7 @@ fn find_orphans(run: &mut Run<'_>, roots: &[Cell], suspects: &HashSet<usize>, ce
         if !certificate.orphans.is_empty() || depth >= max_depth {
             break;
         }
-        depth = (depth + ORPHAN_DEPTH_STEP).min(max_depth);
+        depth = next_orphan_depth(depth, max_depth);
     }
     run.max_depth = max_depth;
     if !certificate.orphans.is_empty() {

@@ -3,7 +3,7 @@
 
 use super::cell::Cell;
 use super::linear::{LinearModel, Local};
-use crate::arith::Interval;
+use crate::arith::{Interval, Scalar};
 use crate::diagram::{Diagram, Distance};
 use crate::metric::{MetricField, ScaledTensor, TensorSource};
 
@@ -33,6 +33,23 @@ impl Model {
             }
         }
     }
+}
+
+/// A rigorous lower bound of the smallest eigenvalue of the positive definite tensors
+/// `[a, b, c]` enclosed by `t`: `lambda_min = det / lambda_max >= det / trace`, computed
+/// as `(a / trace) c - (b / trace) b` so that it does not overflow for huge entries, and
+/// rounded outwards (0 when the enclosure does not bound it away from 0).
+fn lambda_min_lower(t: &[Interval; 3]) -> f64 {
+    let trace = t[0].add(&t[2]);
+    // a NaN end fails the comparison too
+    if trace.lo().is_nan() || trace.lo() <= 0.0 {
+        return 0.0;
+    }
+    let bound = t[0]
+        .div_positive(&trace)
+        .mul(&t[2])
+        .sub(&t[1].div_positive(&trace).mul(&t[1]));
+    bound.lo().max(0.0)
 }
 
 /// `n / den` as intervals.
@@ -109,6 +126,10 @@ pub(crate) struct Enclosures<'a> {
     pub model: Model,
     /// A rigorous lower bound of `lambda_min` over every tensor the distances use.
     pub lambda_lo: f64,
+    /// Per site, a rigorous lower bound of `lambda_min` of the tensor its distance uses
+    /// (Labelle/Shewchuk: the site's own, at least `lambda_lo`); empty under Du/Wang,
+    /// where every distance at a point uses the point's tensor.
+    pub site_lambda_lo: Vec<f64>,
     /// Sites with the same class have the same (plain, input) tensor.
     pub tensor_class: Vec<TensorClass>,
 }
@@ -120,10 +141,16 @@ impl<'a> Enclosures<'a> {
             Distance::LabelleShewchuk => diagram.site_lambda_lo(),
             Distance::DuWang => diagram.field_eigenvalue_bounds().0,
         };
+        let model = model(diagram);
+        let site_lambda_lo = match &model {
+            Model::PerSite(ts) => ts.iter().map(|t| lambda_min_lower(t).max(lambda_lo)).collect(),
+            _ => Vec::new(),
+        };
         Enclosures {
             diagram,
-            model: model(diagram),
+            model,
             lambda_lo,
+            site_lambda_lo,
             tensor_class: tensor_classes(diagram),
         }
     }

@@ -193,7 +193,9 @@ impl Run<'_> {
                 break;
             }
             out.cells += 1;
-            out.deepest = out.deepest.max(cell.depth);
+            // cells split off around a tiny region count the levels above it, which the
+            // depth limit bounds but which were not refined: the deepest refined level
+            out.deepest = out.deepest.max(cell.depth.min(self.max_depth));
             let (c, h) = cell.centre();
             let local = root_local.take().unwrap_or_else(|| self.enc.local(&cell, c, h));
             let (kept, u) = self.enc.cell_candidates(&cands, &cell, &local);

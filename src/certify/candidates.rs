@@ -98,19 +98,20 @@ impl Enclosures<'_> {
             .copied()
             .min_by(|&a, &b| euclid(a).total_cmp(&euclid(b)))
             .map_or(f64::INFINITY, |s| self.distance_range(s, c, h, local).hi());
-        let mut kept: Vec<(Candidate, f64)> = Vec::with_capacity(cands.len());
-        kept.extend(cands.iter().filter_map(|&s| {
-            let lower = self.lower_bound(s, cell);
-            (lower <= u0 || u0.is_nan()).then(|| (self.candidate(s, c, h, local).0, lower))
-        }));
-        let u = kept.iter().map(|k| k.0.range.hi()).fold(u0, f64::min);
+        let mut kept: Vec<Candidate> = Vec::with_capacity(cands.len());
+        let mut lower: Vec<f64> = Vec::with_capacity(cands.len());
+        for &s in cands {
+            let l = self.lower_bound(s, cell);
+            if l <= u0 || u0.is_nan() {
+                kept.push(self.candidate(s, c, h, local).0);
+                lower.push(l);
+            }
+        }
+        let u = kept.iter().map(|k| k.range.hi()).fold(u0, f64::min);
         // both lower bounds are rigorous: the centred form's is loose on a cell next to
         // its site, the Euclidean one where the tensor is far from round
-        let mut kept: Vec<Candidate> = kept
-            .into_iter()
-            .filter(|(k, lower)| k.range.lo() <= u && *lower <= u)
-            .map(|(k, _)| k)
-            .collect();
+        let mut below = lower.iter().map(|&l| l <= u);
+        kept.retain(|k| below.next().unwrap_or(true) && k.range.lo() <= u);
         // sites are distinct, so the order is total and an unstable sort is deterministic
         kept.sort_unstable_by(|a, b| a.range.hi().total_cmp(&b.range.hi()).then(a.site.cmp(&b.site)));
         (kept, u)

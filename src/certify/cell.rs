@@ -118,8 +118,16 @@ pub(crate) fn root_cells(diagram: &Diagram) -> Vec<Cell> {
     for (v, &(i, j)) in bucket_of.iter().enumerate() {
         buckets[j * nx + i].push(v);
     }
+    // the site tensors in plain f64, once (Labelle/Shewchuk only: see region_radius)
+    let entries: Vec<[f64; 3]> = match diagram.distance() {
+        Distance::LabelleShewchuk => (0..sites.len())
+            .map(|v| approx_entries(&diagram.site_tensor(v).source))
+            .collect(),
+        Distance::DuWang => Vec::new(),
+    };
     let layout = Layout {
         diagram,
+        entries: &entries,
         buckets: &buckets,
         bucket_of: &bucket_of,
         nx,
@@ -142,6 +150,8 @@ pub(crate) fn root_cells(diagram: &Diagram) -> Vec<Cell> {
 /// What the root layout needs: the sites and the grid's buckets.
 struct Layout<'a> {
     diagram: &'a Diagram,
+    /// Each site's tensor in plain `f64` (Labelle/Shewchuk; empty under Du/Wang).
+    entries: &'a [[f64; 3]],
     /// The sites of each grid cell.
     buckets: &'a [Vec<usize>],
     /// Each site's grid cell `(i, j)`.
@@ -176,7 +186,7 @@ impl Layout<'_> {
             .flat_map(|jj| (i.saturating_sub(1)..(i + 2).min(self.nx)).map(move |ii| jj * self.nx + ii))
             .flat_map(|b| self.buckets[b].iter().copied())
             .filter(outside);
-        region_radius(self.diagram, v, near)
+        region_radius(self.diagram.sites(), self.entries, v, near)
     }
 
     /// Pushes `cell` as a root cell, or its quarters' root cells when it is too coarse
@@ -213,27 +223,26 @@ impl Layout<'_> {
     }
 }
 
-/// An estimate of how far site `v`'s region reaches at least, under Labelle/Shewchuk:
-/// `sqrt(min_w d_w(v) / tr M_v)` over the competitors `w` in `near` (a competitor's
+/// An estimate of how far site `v`'s region reaches at least, under Labelle/Shewchuk
+/// (`entries`: the site tensors): `sqrt(min_w d_w(v) / tr M_v)` over the competitors `w`
+/// in `near` (a competitor's
 /// distance at `v` bounds how far `v`'s distance may grow before `w` takes over, and
 /// `tr M_v` bounds `v`'s largest eigenvalue). In plain `f64` with the offsets
 /// normalised, so that it neither overflows nor underflows on coordinates near the ends
 /// of the range; 0 (no estimate) when it is not a positive finite number, and under
-/// Du/Wang, where every distance at a point uses the point's tensor, so that regions are
+/// Du/Wang (no `entries`), where every distance at a point uses the point's tensor, so that regions are
 /// tiny only around near-coincident sites, which [`ROOT_SITES`] keeps together. It
 /// chooses root cells only.
-fn region_radius(diagram: &Diagram, v: usize, near: impl Iterator<Item = usize>) -> f64 {
-    if diagram.distance() != Distance::LabelleShewchuk {
+fn region_radius(sites: &[[f64; 2]], entries: &[[f64; 3]], v: usize, near: impl Iterator<Item = usize>) -> f64 {
+    let Some(own) = entries.get(v) else {
         return 0.0;
-    }
-    let entries = |s: usize| approx_entries(&diagram.site_tensor(s).source);
-    let own = entries(v);
+    };
     let trace = own[0] + own[2];
-    let p = diagram.sites()[v];
+    let p = sites[v];
     let mut best = f64::INFINITY;
     for w in near.filter(|&w| w != v) {
-        let q = diagram.sites()[w];
-        let [a, b, c] = entries(w);
+        let q = sites[w];
+        let [a, b, c] = entries[w];
         let d = [p[0] - q[0], p[1] - q[1]];
         let scale = d[0].abs().max(d[1].abs());
         let u = d.map(|x| x / scale);

@@ -3,8 +3,8 @@
 //! all of them as seeds. What changes in the guarantees is documented on
 //! [`NetBuilder::boundary`].
 
+use super::area::metric_balls;
 use super::farthest::Farthest;
-use super::greedy::metric_balls;
 use super::sides::SideNets;
 use super::{Net, NetBuilder, NetError, StopAt};
 use crate::diagram::check_distinct;

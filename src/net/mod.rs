@@ -33,6 +33,7 @@
 //! Every verdict here (packing, the theorem) is decided with exact predicates; every
 //! bound is rounded outward. Approximate `f64` values only guide the construction.
 
+mod area;
 mod boundary;
 mod check;
 mod farthest;

@@ -186,6 +186,14 @@ pub fn decide(fast: impl FnOnce() -> Approx, exact: impl FnOnce() -> Exact) -> S
 /// at least one filter sign is uncertain; it then supplies the uncertain signs. Each
 /// sign is counted under the stage that decided it.
 pub fn decide_all<const N: usize>(fast: impl FnOnce() -> [Approx; N], exact: impl FnOnce() -> [Exact; N]) -> [Sign; N] {
+    decide_all_traced(fast, exact).0
+}
+
+/// [`decide_all`], with how many of the signs the exact stage supplied.
+pub fn decide_all_traced<const N: usize>(
+    fast: impl FnOnce() -> [Approx; N],
+    exact: impl FnOnce() -> [Exact; N],
+) -> ([Sign; N], usize) {
     let exact_only = EXACT_ONLY.with(|e| e.get());
     let certain: [Option<Sign>; N] = if exact_only {
         [None; N]
@@ -200,12 +208,12 @@ pub fn decide_all<const N: usize>(fast: impl FnOnce() -> [Approx; N], exact: imp
         c.set(s)
     });
     if uncertain == 0 {
-        return certain.map(|s| s.expect("checked above"));
+        return (certain.map(|s| s.expect("checked above")), 0);
     }
     let exact = exact();
     let mut out = [Sign::Zero; N];
     for i in 0..N {
         out[i] = certain[i].unwrap_or_else(|| exact[i].sign());
     }
-    out
+    (out, uncertain as usize)
 }

@@ -14,8 +14,8 @@ mod plain;
 
 pub use approx::{Approx, MIN_PRODUCT_PERMANENT, UNIT_ROUNDOFF};
 pub use cascade::{
-    decide, decide_all, decide_staged, decide_traced, filter_sign, is_exact_only, reset_stage_counts, stage_counts,
-    with_exact_only, with_exact_only_if, Stage, StageCounts,
+    decide, decide_all, decide_all_traced, decide_staged, decide_traced, filter_sign, is_exact_only,
+    reset_stage_counts, stage_counts, with_exact_only, with_exact_only_if, Stage, StageCounts,
 };
 pub use exact::{round_down, round_up, Exact};
 pub use interval::Interval;

@@ -2,21 +2,26 @@
 //! orientation sign, which the mesh needs to validate its triangles; it lives in
 //! `metric` and is this module's [`orientation`] and [`side_of_line`].)
 //!
-//! Every function here returns a [`Sign`] or an enum named for the answer, computed
-//! through [`crate::arith::decide`] / [`crate::arith::decide_all`]: the polynomial of
-//! [`forms`] is evaluated with the `f64` filter and, only if that cannot certify the
-//! sign, exactly. Inputs are `f64` values exactly as given (every finite `f64` is a
+//! Every function here returns a [`Sign`] or an enum named for the answer. Each
+//! predicate is one form (a struct of its inputs implementing `filtered::Form`, whose
+//! `eval` writes the polynomials of [`forms`] once for any [`Lift`] scalar), decided by
+//! one call of the filtered-predicate wrapper: the static filter where there is one, the
+//! `f64` filter, and exact arithmetic only for the signs the filter could not certify.
+//! The wrapper counts each decision per predicate and stage ([`predicate_counts`]). Inputs are `f64` values exactly as given (every finite `f64` is a
 //! dyadic rational), plus tensors described by where they come from
 //! ([`TensorAt`], [`AlongTensor`]), so the exact stage recomputes every derived
 //! quantity from the inputs. Constructed points are never inputs.
 
 mod edge_cover;
+mod filtered;
 #[doc(hidden)]
 pub mod forms;
 #[doc(hidden)]
 pub mod static_filter;
 
 pub use edge_cover::{edge_cover, EdgeCover};
+use filtered::{param, sign, signs, Form};
+pub use filtered::{predicate_counts, Predicate, PredicateCounts};
 mod dw_owned;
 mod ls_fast;
 mod owned;
@@ -27,7 +32,7 @@ pub(crate) use dw_owned::DwOwned;
 pub(crate) use ls_fast::{upper_bound, LsFastSegment, LsFastSite, MAX_FAST};
 pub(crate) use owned::{FartherOnSegment, LsOwned};
 
-use crate::arith::{decide, decide_all, decide_staged, Approx, Exact, Scalar, Sign};
+use crate::arith::{Approx, Exact, Scalar, Sign};
 use crate::metric::{interpolate, lift2, ScaledTensor, Tensor, TensorAt, TensorSource};
 use forms::{dw_along, edge_side_along, gap_per_site, gap_shared, ls_along, Param, Quadratic};
 use std::cmp::Ordering;
@@ -36,8 +41,15 @@ use std::cmp::Ordering;
 pub trait Lift: Scalar {
     /// The tensor as an expression in `Self` (cached for the filter, recomputed exactly).
     fn tensor(t: &TensorAt) -> ScaledTensor<Self>;
+    /// `f` of [`Lift::tensor`], without copying the filter's cached value.
+    fn with_tensor<R>(t: &TensorAt, f: impl FnOnce(&ScaledTensor<Self>) -> R) -> R {
+        f(&Self::tensor(t))
+    }
     /// `[n0, n1]` of a tensor `n0 + t n1` along a segment.
     fn along(t: &AlongTensor) -> [[Self; 3]; 2];
+    /// A rational input (a parameter): exact in [`Exact`]; in [`Approx`] its nearest
+    /// `f64`, which [`filtered`] never evaluates ([`filtered::Form::filtered`]).
+    fn rational(r: &rug::Rational) -> Self;
 }
 
 impl Lift for Approx {
@@ -45,9 +57,16 @@ impl Lift for Approx {
     fn tensor(t: &TensorAt) -> ScaledTensor<Self> {
         t.fast.clone()
     }
+    #[inline(always)]
+    fn with_tensor<R>(t: &TensorAt, f: impl FnOnce(&ScaledTensor<Self>) -> R) -> R {
+        f(&t.fast)
+    }
     #[inline]
     fn along(t: &AlongTensor) -> [[Self; 3]; 2] {
         t.fast
+    }
+    fn rational(r: &rug::Rational) -> Self {
+        Approx::from_f64(r.to_f64())
     }
 }
 
@@ -57,6 +76,9 @@ impl Lift for Exact {
     }
     fn along(t: &AlongTensor) -> [[Self; 3]; 2] {
         t.source.lift()
+    }
+    fn rational(r: &rug::Rational) -> Self {
+        Exact(r.clone())
     }
 }
 
@@ -125,62 +147,132 @@ impl AlongTensor {
 /// is strictly closer.
 #[inline]
 pub fn gap_sign(p: [f64; 2], v: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> Sign {
+    sign(&Gap { p, v, tv, w, tw })
+}
+
+/// [`gap_sign`]'s form.
+struct Gap<'a> {
+    p: [f64; 2],
+    v: [f64; 2],
+    tv: &'a TensorAt,
+    w: [f64; 2],
+    tw: &'a TensorAt,
+}
+
+impl Form<1> for Gap<'_> {
+    const PREDICATE: Predicate = Predicate::Gap;
+    const STATIC: bool = true;
     #[inline(always)]
-    fn eval<T: Scalar>(p: [f64; 2], v: [f64; 2], tv: &ScaledTensor<T>, w: [f64; 2], tw: &ScaledTensor<T>) -> T {
-        gap_per_site(&lift2(p), &lift2(v), tv, &lift2(w), tw)
+    fn eval<T: Lift>(&self) -> [T; 1] {
+        T::with_tensor(self.tv, |tv| {
+            T::with_tensor(self.tw, |tw| {
+                [gap_per_site(&lift2(self.p), &lift2(self.v), tv, &lift2(self.w), tw)]
+            })
+        })
     }
-    let static_stage = || match (&tv.source, tv.static_magnitude, &tw.source, tw.static_magnitude) {
-        (TensorSource::Plain(a), Some(ma), TensorSource::Plain(b), Some(mb)) => {
-            static_filter::gap_per_site(p, v, a, ma, w, b, mb)
+    #[inline(always)]
+    fn static_sign(&self) -> Option<Sign> {
+        let (tv, tw) = (self.tv, self.tw);
+        match (&tv.source, tv.static_magnitude, &tw.source, tw.static_magnitude) {
+            (TensorSource::Plain(a), Some(ma), TensorSource::Plain(b), Some(mb)) => {
+                static_filter::gap_per_site(self.p, self.v, a, ma, self.w, b, mb)
+            }
+            _ => None,
         }
-        _ => None,
-    };
-    let fast = || eval(p, v, &tv.fast, w, &tw.fast);
-    decide_staged(static_stage, fast, || eval::<Exact>(p, v, &tv.exact(), w, &tw.exact())).0
+    }
 }
 
 /// The sign of `g_vw(p)` when both distances use the tensor `t` (Du/Wang: the metric
 /// at `p`). Same convention as [`gap_sign`].
 #[inline]
 pub fn gap_sign_shared(p: [f64; 2], v: [f64; 2], w: [f64; 2], t: &TensorAt) -> Sign {
+    sign(&GapShared { p, v, w, t })
+}
+
+/// [`gap_sign_shared`]'s form.
+struct GapShared<'a> {
+    p: [f64; 2],
+    v: [f64; 2],
+    w: [f64; 2],
+    t: &'a TensorAt,
+}
+
+impl Form<1> for GapShared<'_> {
+    const PREDICATE: Predicate = Predicate::GapShared;
+    const STATIC: bool = true;
     #[inline(always)]
-    fn eval<T: Scalar>(p: [f64; 2], v: [f64; 2], w: [f64; 2], t: &ScaledTensor<T>) -> T {
-        gap_shared(&lift2(p), &lift2(v), &lift2(w), t)
+    fn eval<T: Lift>(&self) -> [T; 1] {
+        T::with_tensor(self.t, |t| {
+            [gap_shared(&lift2(self.p), &lift2(self.v), &lift2(self.w), t)]
+        })
     }
-    let static_stage = || match (&t.source, t.static_magnitude) {
-        (TensorSource::Plain(a), Some(m)) => static_filter::gap_shared(p, v, w, a, m),
-        _ => None,
-    };
-    decide_staged(
-        static_stage,
-        || eval(p, v, w, &t.fast),
-        || eval::<Exact>(p, v, w, &t.exact()),
-    )
-    .0
+    #[inline(always)]
+    fn static_sign(&self) -> Option<Sign> {
+        match (&self.t.source, self.t.static_magnitude) {
+            (TensorSource::Plain(a), Some(m)) => static_filter::gap_shared(self.p, self.v, self.w, a, m),
+            _ => None,
+        }
+    }
 }
 
 /// The sign of `d_v(p) - r2`: the squared distance from site `v` to `p` under tensor
 /// `t` against a squared radius `r2` (an `f64` taken exactly). `Zero` on the circle.
 #[inline]
 pub fn distance_sign(p: [f64; 2], v: [f64; 2], t: &TensorAt, r2: f64) -> Sign {
-    fn eval<T: Lift>(p: [f64; 2], v: [f64; 2], t: &TensorAt, r2: f64) -> T {
-        let s = T::tensor(t);
-        let [dx, dy] = forms::diff(&lift2(p), &lift2(v));
-        forms::quad(&s.n, &dx, &dy).sub(&forms::times_den(T::from_f64(r2), &s.den))
+    sign(&AgainstRadius {
+        p,
+        v,
+        t,
+        r: r2,
+        squared: true,
+    })
+}
+
+/// [`distance_sign`]'s and [`radius_sign`]'s form: `d_v(p) - r2`, with `r2 = r` or
+/// `r2 = r^2` formed exactly.
+struct AgainstRadius<'a> {
+    p: [f64; 2],
+    v: [f64; 2],
+    t: &'a TensorAt,
+    r: f64,
+    squared: bool,
+}
+
+impl Form<1> for AgainstRadius<'_> {
+    const PREDICATE: Predicate = Predicate::Distance;
+    #[inline(always)]
+    fn eval<T: Lift>(&self) -> [T; 1] {
+        T::with_tensor(self.t, |s| {
+            let [dx, dy] = forms::diff(&lift2(self.p), &lift2(self.v));
+            let r = T::from_f64(self.r);
+            let r2 = if self.squared { r } else { r.square() };
+            [forms::quad(&s.n, &dx, &dy).sub(&forms::times_den(r2, &s.den))]
+        })
     }
-    decide(|| eval::<Approx>(p, v, t, r2), || eval::<Exact>(p, v, t, r2))
 }
 
 /// The sign of `d_v(p) - r^2` for a radius `r` (the square is formed exactly, inside
 /// the polynomial): compares the distance `D = sqrt(d)` with `r` without rounding.
 #[inline]
 pub fn radius_sign(p: [f64; 2], v: [f64; 2], t: &TensorAt, r: f64) -> Sign {
-    fn eval<T: Lift>(p: [f64; 2], v: [f64; 2], t: &TensorAt, r: f64) -> T {
-        let s = T::tensor(t);
-        let [dx, dy] = forms::diff(&lift2(p), &lift2(v));
-        forms::quad(&s.n, &dx, &dy).sub(&forms::times_den(T::from_f64(r).square(), &s.den))
+    sign(&Radius(AgainstRadius {
+        p,
+        v,
+        t,
+        r,
+        squared: false,
+    }))
+}
+
+/// [`radius_sign`]'s form (counted apart from [`distance_sign`]'s).
+struct Radius<'a>(AgainstRadius<'a>);
+
+impl Form<1> for Radius<'_> {
+    const PREDICATE: Predicate = Predicate::Radius;
+    #[inline(always)]
+    fn eval<T: Lift>(&self) -> [T; 1] {
+        self.0.eval()
     }
-    decide(|| eval::<Approx>(p, v, t, r), || eval::<Exact>(p, v, t, r))
 }
 
 /// Whether `g_vw` stays nonnegative along a closed parameter interval.
@@ -256,13 +348,25 @@ impl ParamSource {
 
 /// Compares two parameters along `[v, q]` exactly.
 pub fn compare_params(v: [f64; 2], q: [f64; 2], s: &ParamSource, r: &ParamSource) -> Ordering {
-    fn eval<T: Scalar>(v: [f64; 2], q: [f64; 2], s: &ParamSource, r: &ParamSource) -> T {
-        let (v, q) = (lift2::<T>(v), lift2::<T>(q));
-        let a = s.eval(&v, &q);
-        let b = r.eval(&v, &q);
-        a.num.mul(&b.den).sub(&b.num.mul(&a.den))
+    sign(&CompareParams { v, q, s, r }).as_ordering()
+}
+
+/// [`compare_params`]'s form.
+struct CompareParams<'a> {
+    v: [f64; 2],
+    q: [f64; 2],
+    s: &'a ParamSource,
+    r: &'a ParamSource,
+}
+
+impl Form<1> for CompareParams<'_> {
+    const PREDICATE: Predicate = Predicate::CompareParams;
+    fn eval<T: Lift>(&self) -> [T; 1] {
+        let (v, q) = (lift2::<T>(self.v), lift2::<T>(self.q));
+        let a = self.s.eval(&v, &q);
+        let b = self.r.eval(&v, &q);
+        [a.num.mul(&b.den).sub(&b.num.mul(&a.den))]
     }
-    decide(|| eval::<Approx>(v, q, s, r), || eval::<Exact>(v, q, s, r)).as_ordering()
 }
 
 /// The part of `[v, q]` inside a closed triangle, as a parameter interval of positive
@@ -285,10 +389,7 @@ pub fn clip_to_triangle(v: [f64; 2], q: [f64; 2], corners: &[[f64; 2]; 3]) -> Op
     let mut on_edge = false;
     for k in 0..3 {
         let (x, y) = (corners[k], corners[(k + 1) % 3]);
-        fn eval<T: Scalar>(x: [f64; 2], y: [f64; 2], v: [f64; 2], q: [f64; 2]) -> [T; 2] {
-            edge_side_along(&lift2(x), &lift2(y), &lift2(v), &lift2(q))
-        }
-        let [ov, slope] = decide_all(|| eval::<Approx>(x, y, v, q), || eval::<Exact>(x, y, v, q));
+        let [ov, slope] = signs(&EdgeAlong { x, y, v, q });
         match slope {
             Sign::Zero => match ov {
                 Sign::Negative => return None,
@@ -310,6 +411,22 @@ pub fn clip_to_triangle(v: [f64; 2], q: [f64; 2], corners: &[[f64; 2]; 3]) -> Op
         }
     }
     (compare_params(v, q, &lo, &hi) == Ordering::Less).then_some(Clip { lo, hi, on_edge })
+}
+
+/// [`clip_to_triangle`]'s form: the side of the line `x -> y` at `v` and its slope
+/// along `[v, q]`.
+struct EdgeAlong {
+    x: [f64; 2],
+    y: [f64; 2],
+    v: [f64; 2],
+    q: [f64; 2],
+}
+
+impl Form<2> for EdgeAlong {
+    const PREDICATE: Predicate = Predicate::ClipEdge;
+    fn eval<T: Lift>(&self) -> [T; 2] {
+        edge_side_along(&lift2(self.x), &lift2(self.y), &lift2(self.v), &lift2(self.q))
+    }
 }
 
 /// The six polynomials whose signs decide whether `h` dips below zero on `[lo, hi]`:
@@ -348,17 +465,28 @@ fn same_plain(tv: &TensorAt, tw: &TensorAt) -> bool {
 /// `Stays`. A `Dips` result is a proof that some point of the closed segment is strictly
 /// closer to `w` than to `v`.
 pub fn ls_segment(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> Along {
-    fn eval<T: Lift>(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> [T; 6] {
-        let (lv, lq) = (lift2(v), lift2(q));
-        let h = ls_along(&lv, &lq, &T::tensor(tv), &lift2(w), &T::tensor(tw), same_plain(tv, tw));
+    classify(signs(&LsSegment { v, q, tv, w, tw }))
+}
+
+/// [`ls_segment`]'s form: [`dip_polys`] of the gap along the whole segment.
+struct LsSegment<'a> {
+    v: [f64; 2],
+    q: [f64; 2],
+    tv: &'a TensorAt,
+    w: [f64; 2],
+    tw: &'a TensorAt,
+}
+
+impl Form<6> for LsSegment<'_> {
+    const PREDICATE: Predicate = Predicate::LsSegment;
+    fn eval<T: Lift>(&self) -> [T; 6] {
+        let (lv, lq) = (lift2(self.v), lift2(self.q));
+        let same = same_plain(self.tv, self.tw);
+        let h = ls_along(&lv, &lq, &T::tensor(self.tv), &lift2(self.w), &T::tensor(self.tw), same);
         let lo = ParamSource::Zero.eval(&lv, &lq);
         let hi = ParamSource::One.eval(&lv, &lq);
         dip_polys(&h, &lo, &hi)
     }
-    classify(decide_all(
-        || eval::<Approx>(v, q, tv, w, tw),
-        || eval::<Exact>(v, q, tv, w, tw),
-    ))
 }
 
 /// A parameter value on a segment: an `f64`, or an exact rational (for witnesses whose
@@ -372,6 +500,11 @@ pub enum ParamValue {
 }
 
 impl ParamValue {
+    /// Whether it is an `f64` (which the filter can take as an input).
+    pub fn is_float(&self) -> bool {
+        matches!(self, ParamValue::Float(_))
+    }
+
     /// Whether the parameter lies in the closed interval `[0, 1]` (exact; NaN does not).
     pub fn is_in_unit_interval(&self) -> bool {
         match self {
@@ -381,34 +514,37 @@ impl ParamValue {
     }
 }
 
-/// Evaluates the sign of `formula(t)` for a [`ParamValue`]: filter then exact for an
-/// `f64`, exact for a rational.
-fn sign_at_param<A, E>(t: &ParamValue, fast: A, exact: E) -> Sign
-where
-    A: FnOnce(&Approx) -> Approx,
-    E: FnOnce(&Exact) -> Exact,
-{
-    match t {
-        ParamValue::Float(x) => decide(|| fast(&Approx::from_f64(*x)), || exact(&Exact::from_f64(*x))),
-        // a rational parameter is not an f64 leaf: evaluate exactly
-        ParamValue::Rational(r) => exact(&Exact(r.clone())).sign(),
-    }
-}
-
 /// The sign of the Labelle/Shewchuk `g_vw(v + t (q - v))` at a parameter.
 pub fn ls_sign_at(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt, t: &ParamValue) -> Sign {
-    fn eval<T: Lift>(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt, t: &T) -> T {
-        ls_along(
-            &lift2(v),
-            &lift2(q),
-            &T::tensor(tv),
-            &lift2(w),
-            &T::tensor(tw),
-            same_plain(tv, tw),
-        )
-        .at_value(t)
+    sign(&LsSignAt { v, q, tv, w, tw, t })
+}
+
+/// [`ls_sign_at`]'s form.
+struct LsSignAt<'a> {
+    v: [f64; 2],
+    q: [f64; 2],
+    tv: &'a TensorAt,
+    w: [f64; 2],
+    tw: &'a TensorAt,
+    t: &'a ParamValue,
+}
+
+impl Form<1> for LsSignAt<'_> {
+    const PREDICATE: Predicate = Predicate::LsSignAt;
+    fn eval<T: Lift>(&self) -> [T; 1] {
+        let h = ls_along(
+            &lift2(self.v),
+            &lift2(self.q),
+            &T::tensor(self.tv),
+            &lift2(self.w),
+            &T::tensor(self.tw),
+            same_plain(self.tv, self.tw),
+        );
+        [h.at_value(&param(self.t))]
     }
-    sign_at_param(t, |x| eval(v, q, tv, w, tw, x), |x| eval(v, q, tv, w, tw, x))
+    fn filtered(&self) -> bool {
+        self.t.is_float()
+    }
 }
 
 /// The exact Labelle/Shewchuk vertex parameter `-b / (2a)` (requires `a != 0`).
@@ -434,39 +570,72 @@ pub fn dw_piece(
     lo: &ParamSource,
     hi: &ParamSource,
 ) -> Along {
-    fn eval<T: Lift>(
-        v: [f64; 2],
-        q: [f64; 2],
-        w: [f64; 2],
-        tensor: &AlongTensor,
-        lo: &ParamSource,
-        hi: &ParamSource,
-    ) -> [T; 6] {
-        let (lv, lq) = (lift2(v), lift2(q));
-        let [n0, n1] = T::along(tensor);
-        let h = dw_along(&lv, &lq, &lift2(w), &n0, (!tensor.is_constant()).then_some(&n1));
-        dip_polys(&h, &lo.eval(&lv, &lq), &hi.eval(&lv, &lq))
+    classify(signs(&DwPiece {
+        v,
+        q,
+        w,
+        tensor,
+        lo,
+        hi,
+    }))
+}
+
+/// [`dw_piece`]'s form: [`dip_polys`] of the gap along the piece.
+struct DwPiece<'a> {
+    v: [f64; 2],
+    q: [f64; 2],
+    w: [f64; 2],
+    tensor: &'a AlongTensor,
+    lo: &'a ParamSource,
+    hi: &'a ParamSource,
+}
+
+impl Form<6> for DwPiece<'_> {
+    const PREDICATE: Predicate = Predicate::DwPiece;
+    fn eval<T: Lift>(&self) -> [T; 6] {
+        let (lv, lq) = (lift2(self.v), lift2(self.q));
+        let [n0, n1] = T::along(self.tensor);
+        let h = dw_along(
+            &lv,
+            &lq,
+            &lift2(self.w),
+            &n0,
+            (!self.tensor.is_constant()).then_some(&n1),
+        );
+        dip_polys(&h, &self.lo.eval(&lv, &lq), &self.hi.eval(&lv, &lq))
     }
-    classify(decide_all(
-        || eval::<Approx>(v, q, w, tensor, lo, hi),
-        || eval::<Exact>(v, q, w, tensor, lo, hi),
-    ))
 }
 
 /// The sign of the Du/Wang `g_vw(v + t (q - v))` on an element, at a parameter.
 pub fn dw_sign_at(v: [f64; 2], q: [f64; 2], w: [f64; 2], tensor: &AlongTensor, t: &ParamValue) -> Sign {
-    fn eval<T: Lift>(v: [f64; 2], q: [f64; 2], w: [f64; 2], tensor: &AlongTensor, t: &T) -> T {
-        let [n0, n1] = T::along(tensor);
-        dw_along(
-            &lift2(v),
-            &lift2(q),
-            &lift2(w),
+    sign(&DwSignAt { v, q, w, tensor, t })
+}
+
+/// [`dw_sign_at`]'s form.
+struct DwSignAt<'a> {
+    v: [f64; 2],
+    q: [f64; 2],
+    w: [f64; 2],
+    tensor: &'a AlongTensor,
+    t: &'a ParamValue,
+}
+
+impl Form<1> for DwSignAt<'_> {
+    const PREDICATE: Predicate = Predicate::DwSignAt;
+    fn eval<T: Lift>(&self) -> [T; 1] {
+        let [n0, n1] = T::along(self.tensor);
+        let h = dw_along(
+            &lift2(self.v),
+            &lift2(self.q),
+            &lift2(self.w),
             &n0,
-            (!tensor.is_constant()).then_some(&n1),
-        )
-        .at_value(t)
+            (!self.tensor.is_constant()).then_some(&n1),
+        );
+        [h.at_value(&param(self.t))]
     }
-    sign_at_param(t, |x| eval(v, q, w, tensor, x), |x| eval(v, q, w, tensor, x))
+    fn filtered(&self) -> bool {
+        self.t.is_float()
+    }
 }
 
 /// The exact Du/Wang quadratic on an element (for exact witness construction).
@@ -489,23 +658,54 @@ pub fn param_exact(v: [f64; 2], q: [f64; 2], s: &ParamSource) -> rug::Rational {
 
 /// Compares a symbolic parameter with a parameter value exactly.
 pub fn compare_param_value(v: [f64; 2], q: [f64; 2], s: &ParamSource, t: &ParamValue) -> Ordering {
-    fn eval<T: Scalar>(v: [f64; 2], q: [f64; 2], s: &ParamSource, t: &T) -> T {
-        let a = s.eval(&lift2::<T>(v), &lift2(q));
-        a.num.sub(&t.mul(&a.den))
+    sign(&CompareParamValue { v, q, s, t }).as_ordering()
+}
+
+/// [`compare_param_value`]'s form.
+struct CompareParamValue<'a> {
+    v: [f64; 2],
+    q: [f64; 2],
+    s: &'a ParamSource,
+    t: &'a ParamValue,
+}
+
+impl Form<1> for CompareParamValue<'_> {
+    const PREDICATE: Predicate = Predicate::CompareParamValue;
+    fn eval<T: Lift>(&self) -> [T; 1] {
+        let a = self.s.eval(&lift2::<T>(self.v), &lift2(self.q));
+        [a.num.sub(&param::<T>(self.t).mul(&a.den))]
     }
-    sign_at_param(t, |x| eval(v, q, s, x), |x| eval(v, q, s, x)).as_ordering()
+    fn filtered(&self) -> bool {
+        self.t.is_float()
+    }
 }
 
 /// Whether `v + t (q - v)` lies in the closed triangle `corners`.
 pub fn point_on_segment_in_triangle(v: [f64; 2], q: [f64; 2], t: &ParamValue, corners: &[[f64; 2]; 3]) -> bool {
     (0..3).all(|k| {
         let (x, y) = (corners[k], corners[(k + 1) % 3]);
-        fn eval<T: Scalar>(x: [f64; 2], y: [f64; 2], v: [f64; 2], q: [f64; 2], t: &T) -> T {
-            let [ov, slope] = edge_side_along(&lift2::<T>(x), &lift2(y), &lift2(v), &lift2(q));
-            ov.add(&slope.mul(t))
-        }
-        sign_at_param(t, |s| eval(x, y, v, q, s), |s| eval(x, y, v, q, s)).is_nonnegative()
+        sign(&PointInTriangle { x, y, v, q, t }).is_nonnegative()
     })
+}
+
+/// [`point_on_segment_in_triangle`]'s form: the side of the line `x -> y` at the point.
+struct PointInTriangle<'a> {
+    x: [f64; 2],
+    y: [f64; 2],
+    v: [f64; 2],
+    q: [f64; 2],
+    t: &'a ParamValue,
+}
+
+impl Form<1> for PointInTriangle<'_> {
+    const PREDICATE: Predicate = Predicate::PointInTriangle;
+    fn eval<T: Lift>(&self) -> [T; 1] {
+        let [ov, slope] = edge_side_along(&lift2::<T>(self.x), &lift2(self.y), &lift2(self.v), &lift2(self.q));
+        [ov.add(&slope.mul(&param(self.t)))]
+    }
+    fn filtered(&self) -> bool {
+        self.t.is_float()
+    }
 }
 
 /// Along the mesh edge `x -> y` (`e(s) = x + s (y - x)`, `s` in `[0, 1]`), with constant
@@ -543,10 +743,16 @@ pub fn edge_implication(x: [f64; 2], y: [f64; 2], v: [f64; 2], w: [f64; 2], far:
             bf,
         ]
     }
-    let [f0, f1, n0, n1, cross, bf] = decide_all(
-        || polys::<Approx>(x, y, v, w, far, near),
-        || polys::<Exact>(x, y, v, w, far, near),
-    );
+    /// The form of the six polynomials.
+    struct Polys<'a>([[f64; 2]; 4], &'a Tensor, &'a Tensor);
+    impl Form<6> for Polys<'_> {
+        const PREDICATE: Predicate = Predicate::EdgeImplication;
+        fn eval<T: Lift>(&self) -> [T; 6] {
+            let [x, y, v, w] = self.0;
+            polys(x, y, v, w, self.1, self.2)
+        }
+    }
+    let [f0, f1, n0, n1, cross, bf] = signs(&Polys([x, y, v, w], far, near));
     // the sign of g_near at the root of g_far is sign(cross) * sign(beta_far)
     let near_at_root_negative = cross.times(bf) == Sign::Negative;
     let (far0, far1) = (f0.is_nonnegative(), f1.is_nonnegative());

@@ -2,7 +2,8 @@
 //! filtered predicate, and exact-only. Run: `cargo bench --bench predicates`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use orphanfree::arith::{reset_stage_counts, stage_counts, with_exact_only};
+use orphanfree::arith::stage_counts;
+use orphanfree::internals::{reset_stage_counts, with_exact_only};
 use orphanfree::metric::{TensorAt, TensorSource};
 use orphanfree::predicates::gap_sign;
 use orphanfree::{Sign, Tensor};

@@ -7,6 +7,7 @@ use std::fmt;
 /// [`crate::Tensor`], [`crate::Mesh`], [`crate::Diagram`] and the readers in `io`);
 /// inside the crate the invariants they establish are relied upon.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum InputError {
     /// A number is NaN or infinite.
     NonFinite {
@@ -129,11 +130,20 @@ impl fmt::Display for InputError {
     }
 }
 
-impl std::error::Error for InputError {}
+impl std::error::Error for InputError {
+    /// The [`MeshError`] of [`InputError::BadMesh`]; no other variant wraps an error.
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            InputError::BadMesh(e) => Some(e),
+            _ => None,
+        }
+    }
+}
 
 /// What is wrong with a mesh ([`InputError::BadMesh`]), naming the vertex, triangle or
 /// edge. Vertex and triangle indices are 0-based, in input order.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum MeshError {
     /// A coordinate lies outside the range in which point location is exact: it must be
     /// 0 or of magnitude between `spade::MIN_ALLOWED_VALUE` (2^-142) and

@@ -142,6 +142,18 @@ mod scaling;
 mod site_grid;
 mod walk;
 
+/// Hooks for this crate's own tests, benchmarks and fuzz targets. **Not a stable API**:
+/// anything here may change or go away in any release.
+///
+/// [`with_exact_only`] switches the filters off on the calling thread, so that every sign
+/// is computed in exact arithmetic: the oracle the tests compare the fast paths with (a
+/// verdict never depends on it). [`decide_traced`] decides one polynomial and says which
+/// [`Stage`] did; [`reset_stage_counts`] clears the thread's stage counters
+/// ([`crate::arith::stage_counts`] reads them).
+pub mod internals {
+    pub use crate::arith::cascade::{decide_traced, reset_stage_counts, with_exact_only, Stage};
+}
+
 pub use arith::Sign;
 pub use certify::{
     certify, verify_witness, walk, walk_stream, Certificate, CertifyOptions, TriangleCompetitor, Verdict, Violation,

@@ -1,7 +1,7 @@
 //! Nearest sites and the walk on random diagrams of every metric kind: fast paths
 //! against brute force and exact-only evaluation.
 
-use orphanfree::arith::with_exact_only;
+use orphanfree::internals::with_exact_only;
 use orphanfree::{
     jittered_grid, verify_witness, walk, Diagram, Distance, Domain, InputError, Mesh, MetricField, PiecewiseConstant,
     Tensor,

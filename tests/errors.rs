@@ -201,3 +201,17 @@ fn mesh_errors_name_the_vertex_triangle_or_edge() {
         "mesh: the triangles do not cover the domain; the domain must lie inside the mesh"
     );
 }
+
+/// A rejected mesh is an `InputError` whose `source()` is the `MeshError` naming the
+/// item, so error chains (`anyhow`, `eyre`) show both; other variants wrap nothing.
+#[test]
+fn a_bad_mesh_error_has_its_mesh_error_as_source() {
+    use std::error::Error;
+    let e = orphanfree::Mesh::new(vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], Vec::new()).unwrap_err();
+    let source = e.source().expect("a mesh error as source");
+    let mesh = source.downcast_ref::<orphanfree::MeshError>().expect("a MeshError");
+    assert_eq!(*mesh, orphanfree::MeshError::NoTriangles);
+    assert!(e.to_string().contains(&mesh.to_string()), "{e} / {mesh}");
+    let other = Tensor::new(f64::NAN, 0.0, 1.0).unwrap_err();
+    assert!(other.source().is_none(), "{other:?}");
+}

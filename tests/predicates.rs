@@ -1,6 +1,7 @@
 //! Every predicate against exact-only evaluation, on random and adversarial inputs.
 
-use orphanfree::arith::{decide_traced, with_exact_only, Approx, Exact, Scalar, Sign, Stage};
+use orphanfree::arith::{Approx, Exact, Scalar, Sign};
+use orphanfree::internals::{decide_traced, with_exact_only, Stage};
 use orphanfree::metric::{ScaledTensor, TensorAt, TensorSource};
 use orphanfree::predicates::forms::{gap_per_site, gap_shared, ls_along, quad};
 use orphanfree::predicates::{clip_to_triangle, gap_sign, gap_sign_shared, ls_segment, static_filter, Along};

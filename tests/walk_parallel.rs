@@ -4,7 +4,7 @@
 //! and both distances, and on adversarial ones (sites one ulp apart, exact ties, extreme
 //! magnitudes).
 
-use orphanfree::arith::with_exact_only;
+use orphanfree::internals::with_exact_only;
 use orphanfree::predicates::proven_farther_on_segment;
 use orphanfree::{
     jittered_grid, walk, Diagram, Distance, Domain, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor, WalkReport,

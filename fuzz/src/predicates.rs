@@ -5,7 +5,8 @@ use crate::num::{ulps, Num, TensorRange, TensorSpec};
 use crate::oracle::{assert_encloses, negative_at, rat, NegativeAt};
 use crate::{lit, lit2, lit_tensor};
 use arbitrary::Arbitrary;
-use orphanfree::arith::{with_exact_only, Approx, Exact, Scalar, Sign};
+use orphanfree::arith::{Approx, Exact, Scalar, Sign};
+use orphanfree::internals::with_exact_only;
 use orphanfree::metric::{interpolate, lift2, orient, ScaledTensor, TensorAt, TensorSource};
 use orphanfree::predicates::forms::{dw_along, edge_side_along, gap_per_site, gap_shared, ls_along, Param, Quadratic};
 use orphanfree::predicates::{

@@ -2,7 +2,7 @@
 
 use crate::diagram::{write_rust, DiagramSpec, MetricSpec, PlaceSpec};
 use arbitrary::Arbitrary;
-use orphanfree::arith::with_exact_only;
+use orphanfree::internals::with_exact_only;
 use orphanfree::{verify_witness, walk, Diagram, WalkReport};
 use std::fmt;
 

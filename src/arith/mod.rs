@@ -7,16 +7,19 @@
 //! `cascade`: it is about number types, not geometry.
 
 mod approx;
-mod cascade;
+pub(crate) mod cascade;
 mod exact;
 mod interval;
 mod plain;
 
 pub use approx::{Approx, MIN_PRODUCT_PERMANENT, UNIT_ROUNDOFF};
+#[cfg(test)]
+pub(crate) use cascade::with_exact_only;
 pub use cascade::{
-    decide, decide_all, decide_all_traced, decide_staged, decide_traced, filter_sign, is_exact_only,
-    reset_stage_counts, stage_counts, with_exact_only, with_exact_only_if, Stage, StageCounts,
+    decide, decide_all, decide_all_traced, decide_staged, filter_sign, is_exact_only, stage_counts, with_exact_only_if,
+    StageCounts,
 };
+pub(crate) use cascade::{decide_traced, Stage};
 pub use exact::{round_down, round_up, Exact};
 pub use interval::Interval;
 pub(crate) use interval::{step_down, step_down_finite, step_up, step_up_finite};

@@ -77,6 +77,7 @@ use std::path::PathBuf;
 /// Why a file could not be turned into library values. Each variant displays as one
 /// line naming the file (when there is one) and, where possible, how to fix it.
 #[derive(Debug)]
+#[non_exhaustive]
 pub enum IoError {
     /// The file could not be read.
     Read {

@@ -42,6 +42,7 @@ use vtkio::Vtk;
 /// Why a triangle mesh and its fields cannot be written. Vertices and triangles are
 /// numbered from 0.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum VtuError {
     /// A vertex coordinate is NaN or infinite.
     NonFinite {

@@ -333,7 +333,7 @@ impl Mesh {
     /// started at the last query's vertex. Both ways are exact, so the hint changes the
     /// cost, never the answer. The filter signs are not counted as the cascade's
     /// decisions ([`crate::arith::stage_counts`]) and are skipped under
-    /// [`crate::arith::with_exact_only`]: they only choose between two ways to the same
+    /// [`crate::internals::with_exact_only`]: they only choose between two ways to the same
     /// answer, and the walk's counts must not depend on where a run of locations
     /// started, which varies with the order in which threads reach the sites.
     pub(crate) fn locate_with_hint(&self, p: [f64; 2], hint: &mut LocateHint) -> Location {
@@ -355,7 +355,7 @@ impl Mesh {
     /// counter-clockwise edges positive (a certain filter sign is the exact sign, and
     /// strictly left of every edge is the open triangle). `false` claims nothing. The
     /// signs are not counted as the cascade's decisions ([`crate::arith::stage_counts`])
-    /// and the answer does not depend on [`crate::arith::with_exact_only`]; a caller
+    /// and the answer does not depend on [`crate::internals::with_exact_only`]; a caller
     /// that must follow it, as [`Mesh::locate_with_hint`] does, checks it first.
     pub(crate) fn proven_strictly_inside(&self, t: usize, p: [f64; 2]) -> bool {
         let c = self.triangle_corners(t);

@@ -77,6 +77,7 @@ use std::fmt;
 
 /// Why a net could not be built.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum NetError {
     /// Bad input (a seed or candidate outside the domain, a mesh that does not cover
     /// the domain, duplicate seeds, ...), naming the item.

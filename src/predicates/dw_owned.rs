@@ -125,7 +125,7 @@ impl DwOwned {
 
     /// `true` when it is proven that `g_vw >= 0` on the whole closed segment, that is
     /// `w` is nowhere on it strictly closer than `v`; `false` means "not proven" (and
-    /// always under [`crate::arith::with_exact_only`]), to be decided by the general
+    /// always under [`crate::internals::with_exact_only`]), to be decided by the general
     /// predicate. Relies on `v` owning `q` (see the module docs).
     pub(crate) fn stays(&self, w: [f64; 2]) -> bool {
         if is_exact_only() {

@@ -26,7 +26,7 @@ use crate::metric::TensorAt;
 /// refute them one by one with the filter, on the entries of the site tensors as filter
 /// leaves (exact, or within a few ulps of an interpolated tensor's exact entries, see
 /// `Diagram`'s site entries). If it refutes one, the segment stays; otherwise, and
-/// always under [`crate::arith::with_exact_only`], the answer is [`ls_segment`]'s, so
+/// always under [`crate::internals::with_exact_only`], the answer is [`ls_segment`]'s, so
 /// the result is the same in every case. When both tensors are the same plain input
 /// tensor, `a = 0` identically and the segment stays without any sign. Ties stay
 /// (regions are closed), as in [`ls_segment`].

@@ -1,5 +1,5 @@
 //! The static filter for the distance comparison at a point, the hottest predicate: the
-//! cascade's first stage, [`Stage::Static`](crate::arith::Stage::Static).
+//! cascade's first stage, [`Stage::Static`](crate::internals::Stage::Static).
 //!
 //! # Derivation
 //!

@@ -132,7 +132,7 @@ fn walk_chunk(diagram: &Diagram, rescaled: Option<Rescaled<'_>>, chunk: &[[f64; 
 /// the witnesses are the same, with the input's samples.
 /// `progress(done)` is called on the calling thread every 65,536 samples and at the end.
 /// The stage counters of the report add up every thread's decisions; a walk inside
-/// [`crate::arith::with_exact_only`] is exact-only on every thread. An invalid sample
+/// [`crate::internals::with_exact_only`] is exact-only on every thread. An invalid sample
 /// is an error naming the first one ([`Diagram::check_point`]); the samples before its
 /// batch of 65,536 have been walked by then (the result is the same, only the time).
 ///

@@ -33,7 +33,7 @@ thread_local! {
 /// single-triangle shortcuts) is taken; the same exact predicates then decide. A test
 /// oracle for the pruning: the report must be the same (the test of it is in
 /// `tests/walk_parallel.rs`). The previous setting is restored when `f` returns or
-/// panics, as [`crate::arith::with_exact_only`] does.
+/// panics, as [`crate::internals::with_exact_only`] does.
 #[doc(hidden)]
 pub fn with_no_pruning<R>(f: impl FnOnce() -> R) -> R {
     struct Restore(bool);

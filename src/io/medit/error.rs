@@ -27,6 +27,7 @@ impl fmt::Display for Place {
 /// What is wrong with a Medit file (or with values given to a Medit writer). Entity
 /// numbers in the items (`"vertex 3"`, `"triangle 7"`) are 1-based, as in the file.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum MeditProblem {
     /// The file ends where `expected` should follow.
     Truncated {

@@ -16,7 +16,6 @@ use orphanfree::quality::QualityReport;
 use orphanfree::{CertifyOptions, Domain, MetricField, Tensor};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use serde_json::json;
 use std::path::{Path, PathBuf};
 
 /// 1 for each triangle named by evidence, else 0 (as `orphanfree dual -o`).
@@ -385,39 +384,6 @@ fn quality_dict<'py>(py: Python<'py>, q: &QualityReport) -> PyResult<Bound<'py, 
     Ok(d)
 }
 
-/// A quality report's numbers as JSON (as `orphanfree mesh --json`).
-fn quality_json(q: &QualityReport) -> serde_json::Value {
-    let mut o = serde_json::Map::new();
-    for (name, value) in q.numbers() {
-        o.insert(name, json!(value));
-    }
-    serde_json::Value::Object(o)
-}
-
-/// The object `orphanfree mesh --json` prints (`src/cli/mesh.rs`'s `format_mesh`; the
-/// tests compare the two on the same input).
-fn mesh_json(m: &orphanfree::mesher::MeshResult) -> serde_json::Value {
-    json!({
-        "proven": m.proven,
-        "certificate": m.dual.certificate.verdict.as_str(),
-        "dual": m.dual.verdict.as_str(),
-        "covers_domain": m.dual.covers_domain,
-        "vertices": m.sites.len(),
-        "triangles": m.triangles.len(),
-        "quality": quality_json(&m.quality),
-        "quality_mmg": quality_json(&m.quality_mmg),
-        "rounds": m.rounds.iter().map(|r| json!({
-            "sites": r.sites,
-            "certificate": r.certificate.as_str(),
-            "dual": r.dual.as_str(),
-            "covers_domain": r.covers_domain,
-            "added": r.added,
-            "seconds": r.seconds,
-        })).collect::<Vec<_>>(),
-        "seconds": {"shaping": m.shaping_seconds, "total": m.seconds},
-    })
-}
-
 /// A proven anisotropic mesh (:func:`mesh`): the sites, the triangles (the dual of the
 /// sites' diagram), its proofs and its quality.
 #[pyclass(frozen, module = "orphanfree")]
@@ -531,7 +497,7 @@ impl MeshResult {
     /// The result as one line of JSON, as ``orphanfree mesh --json`` prints it: the
     /// verdicts, the counts, both qualities, the rounds and the seconds.
     fn to_json(&self) -> String {
-        mesh_json(&self.result).to_string()
+        orphanfree::io::format_mesh_result(&self.result)
     }
 
     /// Writes the mesh as ``orphanfree mesh -o`` does, by the extension: ``.mesh`` /

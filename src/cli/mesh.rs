@@ -11,10 +11,8 @@ use super::triangulation::{self, Triangulation};
 use super::Failure;
 use super::{print_text, Progress};
 use clap::Args;
-use orphanfree::io::Reader;
+use orphanfree::io::{format_mesh_result, Reader};
 use orphanfree::mesher::{mesh, MeshOptions, MeshResult};
-use orphanfree::quality::QualityReport;
-use serde_json::json;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -56,7 +54,7 @@ pub fn run(args: &MeshArgs, reader: &Reader) -> Result<ExitCode, Failure> {
     })
     .map_err(|e| args.source.named(&e))?;
     progress.clear();
-    let json = || format_mesh(&result).to_string();
+    let json = || format_mesh_result(&result);
     let t = Triangulation {
         sites: &result.sites,
         triangles: &result.triangles,
@@ -71,38 +69,6 @@ pub fn run(args: &MeshArgs, reader: &Reader) -> Result<ExitCode, Failure> {
         print_text(&summary(&result))?;
     }
     Ok(ExitCode::from(if result.proven { 0 } else { 1 }))
-}
-
-/// A quality report's numbers as JSON.
-fn quality_json(q: &QualityReport) -> serde_json::Value {
-    let mut o = serde_json::Map::new();
-    for (name, value) in q.numbers() {
-        o.insert(name, json!(value));
-    }
-    serde_json::Value::Object(o)
-}
-
-/// The `--json` object: the verdicts, the counts, the quality and the rounds.
-fn format_mesh(m: &MeshResult) -> serde_json::Value {
-    json!({
-        "proven": m.proven,
-        "certificate": m.dual.certificate.verdict.as_str(),
-        "dual": m.dual.verdict.as_str(),
-        "covers_domain": m.dual.covers_domain,
-        "vertices": m.sites.len(),
-        "triangles": m.triangles.len(),
-        "quality": quality_json(&m.quality),
-        "quality_mmg": quality_json(&m.quality_mmg),
-        "rounds": m.rounds.iter().map(|r| json!({
-            "sites": r.sites,
-            "certificate": r.certificate.as_str(),
-            "dual": r.dual.as_str(),
-            "covers_domain": r.covers_domain,
-            "added": r.added,
-            "seconds": r.seconds,
-        })).collect::<Vec<_>>(),
-        "seconds": {"shaping": m.shaping_seconds, "total": m.seconds},
-    })
 }
 
 /// The text summary: the proof's verdicts, the rounds, and the quality as MMG prints it.

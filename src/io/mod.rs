@@ -3,7 +3,8 @@
 //! labels as VTK ImageData (`.vti`, [`write_vti`]) and the sites with a certificate's
 //! evidence as a VTK UnstructuredGrid (`.vtu`, [`write_vtu`]); the
 //! certificate's JSON both ways, and its re-verification against a diagram
-//! ([`certificate`]); the walk's JSON ([`write_walk_json`]).
+//! ([`certificate`]); the walk's JSON ([`write_walk_json`]) and the mesher's
+//! ([`format_mesh_result`]).
 //!
 //! This layer only translates text into the library's types. Every geometric check
 //! (positive definite tensors, a conforming mesh that covers the domain, distinct sites
@@ -50,6 +51,7 @@ pub mod certificate;
 pub mod dual;
 mod json;
 pub mod medit;
+mod mesh_report;
 mod read;
 mod samples_stream;
 mod sites_file;
@@ -62,6 +64,7 @@ mod walk_report;
 pub use json::{
     format_input, parse_input, parse_parts, parse_samples, write_input, Input, InputParts, NetBoundary, NetInfo,
 };
+pub use mesh_report::format_mesh_result;
 pub use read::{read_input, read_parts, read_samples, Reader, MAX_INPUT_BYTES};
 pub use samples_stream::{SampleStream, SamplesSyntax};
 #[cfg(feature = "render")]

@@ -7,8 +7,8 @@ use crate::diagram::{distance_of, domain_of, Diagram};
 use crate::errors;
 use crate::metric::{field_of, sol_path};
 use numpy::PyArray2;
-use orphanfree::dual::embed::EmbeddingEvidence;
 use orphanfree::dual::{DualOptions, DualVerdict};
+use orphanfree::io::dual::evidence_flags;
 use orphanfree::io::medit::{sol_at_points, write_mesh, write_sol, MeditMesh};
 use orphanfree::io::vtk_mesh::TriangleVtu;
 use orphanfree::mesher::{MeshError, MeshOptions};
@@ -17,24 +17,6 @@ use orphanfree::{CertifyOptions, Domain, MetricField, Tensor};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::path::{Path, PathBuf};
-
-/// 1 for each triangle named by evidence, else 0 (as `orphanfree dual -o`).
-fn flags(d: &orphanfree::dual::Dual) -> Vec<i64> {
-    let mut out = vec![0; d.triangles.len()];
-    for e in &d.evidence {
-        let named: Vec<usize> = match e {
-            EmbeddingEvidence::Flat { triangle } | EmbeddingEvidence::Inverted { triangle, .. } => vec![*triangle],
-            EmbeddingEvidence::NonManifoldEdge { triangles, .. } | EmbeddingEvidence::NonOrientable { triangles } => {
-                triangles.clone()
-            }
-            _ => Vec::new(),
-        };
-        for k in named {
-            out[k] = 1;
-        }
-    }
-    out
-}
 
 /// The metric at the sites as tensors (rounded once per entry where interpolated).
 fn tensors_at(metric: &MetricField, sites: &[[f64; 2]]) -> PyResult<Vec<Tensor>> {
@@ -172,7 +154,7 @@ impl Dual {
             triangles: &self.inner.triangles,
             boundary: &self.inner.boundary,
             covers_domain: self.inner.covers_domain,
-            flags: flags(&self.inner),
+            flags: evidence_flags(&self.inner),
         }
     }
 }
@@ -313,7 +295,7 @@ impl Dual {
             d.sites(),
             &self.inner.triangles,
             d.metric(),
-            flags(&self.inner),
+            evidence_flags(&self.inner),
             dim,
         )
     }
@@ -511,7 +493,7 @@ impl MeshResult {
             triangles: &self.result.triangles,
             boundary: &self.result.dual.boundary,
             covers_domain: self.result.dual.covers_domain,
-            flags: flags(&self.result.dual),
+            flags: evidence_flags(&self.result.dual),
         };
         write_triangulation(py, &path, &t, d.metric(), d.domain(), &|| self.to_json())
     }

@@ -9,7 +9,7 @@ use super::triangulation::{self, Triangulation};
 use super::Failure;
 use super::{print_text, Progress};
 use clap::Args;
-use orphanfree::dual::{dual, embed::EmbeddingEvidence, Dual, DualOptions, DualVerdict};
+use orphanfree::dual::{dual, Dual, DualOptions, DualVerdict};
 use orphanfree::io::Reader;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -67,7 +67,7 @@ pub fn run(args: &DualArgs, reader: &Reader) -> Result<ExitCode, Failure> {
             triangles: &result.triangles,
             boundary: &result.boundary,
             covers_domain: result.covers_domain,
-            flags: flags(&result),
+            flags: orphanfree::io::dual::evidence_flags(&result),
         };
         triangulation::write(path, &t, diagram.metric(), diagram.domain(), &json)?;
     }
@@ -81,24 +81,6 @@ pub fn run(args: &DualArgs, reader: &Reader) -> Result<ExitCode, Failure> {
         DualVerdict::NotEmbedded => 1,
         DualVerdict::Undecided => 3,
     }))
-}
-
-/// 1 for each triangle named by evidence, else 0.
-pub fn flags(d: &Dual) -> Vec<i64> {
-    let mut out = vec![0; d.triangles.len()];
-    for e in &d.evidence {
-        let named: Vec<usize> = match e {
-            EmbeddingEvidence::Flat { triangle } | EmbeddingEvidence::Inverted { triangle, .. } => vec![*triangle],
-            EmbeddingEvidence::NonManifoldEdge { triangles, .. } | EmbeddingEvidence::NonOrientable { triangles } => {
-                triangles.clone()
-            }
-            _ => Vec::new(),
-        };
-        for k in named {
-            out[k] = 1;
-        }
-    }
-    out
 }
 
 /// The text summary.

@@ -60,7 +60,7 @@ pub fn run(args: &MeshArgs, reader: &Reader) -> Result<ExitCode, Failure> {
         triangles: &result.triangles,
         boundary: &result.dual.boundary,
         covers_domain: result.dual.covers_domain,
-        flags: super::dual::flags(&result.dual),
+        flags: orphanfree::io::dual::evidence_flags(&result.dual),
     };
     triangulation::write(&args.output, &t, &parts.metric, &parts.domain, &json)?;
     if args.json {

@@ -29,6 +29,9 @@
 //! `"second"`), `"bad_nesting"` (`"cycle"` as its vertices, `"vertex"`, `"depth"`),
 //! `"coincident_points"` (`"first"`, `"second"`). Numbers print in shortest round-trip
 //! form.
+//!
+//! [`evidence_flags`] gives the per-triangle `flag` that `dual -o` and `mesh -o` write
+//! as a VTK cell field.
 
 use crate::dual::embed::EmbeddingEvidence;
 use crate::dual::Dual;
@@ -75,6 +78,25 @@ fn evidence(dual: &Dual, e: &EmbeddingEvidence) -> Value {
             "depth": depth,
         }),
     }
+}
+
+/// One flag per triangle of `dual`: 1 where an evidence item names the triangle (a
+/// flat, inverted or non-orientable one, or one at a non-manifold edge), else 0.
+pub fn evidence_flags(dual: &Dual) -> Vec<i64> {
+    let mut out = vec![0; dual.triangles.len()];
+    for e in &dual.evidence {
+        let named: Vec<usize> = match e {
+            EmbeddingEvidence::Flat { triangle } | EmbeddingEvidence::Inverted { triangle, .. } => vec![*triangle],
+            EmbeddingEvidence::NonManifoldEdge { triangles, .. } | EmbeddingEvidence::NonOrientable { triangles } => {
+                triangles.clone()
+            }
+            _ => Vec::new(),
+        };
+        for k in named {
+            out[k] = 1;
+        }
+    }
+    out
 }
 
 /// The dual as one JSON object (see the module docs); `sites` is the diagram's site

@@ -60,19 +60,9 @@ fn write_triangulation(
             .map_err(errors::io)
         }
         Some("mesh" | "meshb") => {
-            let mesh = if t.covers_domain {
-                MeditMesh::of_box(t.sites.to_vec(), t.triangles.to_vec(), domain).map_err(|e| fail(&e))?
-            } else {
-                let edges: Vec<[usize; 2]> = t
-                    .boundary
-                    .iter()
-                    .flat_map(|c| (0..c.len()).map(move |k| [c[k], c[(k + 1) % c.len()]]))
-                    .collect();
-                let refs = vec![0; edges.len()];
-                MeditMesh::new(t.sites.to_vec(), t.triangles.to_vec())
-                    .and_then(|m| m.with_edges(edges, refs))
-                    .map_err(|e| fail(&e))?
-            };
+            let covered = t.covers_domain.then_some(domain);
+            let mesh = MeditMesh::of_triangulation(t.sites.to_vec(), t.triangles.to_vec(), t.boundary, covered)
+                .map_err(|e| fail(&e))?;
             let sol = sol_at_points(metric, t.sites).map_err(|e| fail(&e))?;
             py.detach(|| write_mesh(path, &mesh).and_then(|()| write_sol(sol_path(path), &sol)))
                 .map_err(errors::io)

@@ -1,6 +1,7 @@
 //! A triangle mesh of a box domain, ready for a mesher: its boundary as `Edges` with one
 //! reference per side, and the four corners of the box as `Corners` (what MMG reads to
-//! keep the sides and corners of the domain).
+//! keep the sides and corners of the domain), or of a triangulation that may leave part
+//! of the box uncovered, its boundary cycles as `Edges` ([`MeditMesh::of_triangulation`]).
 
 use super::error::{MeditError, MeditProblem};
 use super::model::MeditMesh;
@@ -90,5 +91,40 @@ impl MeditMesh {
                 .expect("a convex union whose boundary lies on the box is the box: this is a bug in orphanfree")
         });
         mesh.with_edges(edges, refs)?.with_corners(corners.to_vec())
+    }
+
+    /// A mesh of a triangulation with its boundary as `Edges`, as `orphanfree dual -o`
+    /// and `mesh -o` write it: [`MeditMesh::of_box`] of `covered` when the triangles
+    /// cover that box exactly; with `None`, the vertices and triangles as given and the
+    /// boundary `cycles` (vertex indices, 0-based, each closed from its last vertex back
+    /// to its first) edge by edge as `Edges` with reference 0, and no corners.
+    ///
+    /// Errors: those of [`MeditMesh::of_box`], or of [`MeditMesh::new`] and
+    /// [`MeditMesh::with_edges`].
+    ///
+    /// ```
+    /// use orphanfree::io::medit::MeditMesh;
+    /// let v = vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+    /// let mesh = MeditMesh::of_triangulation(v, vec![[0, 1, 2]], &[vec![0, 1, 2]], None)?;
+    /// assert_eq!(mesh.edges(), &[[0, 1], [1, 2], [2, 0]]);
+    /// assert_eq!(mesh.edge_references(), &[0, 0, 0]);
+    /// assert!(mesh.corners().is_empty());
+    /// # Ok::<(), orphanfree::io::medit::MeditError>(())
+    /// ```
+    pub fn of_triangulation(
+        vertices: Vec<[f64; 2]>,
+        triangles: Vec<[usize; 3]>,
+        cycles: &[Vec<usize>],
+        covered: Option<&Domain>,
+    ) -> Result<MeditMesh, MeditError> {
+        if let Some(domain) = covered {
+            return MeditMesh::of_box(vertices, triangles, domain);
+        }
+        let edges: Vec<[usize; 2]> = cycles
+            .iter()
+            .flat_map(|c| (0..c.len()).map(move |k| [c[k], c[(k + 1) % c.len()]]))
+            .collect();
+        let refs = vec![0; edges.len()];
+        MeditMesh::new(vertices, triangles)?.with_edges(edges, refs)
     }
 }

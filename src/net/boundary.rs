@@ -4,7 +4,7 @@
 //! [`NetBuilder::boundary`].
 
 use super::area::metric_balls;
-use super::farthest::Farthest;
+use super::run;
 use super::sides::SideNets;
 use super::{Net, NetBuilder, NetError, StopAt};
 use crate::diagram::check_distinct;
@@ -304,22 +304,10 @@ impl NetBuilder<'_> {
         })?;
         let mut candidates = interior.to_vec();
         candidates.extend(sides.candidates());
-        let mut engine =
-            Farthest::new(self.distance, self.domain, self.metric, &candidates).with_progress(self.progress.clone());
+        let mut engine = run::engine(self, &candidates);
         engine.place_fixed(&fixed[..4]);
         engine.defer_fixed(&fixed[4..]);
-        let (eps, packing) = engine.run(self.stop, self.max_sites, boundary)?;
-        let (sites, history) = engine.net_order();
-        Ok(Net {
-            count: sites.len(),
-            sites,
-            eps,
-            history,
-            seeds: self.seeds.len(),
-            candidates: candidates.len(),
-            packing,
-            boundary: None,
-        })
+        run::finish(self, &mut engine, candidates.len(), boundary)
     }
 }
 
@@ -332,6 +320,7 @@ fn corners(builder: &NetBuilder<'_>) -> [[f64; 2]; 4] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::net::farthest::Farthest;
     use crate::net::Candidates;
     use crate::{Distance, Domain, Mesh, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor};
 

@@ -6,7 +6,8 @@
 use super::area::metric_balls;
 use super::boundary::{Boundary, BoundarySites};
 use super::check::Packing;
-use super::farthest::{Farthest, StopAt};
+use super::farthest::StopAt;
+use super::run;
 use super::NetError;
 use crate::diagram::{check_covers, check_distinct, check_query_point};
 use crate::error::InputError;
@@ -240,24 +241,12 @@ impl<'a> NetBuilder<'a> {
         if candidates.is_empty() {
             return Err(NetError::NoCandidates);
         }
-        let mut engine =
-            Farthest::new(self.distance, self.domain, self.metric, &candidates).with_progress(self.progress.clone());
+        let mut engine = run::engine(self, &candidates);
         if self.seeds.is_empty() {
             engine.place_start(nearest_to_centre(&self.domain, &candidates));
         }
         engine.place_fixed(&self.seeds);
-        let (eps, packing) = engine.run(self.stop, self.max_sites, 0)?;
-        let (sites, history) = engine.net_order();
-        Ok(Net {
-            count: sites.len(),
-            sites,
-            eps,
-            history,
-            seeds: self.seeds.len(),
-            candidates: candidates.len(),
-            packing,
-            boundary: None,
-        })
+        run::finish(self, &mut engine, candidates.len(), 0)
     }
 
     fn check_setting(&self) -> Result<(), NetError> {

@@ -39,6 +39,7 @@ mod check;
 mod farthest;
 mod greedy;
 mod pending;
+mod run;
 mod search;
 mod sides;
 mod sigma;

@@ -7,8 +7,8 @@ use crate::diagram::{distance_of, domain_of, Diagram};
 use crate::errors;
 use crate::metric::{field_of, sol_path};
 use numpy::PyArray2;
-use orphanfree::dual::embed::EmbeddingEvidence;
 use orphanfree::dual::{DualOptions, DualVerdict};
+use orphanfree::io::dual::evidence_flags;
 use orphanfree::io::medit::{sol_at_points, write_mesh, write_sol, MeditMesh};
 use orphanfree::io::vtk_mesh::TriangleVtu;
 use orphanfree::mesher::{MeshError, MeshOptions};
@@ -16,26 +16,7 @@ use orphanfree::quality::QualityReport;
 use orphanfree::{CertifyOptions, Domain, MetricField, Tensor};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use serde_json::json;
 use std::path::{Path, PathBuf};
-
-/// 1 for each triangle named by evidence, else 0 (as `orphanfree dual -o`).
-fn flags(d: &orphanfree::dual::Dual) -> Vec<i64> {
-    let mut out = vec![0; d.triangles.len()];
-    for e in &d.evidence {
-        let named: Vec<usize> = match e {
-            EmbeddingEvidence::Flat { triangle } | EmbeddingEvidence::Inverted { triangle, .. } => vec![*triangle],
-            EmbeddingEvidence::NonManifoldEdge { triangles, .. } | EmbeddingEvidence::NonOrientable { triangles } => {
-                triangles.clone()
-            }
-            _ => Vec::new(),
-        };
-        for k in named {
-            out[k] = 1;
-        }
-    }
-    out
-}
 
 /// The metric at the sites as tensors (rounded once per entry where interpolated).
 fn tensors_at(metric: &MetricField, sites: &[[f64; 2]]) -> PyResult<Vec<Tensor>> {
@@ -79,19 +60,9 @@ fn write_triangulation(
             .map_err(errors::io)
         }
         Some("mesh" | "meshb") => {
-            let mesh = if t.covers_domain {
-                MeditMesh::of_box(t.sites.to_vec(), t.triangles.to_vec(), domain).map_err(|e| fail(&e))?
-            } else {
-                let edges: Vec<[usize; 2]> = t
-                    .boundary
-                    .iter()
-                    .flat_map(|c| (0..c.len()).map(move |k| [c[k], c[(k + 1) % c.len()]]))
-                    .collect();
-                let refs = vec![0; edges.len()];
-                MeditMesh::new(t.sites.to_vec(), t.triangles.to_vec())
-                    .and_then(|m| m.with_edges(edges, refs))
-                    .map_err(|e| fail(&e))?
-            };
+            let covered = t.covers_domain.then_some(domain);
+            let mesh = MeditMesh::of_triangulation(t.sites.to_vec(), t.triangles.to_vec(), t.boundary, covered)
+                .map_err(|e| fail(&e))?;
             let sol = sol_at_points(metric, t.sites).map_err(|e| fail(&e))?;
             py.detach(|| write_mesh(path, &mesh).and_then(|()| write_sol(sol_path(path), &sol)))
                 .map_err(errors::io)
@@ -173,7 +144,7 @@ impl Dual {
             triangles: &self.inner.triangles,
             boundary: &self.inner.boundary,
             covers_domain: self.inner.covers_domain,
-            flags: flags(&self.inner),
+            flags: evidence_flags(&self.inner),
         }
     }
 }
@@ -314,7 +285,7 @@ impl Dual {
             d.sites(),
             &self.inner.triangles,
             d.metric(),
-            flags(&self.inner),
+            evidence_flags(&self.inner),
             dim,
         )
     }
@@ -383,39 +354,6 @@ fn quality_dict<'py>(py: Python<'py>, q: &QualityReport) -> PyResult<Bound<'py, 
         d.set_item(name, value)?;
     }
     Ok(d)
-}
-
-/// A quality report's numbers as JSON (as `orphanfree mesh --json`).
-fn quality_json(q: &QualityReport) -> serde_json::Value {
-    let mut o = serde_json::Map::new();
-    for (name, value) in q.numbers() {
-        o.insert(name, json!(value));
-    }
-    serde_json::Value::Object(o)
-}
-
-/// The object `orphanfree mesh --json` prints (`src/cli/mesh.rs`'s `format_mesh`; the
-/// tests compare the two on the same input).
-fn mesh_json(m: &orphanfree::mesher::MeshResult) -> serde_json::Value {
-    json!({
-        "proven": m.proven,
-        "certificate": m.dual.certificate.verdict.as_str(),
-        "dual": m.dual.verdict.as_str(),
-        "covers_domain": m.dual.covers_domain,
-        "vertices": m.sites.len(),
-        "triangles": m.triangles.len(),
-        "quality": quality_json(&m.quality),
-        "quality_mmg": quality_json(&m.quality_mmg),
-        "rounds": m.rounds.iter().map(|r| json!({
-            "sites": r.sites,
-            "certificate": r.certificate.as_str(),
-            "dual": r.dual.as_str(),
-            "covers_domain": r.covers_domain,
-            "added": r.added,
-            "seconds": r.seconds,
-        })).collect::<Vec<_>>(),
-        "seconds": {"shaping": m.shaping_seconds, "total": m.seconds},
-    })
 }
 
 /// A proven anisotropic mesh (:func:`mesh`): the sites, the triangles (the dual of the
@@ -531,7 +469,7 @@ impl MeshResult {
     /// The result as one line of JSON, as ``orphanfree mesh --json`` prints it: the
     /// verdicts, the counts, both qualities, the rounds and the seconds.
     fn to_json(&self) -> String {
-        mesh_json(&self.result).to_string()
+        orphanfree::io::format_mesh_result(&self.result)
     }
 
     /// Writes the mesh as ``orphanfree mesh -o`` does, by the extension: ``.mesh`` /
@@ -545,7 +483,7 @@ impl MeshResult {
             triangles: &self.result.triangles,
             boundary: &self.result.dual.boundary,
             covers_domain: self.result.dual.covers_domain,
-            flags: flags(&self.result.dual),
+            flags: evidence_flags(&self.result.dual),
         };
         write_triangulation(py, &path, &t, d.metric(), d.domain(), &|| self.to_json())
     }

@@ -51,7 +51,7 @@ pub struct Entry {
 /// Chosen to cover every verdict, both distances and every metric kind, witnesses with
 /// `t_exact`, orphans, and exhausted budgets; few undecided boxes, so that an input stays
 /// cheap.
-pub const POOL_SEEDS: [(u64, Option<u64>); 22] = [
+pub const POOL_SEEDS: [(u64, Option<u64>); 23] = [
     (7, None),
     (28, None),
     (10, None),
@@ -74,6 +74,9 @@ pub const POOL_SEEDS: [(u64, Option<u64>); 22] = [
     (267, None),
     (5, Some(30)),
     (39, Some(10)),
+    // undecided at depth 5 (four boxes), a third undecided entry since the certificate
+    // started to decide two of the earlier ones
+    (69, None),
 ];
 
 fn certified(name: String, diagram: Diagram, options: &CertifyOptions) -> Entry {

@@ -149,9 +149,12 @@ mod walk;
 /// is computed in exact arithmetic: the oracle the tests compare the fast paths with (a
 /// verdict never depends on it). [`decide_traced`] decides one polynomial and says which
 /// [`Stage`] did; [`reset_stage_counts`] clears the thread's stage counters
-/// ([`crate::arith::stage_counts`] reads them).
+/// ([`crate::arith::stage_counts`] reads them). [`dw_quadratic_exact`] and
+/// [`param_exact`] are the exact constructions behind witnesses, which the fuzz crate's
+/// oracle compares with its own.
 pub mod internals {
     pub use crate::arith::cascade::{decide_traced, reset_stage_counts, with_exact_only, Stage};
+    pub use crate::predicates::construct::{dw_quadratic_exact, param_exact};
 }
 
 pub use arith::Sign;

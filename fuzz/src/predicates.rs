@@ -6,12 +6,12 @@ use crate::oracle::{assert_encloses, negative_at, rat, NegativeAt};
 use crate::{lit, lit2, lit_tensor};
 use arbitrary::Arbitrary;
 use orphanfree::arith::{Approx, Exact, Scalar, Sign};
-use orphanfree::internals::with_exact_only;
+use orphanfree::internals::{param_exact, with_exact_only};
 use orphanfree::metric::{interpolate, lift2, orient, ScaledTensor, TensorAt, TensorSource};
 use orphanfree::predicates::forms::{dw_along, edge_side_along, gap_per_site, gap_shared, ls_along, Param, Quadratic};
 use orphanfree::predicates::{
-    clip_to_triangle, dw_piece, edge_implication, gap_sign, gap_sign_shared, ls_segment, param_exact,
-    point_on_segment_in_triangle, static_filter, Along, AlongSource, AlongTensor, DipAt, ParamSource, ParamValue,
+    clip_to_triangle, dw_piece, edge_implication, gap_sign, gap_sign_shared, ls_segment, point_on_segment_in_triangle,
+    static_filter, Along, AlongSource, AlongTensor, DipAt, ParamSource, ParamValue,
 };
 use orphanfree::Tensor;
 use rug::Rational;
@@ -501,7 +501,7 @@ fn check_dw_piece(c: &PredicateCase, corners: &[[f64; 2]; 3], clip: Option<orpha
         let (ha, he) = dw_quadratics(v, q, w, corners, &[t0, t1, t2], linear);
         assert_quadratic_encloses("dw_along", &ha, &he);
         let tensor = AlongTensor::new(source);
-        let library = orphanfree::predicates::dw_quadratic_exact(v, q, w, &tensor);
+        let library = orphanfree::internals::dw_quadratic_exact(v, q, w, &tensor);
         assert_eq!(
             (&library.a, &library.b, &library.c),
             (&he.a, &he.b, &he.c),

@@ -12,6 +12,7 @@ use crate::error::{check_finite, InputError};
 use crate::metric::{check_mesh_range, MetricField, RefLambda, TensorAt, TensorRef};
 use crate::predicates::{distance_sign, radius_sign};
 use crate::site_grid::SiteGrid;
+use crate::Sign;
 use std::cmp::Ordering;
 
 mod index;
@@ -218,28 +219,34 @@ impl Diagram {
     /// # Ok::<(), orphanfree::InputError>(())
     /// ```
     pub fn compare_distance(&self, v: usize, p: [f64; 2], r2: f64) -> Result<Ordering, InputError> {
-        self.check_point(|| "query point".into(), p)?;
-        check_finite(|| "squared radius".into(), &[r2])?;
-        let site = self.site_index(v)?;
-        Ok(self
-            .views_at(p)
-            .iter()
-            .map(|view| distance_sign(p, site, self.view_tensor(view, v), r2).as_ordering())
-            .min()
-            .expect("at least one view: this is a bug in orphanfree"))
+        self.compare_with(v, p, r2, "squared radius", distance_sign)
     }
 
     /// Compares the distance `D(v, p) = sqrt(d_v(p))` with a radius `r >= 0` exactly
     /// (`d_v(p)` against `r^2`, the square formed without rounding). Same closure
     /// semantics as [`Diagram::compare_distance`].
     pub fn compare_radius(&self, v: usize, p: [f64; 2], r: f64) -> Result<Ordering, InputError> {
+        self.compare_with(v, p, r, "radius", radius_sign)
+    }
+
+    /// [`Diagram::compare_distance`] and [`Diagram::compare_radius`]: the smallest of
+    /// `sign(p, v, tensor, x)` over the tensors that apply at `p`, after checking the
+    /// point, the number (named `what` in the error) and the site index.
+    fn compare_with(
+        &self,
+        v: usize,
+        p: [f64; 2],
+        x: f64,
+        what: &str,
+        sign: fn([f64; 2], [f64; 2], &TensorAt, f64) -> Sign,
+    ) -> Result<Ordering, InputError> {
         self.check_point(|| "query point".into(), p)?;
-        check_finite(|| "radius".into(), &[r])?;
+        check_finite(|| what.into(), &[x])?;
         let site = self.site_index(v)?;
         Ok(self
             .views_at(p)
             .iter()
-            .map(|view| radius_sign(p, site, self.view_tensor(view, v), r).as_ordering())
+            .map(|view| sign(p, site, self.view_tensor(view, v), x).as_ordering())
             .min()
             .expect("at least one view: this is a bug in orphanfree"))
     }

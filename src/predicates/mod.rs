@@ -7,11 +7,15 @@
 //! `eval` writes the polynomials of [`forms`] once for any [`Lift`] scalar), decided by
 //! one call of the filtered-predicate wrapper: the static filter where there is one, the
 //! `f64` filter, and exact arithmetic only for the signs the filter could not certify.
-//! The wrapper counts each decision per predicate and stage ([`predicate_counts`]). Inputs are `f64` values exactly as given (every finite `f64` is a
+//! The wrapper counts each decision per predicate and stage ([`predicate_counts`]).
+//! The two exact constructions the predicates and the witnesses share (a Du/Wang
+//! quadratic and a symbolic parameter as rationals) are in the crate-internal
+//! `construct` module: values, not decisions. Inputs are `f64` values exactly as given (every finite `f64` is a
 //! dyadic rational), plus tensors described by where they come from
 //! ([`TensorAt`], [`AlongTensor`]), so the exact stage recomputes every derived
 //! quantity from the inputs. Constructed points are never inputs.
 
+pub(crate) mod construct;
 mod edge_cover;
 mod filtered;
 #[doc(hidden)]
@@ -19,6 +23,7 @@ pub mod forms;
 #[doc(hidden)]
 pub mod static_filter;
 
+pub(crate) use construct::{dw_quadratic_exact, param_exact};
 pub use edge_cover::{edge_cover, EdgeCover};
 use filtered::{param, sign, signs, Form};
 pub use filtered::{predicate_counts, Predicate, PredicateCounts};
@@ -455,7 +460,7 @@ fn classify(s: [Sign; 6]) -> Along {
 }
 
 /// Both tensors are the same plain input tensor (then `a = 0` identically).
-fn same_plain(tv: &TensorAt, tw: &TensorAt) -> bool {
+pub(crate) fn same_plain(tv: &TensorAt, tw: &TensorAt) -> bool {
     matches!((&tv.source, &tw.source), (TensorSource::Plain(a), TensorSource::Plain(b)) if a == b)
 }
 
@@ -547,19 +552,6 @@ impl Form<1> for LsSignAt<'_> {
     }
 }
 
-/// The exact Labelle/Shewchuk vertex parameter `-b / (2a)` (requires `a != 0`).
-pub fn ls_vertex_exact(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> rug::Rational {
-    let h: Quadratic<Exact> = ls_along(
-        &lift2(v),
-        &lift2(q),
-        &tv.exact(),
-        &lift2(w),
-        &tw.exact(),
-        same_plain(tv, tw),
-    );
-    (-h.b.0) / (h.a.0 * 2u32)
-}
-
 /// Du/Wang on one element: does `g_vw` stay nonnegative on the piece `[lo, hi]` of
 /// `[v, q]`, where the metric along the piece is `tensor`?
 pub fn dw_piece(
@@ -636,24 +628,6 @@ impl Form<1> for DwSignAt<'_> {
     fn filtered(&self) -> bool {
         self.t.is_float()
     }
-}
-
-/// The exact Du/Wang quadratic on an element (for exact witness construction).
-pub fn dw_quadratic_exact(v: [f64; 2], q: [f64; 2], w: [f64; 2], tensor: &AlongTensor) -> Quadratic<Exact> {
-    let [n0, n1] = tensor.source.lift::<Exact>();
-    dw_along(
-        &lift2(v),
-        &lift2(q),
-        &lift2(w),
-        &n0,
-        (!tensor.is_constant()).then_some(&n1),
-    )
-}
-
-/// The exact value of a symbolic parameter.
-pub fn param_exact(v: [f64; 2], q: [f64; 2], s: &ParamSource) -> rug::Rational {
-    let p = s.eval::<Exact>(&lift2(v), &lift2(q));
-    p.num.0 / p.den.0
 }
 
 /// Compares a symbolic parameter with a parameter value exactly.

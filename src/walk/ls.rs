@@ -4,8 +4,11 @@
 use super::estimate;
 use super::segment::{Scratch, SegmentCtx, SegmentVerdict};
 use super::witness::{candidates, Witness};
+use crate::arith::Exact;
 use crate::arith::Sign;
-use crate::predicates::{ls_segment, ls_sign_at, ls_vertex_exact, Along, LsFastSegment, LsOwned, ParamValue};
+use crate::metric::{lift2, TensorAt};
+use crate::predicates::forms::{ls_along, Quadratic};
+use crate::predicates::{ls_segment, ls_sign_at, same_plain, Along, LsFastSegment, LsOwned, ParamValue};
 use crate::site_grid::pruning_radius;
 
 /// The Labelle/Shewchuk part of [`super::verdict::segment_verdict_with`].
@@ -105,4 +108,19 @@ pub(super) fn ls_witness(seg: &SegmentCtx, w: usize) -> Witness {
             ..Witness::new(v, q, exact.to_f64(), w)
         },
     }
+}
+
+/// The exact Labelle/Shewchuk vertex parameter `-b / (2a)` of the gap along `[v, q]`
+/// (requires `a != 0`): a construction for a witness whose dip holds no `f64`, not a
+/// decision.
+fn ls_vertex_exact(v: [f64; 2], q: [f64; 2], tv: &TensorAt, w: [f64; 2], tw: &TensorAt) -> rug::Rational {
+    let h: Quadratic<Exact> = ls_along(
+        &lift2(v),
+        &lift2(q),
+        &tv.exact(),
+        &lift2(w),
+        &tw.exact(),
+        same_plain(tv, tw),
+    );
+    (-h.b.0) / (h.a.0 * 2u32)
 }

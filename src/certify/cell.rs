@@ -186,7 +186,7 @@ impl Layout<'_> {
             .flat_map(|jj| (i.saturating_sub(1)..(i + 2).min(self.nx)).map(move |ii| jj * self.nx + ii))
             .flat_map(|b| self.buckets[b].iter().copied())
             .filter(outside);
-        region_radius(self.diagram.sites(), self.entries, v, near)
+        region_radius(points, self.entries, v, near)
     }
 
     /// Pushes `cell` as a root cell, or its quarters' root cells when it is too coarse
@@ -225,14 +225,13 @@ impl Layout<'_> {
 
 /// An estimate of how far site `v`'s region reaches at least, under Labelle/Shewchuk
 /// (`entries`: the site tensors): `sqrt(min_w d_w(v) / tr M_v)` over the competitors `w`
-/// in `near` (a competitor's
-/// distance at `v` bounds how far `v`'s distance may grow before `w` takes over, and
-/// `tr M_v` bounds `v`'s largest eigenvalue). In plain `f64` with the offsets
-/// normalised, so that it neither overflows nor underflows on coordinates near the ends
-/// of the range; 0 (no estimate) when it is not a positive finite number, and under
-/// Du/Wang (no `entries`), where every distance at a point uses the point's tensor, so that regions are
-/// tiny only around near-coincident sites, which [`ROOT_SITES`] keeps together. It
-/// chooses root cells only.
+/// in `near` (a competitor's distance at `v` bounds how far `v`'s distance may grow
+/// before `w` takes over, and `tr M_v` bounds `v`'s largest eigenvalue). In plain `f64`
+/// with the offsets normalised, so that it neither overflows nor underflows on
+/// coordinates near the ends of the range; 0 (no estimate) when it is not a positive
+/// finite number, and under Du/Wang (no `entries`), where every distance at a point uses
+/// the point's tensor, so that regions are tiny only around near-coincident sites,
+/// which [`ROOT_SITES`] keeps together. It chooses root cells only.
 fn region_radius(sites: &[[f64; 2]], entries: &[[f64; 3]], v: usize, near: impl Iterator<Item = usize>) -> f64 {
     let Some(own) = entries.get(v) else {
         return 0.0;

@@ -38,8 +38,11 @@ impl Model {
 /// A rigorous lower bound of the smallest eigenvalue of the positive definite tensors
 /// `[a, b, c]` enclosed by `t`: `lambda_min = det / lambda_max >= det / trace`, computed
 /// as `(a / trace) c - (b / trace) b` so that it does not overflow for huge entries, and
-/// rounded outwards (0 when the enclosure does not bound it away from 0).
-fn lambda_min_lower(t: &[Interval; 3]) -> f64 {
+/// rounded outwards (0 when the enclosure does not bound it away from 0). Unlike
+/// `metric::lambda_min_lower` (one input tensor, exact determinant, which saturates at
+/// `f64::MAX` for entries near `1e300`) it takes the model's interval tensors, which
+/// may be interpolated.
+fn enclosed_lambda_min_lower(t: &[Interval; 3]) -> f64 {
     let trace = t[0].add(&t[2]);
     // a NaN end fails the comparison too
     if trace.lo().is_nan() || trace.lo() <= 0.0 {
@@ -143,7 +146,7 @@ impl<'a> Enclosures<'a> {
         };
         let model = model(diagram);
         let site_lambda_lo = match &model {
-            Model::PerSite(ts) => ts.iter().map(|t| lambda_min_lower(t).max(lambda_lo)).collect(),
+            Model::PerSite(ts) => ts.iter().map(|t| enclosed_lambda_min_lower(t).max(lambda_lo)).collect(),
             _ => Vec::new(),
         };
         Enclosures {

@@ -222,7 +222,7 @@ pub(crate) fn param<T: Lift>(t: &ParamValue) -> T {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{gap_sign, ls_sign_at, Predicate};
+    use super::super::{distance_sign, gap_sign, ls_sign_at, radius_sign, Predicate};
     use super::*;
     use crate::metric::{Tensor, TensorAt, TensorSource};
 
@@ -235,6 +235,19 @@ mod tests {
         for (i, p) in Predicate::ALL.iter().enumerate() {
             assert_eq!(p.index(), i, "{}", p.name());
         }
+    }
+
+    #[test]
+    fn a_distance_and_a_radius_are_counted_apart() {
+        let t = plain(4.0, 0.0, 1.0);
+        let before = predicate_counts();
+        // d = 4 * 0.5^2 = 1: against r2 = 1 and against r = 1
+        assert_eq!(distance_sign([0.5, 0.0], [0.0, 0.0], &t, 1.0), Sign::Zero);
+        assert_eq!(radius_sign([0.5, 0.0], [0.0, 0.0], &t, 1.0), Sign::Zero);
+        assert_eq!(radius_sign([0.5, 0.0], [0.0, 0.0], &t, 2.0), Sign::Negative);
+        let since = predicate_counts().since(&before);
+        assert_eq!(since.get(Predicate::Distance).total(), 1);
+        assert_eq!(since.get(Predicate::Radius).total(), 2);
     }
 
     #[test]

@@ -224,33 +224,30 @@ impl Form<1> for GapShared<'_> {
 /// `t` against a squared radius `r2` (an `f64` taken exactly). `Zero` on the circle.
 #[inline]
 pub fn distance_sign(p: [f64; 2], v: [f64; 2], t: &TensorAt, r2: f64) -> Sign {
-    sign(&AgainstRadius {
-        p,
-        v,
-        t,
-        r: r2,
-        squared: true,
-    })
+    sign(&AgainstRadius::<true> { p, v, t, r: r2 })
 }
 
-/// [`distance_sign`]'s and [`radius_sign`]'s form: `d_v(p) - r2`, with `r2 = r` or
-/// `r2 = r^2` formed exactly.
-struct AgainstRadius<'a> {
+/// [`distance_sign`]'s (`SQUARED`: `r` is the squared radius) and [`radius_sign`]'s form:
+/// `d_v(p) - r` or `d_v(p) - r^2`, the square formed exactly. The two are counted apart.
+struct AgainstRadius<'a, const SQUARED: bool> {
     p: [f64; 2],
     v: [f64; 2],
     t: &'a TensorAt,
     r: f64,
-    squared: bool,
 }
 
-impl Form<1> for AgainstRadius<'_> {
-    const PREDICATE: Predicate = Predicate::Distance;
+impl<const SQUARED: bool> Form<1> for AgainstRadius<'_, SQUARED> {
+    const PREDICATE: Predicate = if SQUARED {
+        Predicate::Distance
+    } else {
+        Predicate::Radius
+    };
     #[inline(always)]
     fn eval<T: Lift>(&self) -> [T; 1] {
         T::with_tensor(self.t, |s| {
             let [dx, dy] = forms::diff(&lift2(self.p), &lift2(self.v));
             let r = T::from_f64(self.r);
-            let r2 = if self.squared { r } else { r.square() };
+            let r2 = if SQUARED { r } else { r.square() };
             [forms::quad(&s.n, &dx, &dy).sub(&forms::times_den(r2, &s.den))]
         })
     }
@@ -260,24 +257,7 @@ impl Form<1> for AgainstRadius<'_> {
 /// the polynomial): compares the distance `D = sqrt(d)` with `r` without rounding.
 #[inline]
 pub fn radius_sign(p: [f64; 2], v: [f64; 2], t: &TensorAt, r: f64) -> Sign {
-    sign(&Radius(AgainstRadius {
-        p,
-        v,
-        t,
-        r,
-        squared: false,
-    }))
-}
-
-/// [`radius_sign`]'s form (counted apart from [`distance_sign`]'s).
-struct Radius<'a>(AgainstRadius<'a>);
-
-impl Form<1> for Radius<'_> {
-    const PREDICATE: Predicate = Predicate::Radius;
-    #[inline(always)]
-    fn eval<T: Lift>(&self) -> [T; 1] {
-        self.0.eval()
-    }
+    sign(&AgainstRadius::<false> { p, v, t, r })
 }
 
 /// Whether `g_vw` stays nonnegative along a closed parameter interval.

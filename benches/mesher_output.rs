@@ -10,49 +10,32 @@
 //! background metric is rebuilt here from the same formulas. Meshers' vertex sets are
 //! not nets: most of these are not orphan-free, and the point is how fast that is
 //! proven. Run with `cargo bench --bench mesher_output` (`-- shock`, `layer`, `graded`,
-//! `ls`, `dw` keep those rows).
+//! `ls`, `dw` keep those rows; `no-net` leaves the nets out). Each time is the shortest
+//! of three runs.
 
-use orphanfree::certify::{certify, CertifyOptions};
+use orphanfree::certify::{certify, Certificate, CertifyOptions};
 use orphanfree::io::medit::read_mesh;
-use orphanfree::metric::{Mesh, MetricField, PiecewiseLinear, Tensor};
 use orphanfree::net::{NetBuilder, StopAt};
 use orphanfree::{Diagram, Distance, Domain};
 use std::time::Instant;
 
-/// A metric given by a formula.
-type SizeField = fn([f64; 2]) -> Tensor;
+#[path = "data/fields.rs"]
+mod fields;
+use fields::{background, graded, layer, shock, SizeField};
 
-/// The tensor with size `hn` along the unit normal `(nx, ny)` and `ht` across it.
-fn sized(hn: f64, ht: f64, nx: f64, ny: f64) -> Tensor {
-    let (a, b) = (1.0 / (hn * hn), 1.0 / (ht * ht));
-    Tensor::new(a * nx * nx + b * ny * ny, (a - b) * nx * ny, a * ny * ny + b * nx * nx).unwrap()
-}
-
-fn shock(p: [f64; 2]) -> Tensor {
-    let (x, y) = (p[0], p[1]);
-    let tau = std::f64::consts::TAU;
-    let f = x - 0.5 - 0.15 * (tau * y).sin();
-    let (gx, gy): (f64, f64) = (1.0, -0.15 * tau * (tau * y).cos());
-    let g = gx.hypot(gy);
-    let hn = 0.0005 + (0.05 - 0.0005) * (1.0 - (-(f.abs() / g) / 0.01).exp());
-    sized(hn, 0.05, gx / g, gy / g)
-}
-
-fn layer(p: [f64; 2]) -> Tensor {
-    let hn = 0.0005 + (0.05 - 0.0005) * (p[1] / 0.2).min(1.0);
-    sized(hn, 0.05, 0.0, 1.0)
-}
-
-fn graded(p: [f64; 2]) -> Tensor {
-    let r = (p[0] - 0.3).hypot(p[1] - 0.4);
-    let h = 0.002 + (0.05 - 0.002) * (r / 0.5).min(1.0);
-    sized(h, h, 1.0, 0.0)
-}
-
-fn background(f: SizeField) -> MetricField {
-    let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], 64, 64).unwrap();
-    let tensors = mesh.vertices().iter().map(|&p| f(p)).collect();
-    MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap())
+/// The certificate of `d` and the shortest of three timed runs (the certificate is
+/// deterministic; the shortest run is the one least disturbed by the machine).
+fn best_of_three(d: &Diagram, options: &CertifyOptions<'_>) -> (Certificate, f64) {
+    let mut best: Option<(Certificate, f64)> = None;
+    for _ in 0..3 {
+        let start = Instant::now();
+        let c = certify(d, options).unwrap();
+        let seconds = start.elapsed().as_secs_f64();
+        if best.as_ref().is_none_or(|(_, b)| seconds < *b) {
+            best = Some((c, seconds));
+        }
+    }
+    best.expect("three runs")
 }
 
 fn main() {
@@ -75,20 +58,10 @@ fn main() {
             }
             let d = Diagram::new(distance, Domain::unit(), sites.clone(), metric.clone()).unwrap();
             let options = CertifyOptions::default().cover_depth(0);
-            let start = Instant::now();
-            let c = certify(&d, &options).unwrap();
-            let seconds = start.elapsed().as_secs_f64();
-            let net = NetBuilder::new(distance, Domain::unit(), &metric)
-                .stop(StopAt::Count(sites.len()))
-                .build()
-                .unwrap();
-            let dn = Diagram::new(distance, Domain::unit(), net.sites, metric.clone()).unwrap();
-            let start = Instant::now();
-            let cn = certify(&dn, &options).unwrap();
-            let net_seconds = start.elapsed().as_secs_f64();
+            let (c, seconds) = best_of_three(&d, &options);
             let per_site = |s: f64, n: usize| 1e6 * s / n as f64;
-            println!(
-                "| {name} | {dname} | {} | {} | {} | {} | {} | {:.1} | {seconds:.3} | {:.0} | {net_seconds:.3} ({}) | {:.0} | {:.1} |",
+            let row = format!(
+                "| {name} | {dname} | {} | {} | {} | {} | {} | {:.1} | {seconds:.3} | {:.0} |",
                 sites.len(),
                 c.verdict.as_str(),
                 c.witnesses.len(),
@@ -96,6 +69,19 @@ fn main() {
                 c.undecided.len(),
                 c.stats.cells_per_site,
                 per_site(seconds, sites.len()),
+            );
+            if has("no-net") {
+                println!("{row} | | |");
+                continue;
+            }
+            let net = NetBuilder::new(distance, Domain::unit(), &metric)
+                .stop(StopAt::Count(sites.len()))
+                .build()
+                .unwrap();
+            let dn = Diagram::new(distance, Domain::unit(), net.sites, metric.clone()).unwrap();
+            let (cn, net_seconds) = best_of_three(&dn, &options);
+            println!(
+                "{row} {net_seconds:.3} ({}) | {:.0} | {:.1} |",
                 cn.verdict.as_str(),
                 per_site(net_seconds, dn.sites().len()),
                 seconds / net_seconds,

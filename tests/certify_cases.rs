@@ -11,6 +11,9 @@ use std::time::Duration;
 mod common;
 use common::build::{between, grid_mesh, rotated, unit_diagram};
 
+#[path = "../benches/data/fields.rs"]
+mod fields;
+
 fn load(name: &str) -> Diagram {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name);
     orphanfree::io::read_input(&path).expect("a valid test input").diagram
@@ -449,4 +452,42 @@ fn a_near_coincident_crossing_pair_far_below_the_domain_scale_is_refuted() {
     );
     assert_eq!(c.stats.exhausted, None);
     assert_evidence_verifies(&d, &c);
+}
+
+/// The vertices of an MMG2D mesh of `benches/data` under the metric it was adapted to.
+fn mesher_vertices(name: &str, field: fields::SizeField, distance: Distance) -> Diagram {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("benches/data/{name}_mmg.mesh"));
+    let sites = orphanfree::io::medit::read_mesh(path).unwrap().vertices().to_vec();
+    Diagram::new(distance, Domain::unit(), sites, fields::background(field)).unwrap()
+}
+
+/// A mesher's vertices around a shock and in a boundary layer (anisotropy 100) are not
+/// star-shaped under Du/Wang. The answer must cost about what a positive one does: once a
+/// witness settles the verdict, the rest of the domain is not refined for more suspects,
+/// and the orphan search starts from the witnessed sites, tests only their pairs, and stops
+/// at the first depth that proves one. This took 60 and 72 cells a site before; a
+/// certified net takes 1 to 3.
+#[test]
+fn a_meshers_shock_and_boundary_layer_are_refuted_in_few_cells_a_site() {
+    for (name, field) in [("shock", fields::shock as fields::SizeField), ("layer", fields::layer)] {
+        let d = mesher_vertices(name, field, Distance::DuWang);
+        let c = certify(&d, &CertifyOptions::default().cover_depth(0)).unwrap();
+        assert!(
+            matches!(c.verdict, Verdict::Orphans | Verdict::NotStarShaped),
+            "{name}: {:?}",
+            c.verdict
+        );
+        assert_evidence_verifies(&d, &c);
+        assert!(
+            c.stats.cells_per_site < 25.0,
+            "{name}: {} cells a site",
+            c.stats.cells_per_site
+        );
+        if name == "shock" {
+            // the shock's witnessed sites have cut-off pieces, found at the first depth
+            assert_eq!(c.verdict, Verdict::Orphans);
+            let witnessed: Vec<usize> = c.witnesses.iter().flat_map(|w| [w.site, w.competitor]).collect();
+            assert!(c.orphans.iter().all(|o| witnessed.contains(&o.site)), "{:?}", c.orphans);
+        }
+    }
 }

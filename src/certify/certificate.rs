@@ -40,14 +40,14 @@
 //! one root cell, within the budget).
 
 use super::budget::{Budget, Exhausted};
-use super::cell::{root_cells, Cell};
+use super::cell::root_cells;
 use super::cover::CoverCell;
 use super::jumps::check_boundaries;
 use super::model::Enclosures;
 use super::options::CertifyOptions;
 use super::orphans::{orphans_of, Leaf, Orphan};
 use super::probe::Probe;
-use super::refine::{Partial, Run};
+use super::refine::{Partial, Root, Run};
 use crate::diagram::{Diagram, Distance};
 use crate::error::InputError;
 use crate::metric::MetricField;
@@ -199,8 +199,15 @@ pub(crate) fn certify_work<'a>(
         keep_leaves,
         budget: Budget::new(options.cells_for(diagram.sites().len()), options.time_limit),
     };
-    let roots = root_cells(diagram);
+    let mut roots: Vec<Root> = root_cells(diagram)
+        .into_iter()
+        .map(|cell| Root { cell, candidates: None })
+        .collect();
     let mut partials = run.all(&roots, &|done, total| options.report(done, total));
+    for (root, p) in roots.iter_mut().zip(partials.iter_mut()) {
+        // a root left unexamined (the budget) has none recorded: it is not skipped
+        root.candidates = Some(std::mem::take(&mut p.root_candidates)).filter(|c| !c.is_empty());
+    }
     let leaves: Vec<Leaf> = partials
         .iter_mut()
         .flat_map(|p| std::mem::take(&mut p.recorded))
@@ -224,7 +231,6 @@ pub(crate) fn certify_work<'a>(
         certificate.stats.eps_upper = run.enc.refine_cover(cover, run.cover_depth).sqrt().next_up();
     }
     if !suspects.is_empty() && run.budget.exhausted().is_none() {
-        run.record = Some(&suspects);
         find_orphans(&mut run, &roots, &suspects, &mut certificate);
     }
     certificate.stats.cells_per_site = certificate.stats.cells as f64 / diagram.sites().len().max(1) as f64;
@@ -246,38 +252,92 @@ fn next_orphan_depth(depth: u32, max_depth: u32) -> u32 {
     depth.saturating_add(ORPHAN_DEPTH_STEP.max(depth / 4)).min(max_depth)
 }
 
-/// The second pass: keeps the leaves of the suspect sites (`run.record`) and looks for
-/// cut-off pieces of their regions; proven orphans change the verdict to `Orphans`. It
-/// deepens ([`next_orphan_depth`]) up to the first pass's depth limit and stops
-/// at the first depth where some orphan is proven: the verdict is then settled, and the
-/// orphans listed are those that depth separates.
-fn find_orphans(run: &mut Run<'_>, roots: &[Cell], suspects: &HashSet<usize>, certificate: &mut Certificate) {
+/// The second pass: keeps the leaves of the suspect sites and looks for cut-off pieces
+/// of their regions; proven orphans change the verdict to `Orphans`.
+///
+/// The suspects fall into two groups: first the sites of the witnesses (each one's site
+/// and competitor), whose regions are already proven not star-shaped, then the others.
+/// At each depth ([`next_orphan_depth`], up to the first pass's depth limit) the groups
+/// are searched in that order, and the search stops at the first group and depth where
+/// some orphan is proven: the verdict is then settled, and the orphans listed are those
+/// of that group that depth separates. A group whose pass held no cell back at the
+/// depth limit is done: a deeper pass would make the same cells. So a negative answer
+/// found on a few sites costs a few sites' refinement, not one of every suspect.
+fn find_orphans(run: &mut Run<'_>, roots: &[Root], suspects: &HashSet<usize>, certificate: &mut Certificate) {
+    let witnessed: HashSet<usize> = certificate
+        .witnesses
+        .iter()
+        .flat_map(|w| [w.site, w.competitor])
+        .filter(|s| suspects.contains(s))
+        .collect();
+    let others: HashSet<usize> = suspects.difference(&witnessed).copied().collect();
+    let mut groups: Vec<HashSet<usize>> = [witnessed, others].into_iter().filter(|g| !g.is_empty()).collect();
     let max_depth = run.max_depth;
     let mut depth = max_depth.min(ORPHAN_DEPTH_STEP);
-    let mut sorted: Vec<usize> = suspects.iter().copied().collect();
-    sorted.sort_unstable();
-    loop {
-        run.max_depth = depth;
-        let partials = run.all(roots, &|_, _| {});
-        certificate.stats.cells += partials.iter().map(|p| p.cells).sum::<u64>();
-        // a second pass cut short lacks cells, and components of what it has could be
-        // joined by the missing ones: it proves nothing
-        if partials.iter().any(|p| p.stopped.is_some()) {
-            break;
+    while !groups.is_empty() {
+        let mut deeper = Vec::new();
+        for group in groups {
+            run.max_depth = depth;
+            let searched = orphans_in(run, roots, group, certificate);
+            run.max_depth = max_depth;
+            match searched {
+                Search::Found(orphans) => {
+                    certificate.orphans = orphans;
+                    certificate.verdict = Verdict::Orphans;
+                    return;
+                }
+                Search::Deeper(group) => deeper.push(group),
+                Search::Done => {}
+                // a pass cut short by the budget: the budget is spent, nothing more is searched
+                Search::CutShort => return,
+            }
         }
-        let leaves: Vec<Leaf> = partials.into_iter().flat_map(|p| p.recorded).collect();
-        certificate.orphans = sorted
-            .iter()
-            .flat_map(|&v| orphans_of(&run.probe, v, &leaves))
-            .collect();
-        if !certificate.orphans.is_empty() || depth >= max_depth {
-            break;
+        if depth >= max_depth {
+            return;
         }
+        groups = deeper;
         depth = next_orphan_depth(depth, max_depth);
     }
-    run.max_depth = max_depth;
-    if !certificate.orphans.is_empty() {
-        certificate.verdict = Verdict::Orphans;
+}
+
+/// What one pass of the orphan search over one group found.
+enum Search {
+    /// Proven orphans.
+    Found(Vec<Orphan>),
+    /// None, and a deeper pass could find some: the group, to be searched again.
+    Deeper(HashSet<usize>),
+    /// None, and no cell was held back by the depth limit: a deeper pass would make the
+    /// same cells.
+    Done,
+    /// The budget cut the pass short: its cells do not cover the domain, and components
+    /// of what it has could be joined by the missing ones, so it proves nothing.
+    CutShort,
+}
+
+/// One pass of the orphan search over the sites of `group` at `run.max_depth`, which
+/// keeps their leaves (`run.record`); counts its cells in `certificate`.
+fn orphans_in(run: &mut Run<'_>, roots: &[Root], group: HashSet<usize>, certificate: &mut Certificate) -> Search {
+    let mut sorted: Vec<usize> = group.iter().copied().collect();
+    sorted.sort_unstable();
+    run.record = Some(group);
+    let partials = run.all(roots, &|_, _| {});
+    let group = run.record.take().expect("set above");
+    certificate.stats.cells += partials.iter().map(|p| p.cells).sum::<u64>();
+    if partials.iter().any(|p| p.stopped.is_some()) {
+        return Search::CutShort;
+    }
+    let complete = !partials.iter().any(|p| p.truncated);
+    let leaves: Vec<Leaf> = partials.into_iter().flat_map(|p| p.recorded).collect();
+    let orphans: Vec<Orphan> = sorted
+        .iter()
+        .flat_map(|&v| orphans_of(&run.probe, v, &leaves))
+        .collect();
+    if !orphans.is_empty() {
+        Search::Found(orphans)
+    } else if complete {
+        Search::Done
+    } else {
+        Search::Deeper(group)
     }
 }
 

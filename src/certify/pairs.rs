@@ -7,7 +7,7 @@ use super::linear::{self, Local};
 use super::model::{Enclosures, Model};
 use crate::arith::{round_down, round_up, Exact, Interval, Scalar};
 use crate::metric::ScaledTensor;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// A candidate pair that neither site dominates, and the gap form the radial test reads:
 /// `g_vw` over the cell (under the union of the triangles meeting it for mesh models,
@@ -325,6 +325,12 @@ impl Enclosures<'_> {
     /// checked only for pairs of sites that survive it, in the same order, up to the
     /// first pair that fails: a pair with a dominated site needs no test (that site is
     /// nearest nowhere in the box), and one failing pair is enough to split the cell.
+    ///
+    /// With a `focus`, only pairs with a site in it are tested (the orphan search, which
+    /// needs to know only where the focused sites can be nearest): the sites returned are
+    /// every candidate not proven strictly farther than another one by such a pair, which
+    /// still includes every site nearest somewhere in the box, and the failing pair is
+    /// one with a site in the focus.
     pub fn sift(
         &self,
         kept: Vec<Candidate>,
@@ -332,12 +338,14 @@ impl Enclosures<'_> {
         h: [f64; 2],
         local: &Local,
         scratch: &mut SiftScratch,
+        focus: Option<&HashSet<usize>>,
     ) -> (Vec<usize>, Option<(usize, usize)>) {
-        self.sift_with(kept, c, h, local, scratch, true)
+        self.sift_with(kept, c, h, local, scratch, true, focus)
     }
 
     /// [`Enclosures::sift`], with the radial criterion checked only when `criterion`
     /// (otherwise no pair is reported failing: domination alone).
+    #[allow(clippy::too_many_arguments)]
     pub fn sift_with(
         &self,
         kept: Vec<Candidate>,
@@ -346,6 +354,7 @@ impl Enclosures<'_> {
         local: &Local,
         scratch: &mut SiftScratch,
         criterion: bool,
+        focus: Option<&HashSet<usize>>,
     ) -> (Vec<usize>, Option<(usize, usize)>) {
         // `kept` comes sorted by upper bound, so strong sites dominate weak ones early and
         // a dominated site's remaining pairs are skipped: it is nearest nowhere in the box
@@ -359,12 +368,14 @@ impl Enclosures<'_> {
         dominated.resize(kept.len(), false);
         open.clear();
         forms.clear();
+        let focused = |i: usize| focus.is_none_or(|f| f.contains(&kept[i].site));
         for i in 0..kept.len() {
+            let i_focused = focused(i);
             for j in i + 1..kept.len() {
                 if dominated[i] {
                     break;
                 }
-                if dominated[j] {
+                if dominated[j] || !(i_focused || focused(j)) {
                     continue;
                 }
                 let start = forms.len();
@@ -434,5 +445,81 @@ mod tests {
             assert_eq!(radial(&pv), &two_g - form(&qw, &pw, &f) * 2u32);
             assert_eq!(radial(&pw), two_g - form(&qv, &pv, &f) * 2u32);
         }
+    }
+
+    /// A sift focused on one site tests only that site's pairs: it still keeps every site
+    /// that is nearest somewhere in the box (checked at sample points with the exact
+    /// nearest-site query), and any pair it reports failing has the focused site in it.
+    #[test]
+    fn a_focused_sift_keeps_every_nearest_site_and_fails_only_on_its_pairs() {
+        use super::super::cell::Cell;
+        use super::SiftScratch;
+        use crate::metric::{Mesh, MetricField, PiecewiseLinear, Tensor};
+        use crate::{Diagram, Distance, Domain};
+        use std::collections::HashSet;
+        let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], 4, 4).unwrap();
+        // anisotropy 30 with axes turning across the square
+        let tensors = mesh
+            .vertices()
+            .iter()
+            .map(|p| {
+                let (s, c) = (3.0 * p[0] + 2.0 * p[1]).sin_cos();
+                let (a, b) = (900.0, 1.0);
+                Tensor::new(a * c * c + b * s * s, (a - b) * c * s, a * s * s + b * c * c).unwrap()
+            })
+            .collect();
+        let metric = MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap());
+        let sites: Vec<[f64; 2]> = (0..64)
+            .map(|i| {
+                let (x, y) = ((i % 8) as f64, (i / 8) as f64);
+                [
+                    (x + 0.5 + 0.3 * (1.7 * y + x).sin()) / 8.0,
+                    (y + 0.5 + 0.3 * (2.3 * x).cos()) / 8.0,
+                ]
+            })
+            .collect();
+        let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
+        let enc = super::Enclosures::new(&d);
+        let mut scratch = SiftScratch::default();
+        let (mut focused_sifts, mut failures) = (0, 0);
+        for i in 0..64 {
+            let lo = [(i % 8) as f64 / 8.0, (i / 8) as f64 / 8.0];
+            let cell = Cell {
+                lo,
+                hi: [lo[0] + 0.125, lo[1] + 0.125],
+                depth: 0,
+            };
+            let (c, h) = cell.centre();
+            let local = enc.local(&cell, c, h);
+            let cands = enc.root_candidates(&cell, &local);
+            let owners: HashSet<usize> = (0..25)
+                .flat_map(|k| {
+                    let q = [
+                        lo[0] + 0.125 * (0.1 + 0.2 * (k % 5) as f64),
+                        lo[1] + 0.125 * (0.1 + 0.2 * (k / 5) as f64),
+                    ];
+                    d.nearest_unchecked(q)
+                })
+                .collect();
+            for &v in cands.iter().take(4) {
+                let focus = HashSet::from([v]);
+                let kept = enc.cell_candidates(&cands, &cell, &local).0;
+                let (alive, failing) = enc.sift(kept, c, h, &local, &mut scratch, Some(&focus));
+                assert!(
+                    owners.iter().all(|s| alive.contains(s)),
+                    "{owners:?} not all in {alive:?}"
+                );
+                if let Some((a, b)) = failing {
+                    assert!(a == v || b == v, "({a}, {b}) failing in a sift focused on {v}");
+                    failures += 1;
+                }
+                focused_sifts += 1;
+            }
+        }
+        // the boxes are large against these regions: many pairs fail, so the check bites
+        assert!(
+            focused_sifts > 100 && failures > 20,
+            "{focused_sifts} sifts, {failures} failing"
+        );
     }
 }

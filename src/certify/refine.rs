@@ -36,6 +36,12 @@ pub(super) struct Partial {
     /// Second pass: the leaves whose candidates include a recorded site; first pass,
     /// with [`Run::keep_leaves`]: every leaf.
     pub recorded: Vec<Leaf>,
+    /// First pass: the root cell's candidates (see [`Root::candidates`]).
+    pub root_candidates: Vec<usize>,
+    /// Second pass: a cell was kept whole at the depth limit that the pass would have
+    /// split, and could still be split. When no root has one, a deeper pass would make
+    /// the same cells.
+    pub truncated: bool,
     /// Why the refinement of this root cell stopped before it was finished, if it did.
     pub stopped: Option<Stop>,
     /// Final cells with their candidates and cover bound, for the cover refinement
@@ -62,6 +68,15 @@ impl Partial {
     }
 }
 
+/// A root cell, and (for the second pass) the candidates the first pass found for it,
+/// with which roots where no recorded site can be nearest are skipped at no cost.
+pub(super) struct Root {
+    /// The cell.
+    pub cell: Cell,
+    /// Every site that can be nearest somewhere in it, if known.
+    pub candidates: Option<Vec<usize>>,
+}
+
 /// Why the refinement of a root cell stopped early.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) enum Stop {
@@ -81,7 +96,8 @@ struct Allowance<'a> {
     wave: Option<&'a AtomicU64>,
     /// A root cell of an earlier epoch holds a witness: the verdict is negative whatever
     /// this root cell holds, and only an orphan (the second pass) can change it, so
-    /// failing pairs are recorded as suspects without being refined or probed.
+    /// failing pairs are recorded as suspects without being refined or probed, and
+    /// crowded cells (whose pairs are not tested) are not split either.
     settled: bool,
 }
 
@@ -92,7 +108,7 @@ const WAVE: usize = 256;
 
 /// The first epoch's size in roots; each next epoch is twice the one before, up to
 /// [`WAVE`] (see [`Run::all`]).
-const FIRST_WAVE: usize = 8;
+const FIRST_WAVE: usize = 4;
 
 /// A cell of a mesh model with more candidates than this is split without testing their
 /// pairs (above the depth limit): the pair tests cost `k^2` times the triangles meeting
@@ -127,7 +143,7 @@ pub(super) struct Run<'a> {
     /// Extra splits of final cells for the cover bound.
     pub cover_depth: u32,
     /// Second pass: record the leaves of these sites.
-    pub record: Option<&'a HashSet<usize>>,
+    pub record: Option<HashSet<usize>>,
     /// First pass: record every leaf (for the dual, which is built on them).
     pub keep_leaves: bool,
     /// Cells and time left.
@@ -154,17 +170,31 @@ impl Run<'_> {
     /// Refines one root cell depth first (never inlined, so that profiles show the cost
     /// of the refinement apart from the thread pool's).
     #[inline(never)]
-    fn root(&self, root: Cell, scratch: &mut SiftScratch, allowance: Allowance<'_>) -> Partial {
+    fn root(&self, root: &Root, scratch: &mut SiftScratch, allowance: Allowance<'_>) -> Partial {
         let mut out = Partial::default();
+        if let (Some(record), Some(known)) = (&self.record, &root.candidates) {
+            if !known.iter().any(|s| record.contains(s)) {
+                // second pass: only roots where a recorded site can be nearest matter
+                return out;
+            }
+        }
+        let root = root.cell;
         let (c, h) = root.centre();
         // the metric over the root cell serves its candidates and its first examination
         let mut root_local = Some(self.enc.local(&root, c, h));
         let candidates = self
             .enc
             .root_candidates(&root, root_local.as_ref().expect("just built"));
-        if self.record.is_some_and(|r| !candidates.iter().any(|s| r.contains(s))) {
+        if self
+            .record
+            .as_ref()
+            .is_some_and(|r| !candidates.iter().any(|s| r.contains(s)))
+        {
             // second pass: only roots where a recorded site can be nearest matter
             return out;
+        }
+        if self.record.is_none() {
+            out.root_candidates = candidates.clone();
         }
         // pairs of this root cell with a witness already: their cells are not refined
         // further (first pass only; the set is per root cell, so the result does not
@@ -199,7 +229,26 @@ impl Run<'_> {
             let (c, h) = cell.centre();
             let local = root_local.take().unwrap_or_else(|| self.enc.local(&cell, c, h));
             let (kept, u) = self.enc.cell_candidates(&cands, &cell, &local);
-            if self.crowded(&kept, &local) && (self.may_split(&cell) || self.record.is_some()) {
+            if self
+                .record
+                .as_ref()
+                .is_some_and(|r| !kept.iter().any(|k| r.contains(&k.site)))
+            {
+                // second pass: no recorded site can be nearest here, so nothing here
+                // belongs to the regions searched
+                continue;
+            }
+            let crowded = self.crowded(&kept, &local);
+            if crowded && allowance.settled && self.record.is_none() {
+                // the verdict is already negative and a crowded cell's pairs are not
+                // tested: splitting it would only look for more suspects, and the orphan
+                // search starts from the witnessed sites. It stays a final cell with all
+                // its candidates, a superset of the sites that can be nearest in it
+                let kept: Vec<usize> = kept.iter().map(|k| k.site).collect();
+                self.leaf(&cell, kept, u, &mut out);
+                continue;
+            }
+            if crowded && (self.may_split(&cell) || self.record.is_some()) {
                 // too many candidates for their pairs to be worth testing: the metric's
                 // enclosure over the cell is too wide to separate them, and the quarters
                 // will be cheaper (splitting is always sound); at the depth limit of the
@@ -211,11 +260,12 @@ impl Run<'_> {
                         stack.push((child, kept.clone()));
                     }
                 } else {
+                    out.truncated |= cell.splittable();
                     self.leaf(&cell, kept, u, &mut out);
                 }
                 continue;
             }
-            let (kept, failing) = self.enc.sift(kept, c, h, &local, scratch);
+            let (kept, failing) = self.enc.sift(kept, c, h, &local, scratch, self.record.as_ref());
             match self.step(&cell, &kept, failing, allowance.settled, &mut explained, &mut out) {
                 Step::Split => {
                     for child in cell.split() {
@@ -252,8 +302,8 @@ impl Run<'_> {
         explained: &mut HashSet<usize>,
         out: &mut Partial,
     ) -> Step {
-        if let Some(record) = self.record {
-            return self.second_pass_step(record, cell, kept, failing.is_some());
+        if let Some(record) = &self.record {
+            return self.second_pass_step(record, cell, kept, failing.is_some(), out);
         }
         let Some(pair) = failing else {
             // piecewise-constant Du/Wang: nothing to prove inside cells, but shared
@@ -298,14 +348,22 @@ impl Run<'_> {
 
     /// [`Run::step`] in the second pass: refine only where a recorded site competes, as
     /// deep as the first pass could, so its pieces are separated as finely as possible.
-    fn second_pass_step(&self, record: &HashSet<usize>, cell: &Cell, kept: &[usize], failing: bool) -> Step {
+    /// A cell it would have split but for the depth limit is [`Partial::truncated`].
+    fn second_pass_step(
+        &self,
+        record: &HashSet<usize>,
+        cell: &Cell,
+        kept: &[usize],
+        failing: bool,
+        out: &mut Partial,
+    ) -> Step {
         let competes = kept.len() > 1 && kept.iter().any(|s| record.contains(s));
         let refine = competes && (failing || self.refine_for_cover(cell, kept));
         if refine && self.may_split(cell) {
-            Step::Split
-        } else {
-            Step::Leaf
+            return Step::Split;
         }
+        out.truncated |= refine && cell.splittable();
+        Step::Leaf
     }
 
     /// Records a final cell: the cover bound, and its candidates in the second pass.
@@ -320,7 +378,7 @@ impl Run<'_> {
                 extra: 0,
             });
         }
-        let keep = match self.record {
+        let keep = match &self.record {
             Some(record) => kept.iter().any(|s| record.contains(s)),
             None => self.keep_leaves,
         };
@@ -355,7 +413,7 @@ impl Run<'_> {
     /// pairs as suspects without refining them. Which roots are so settled depends on
     /// the epochs only, never on how the waves fell, so the report is still the same
     /// for every thread count.
-    pub fn all(&self, roots: &[Cell], progress: &(dyn Fn(usize, usize) + Sync)) -> Vec<Partial> {
+    pub fn all(&self, roots: &[Root], progress: &(dyn Fn(usize, usize) + Sync)) -> Vec<Partial> {
         let total = roots.len();
         let done = AtomicUsize::new(0);
         let report = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
@@ -372,7 +430,7 @@ impl Run<'_> {
             let left = self.budget.left();
             if left == 0 || self.budget.out_of_time() {
                 let why = if left == 0 { Stop::Cap(0) } else { Stop::Time };
-                out.extend(roots[next..].iter().map(|r| Partial::unexamined(r, why)));
+                out.extend(roots[next..].iter().map(|r| Partial::unexamined(&r.cell, why)));
                 break;
             }
             // the rest of the epoch of `next`; settled by the epochs before it
@@ -387,8 +445,8 @@ impl Run<'_> {
             };
             let parts: Vec<Partial> = wave
                 .par_iter()
-                .map_init(SiftScratch::default, |scratch, &cell| {
-                    self.root(cell, scratch, allowance)
+                .map_init(SiftScratch::default, |scratch, root| {
+                    self.root(root, scratch, allowance)
                 })
                 .collect();
             for (cell, part) in wave.iter().zip(parts) {
@@ -408,7 +466,7 @@ impl Run<'_> {
                 // the sequential run's result for this root: refined with exactly what
                 // is left, which ends the wave (what follows was computed with more)
                 let part = self.root(
-                    *cell,
+                    cell,
                     &mut scratch,
                     Allowance {
                         cells: left,

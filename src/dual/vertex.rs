@@ -277,7 +277,7 @@ pub(crate) fn alive_in(
         }
     };
     let (kept, _) = enc.cell_candidates(candidates, cell, local);
-    let (mut alive, _) = enc.sift_with(kept, c, h, local, scratch, false);
+    let (mut alive, _) = enc.sift_with(kept, c, h, local, scratch, false, None);
     alive.sort_unstable();
     alive
 }

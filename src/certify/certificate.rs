@@ -260,9 +260,10 @@ fn next_orphan_depth(depth: u32, max_depth: u32) -> u32 {
 /// At each depth ([`next_orphan_depth`], up to the first pass's depth limit) the groups
 /// are searched in that order, and the search stops at the first group and depth where
 /// some orphan is proven: the verdict is then settled, and the orphans listed are those
-/// of that group that depth separates. A group whose pass held no cell back at the
-/// depth limit is done: a deeper pass would make the same cells. So a negative answer
-/// found on a few sites costs a few sites' refinement, not one of every suspect.
+/// of that group that depth separates. A deeper pass refines only the cells the pass
+/// before held back at its depth limit, and keeps the rest of its cells; a group with
+/// none is done. So a negative answer found on a few sites costs a few sites'
+/// refinement, not one of every suspect, and each depth pays only for its new cells.
 fn find_orphans(run: &mut Run<'_>, roots: &[Root], suspects: &HashSet<usize>, certificate: &mut Certificate) {
     let witnessed: HashSet<usize> = certificate
         .witnesses
@@ -271,14 +272,22 @@ fn find_orphans(run: &mut Run<'_>, roots: &[Root], suspects: &HashSet<usize>, ce
         .filter(|s| suspects.contains(s))
         .collect();
     let others: HashSet<usize> = suspects.difference(&witnessed).copied().collect();
-    let mut groups: Vec<HashSet<usize>> = [witnessed, others].into_iter().filter(|g| !g.is_empty()).collect();
+    let mut groups: Vec<Group> = [witnessed, others]
+        .into_iter()
+        .filter(|g| !g.is_empty())
+        .map(|sites| Group {
+            sites,
+            leaves: Vec::new(),
+            roots: roots.to_vec(),
+        })
+        .collect();
     let max_depth = run.max_depth;
     let mut depth = max_depth.min(ORPHAN_DEPTH_STEP);
     while !groups.is_empty() {
         let mut deeper = Vec::new();
-        for group in groups {
+        for mut group in groups {
             run.max_depth = depth;
-            let searched = orphans_in(run, roots, group, certificate);
+            let searched = group.search(run, certificate);
             run.max_depth = max_depth;
             match searched {
                 Search::Found(orphans) => {
@@ -286,7 +295,7 @@ fn find_orphans(run: &mut Run<'_>, roots: &[Root], suspects: &HashSet<usize>, ce
                     certificate.verdict = Verdict::Orphans;
                     return;
                 }
-                Search::Deeper(group) => deeper.push(group),
+                Search::Deeper => deeper.push(group),
                 Search::Done => {}
                 // a pass cut short by the budget: the budget is spent, nothing more is searched
                 Search::CutShort => return,
@@ -300,12 +309,22 @@ fn find_orphans(run: &mut Run<'_>, roots: &[Root], suspects: &HashSet<usize>, ce
     }
 }
 
+/// Sites searched for orphans together, and what the passes so far made of them.
+struct Group {
+    /// The sites.
+    sites: HashSet<usize>,
+    /// The final leaves so far where a site of the group is a candidate.
+    leaves: Vec<Leaf>,
+    /// What the next pass refines: the root cells, then the cells held back.
+    roots: Vec<Root>,
+}
+
 /// What one pass of the orphan search over one group found.
 enum Search {
     /// Proven orphans.
     Found(Vec<Orphan>),
-    /// None, and a deeper pass could find some: the group, to be searched again.
-    Deeper(HashSet<usize>),
+    /// None, and a deeper pass could find some.
+    Deeper,
     /// None, and no cell was held back by the depth limit: a deeper pass would make the
     /// same cells.
     Done,
@@ -314,30 +333,50 @@ enum Search {
     CutShort,
 }
 
-/// One pass of the orphan search over the sites of `group` at `run.max_depth`, which
-/// keeps their leaves (`run.record`); counts its cells in `certificate`.
-fn orphans_in(run: &mut Run<'_>, roots: &[Root], group: HashSet<usize>, certificate: &mut Certificate) -> Search {
-    let mut sorted: Vec<usize> = group.iter().copied().collect();
-    sorted.sort_unstable();
-    run.record = Some(group);
-    let partials = run.all(roots, &|_, _| {});
-    let group = run.record.take().expect("set above");
-    certificate.stats.cells += partials.iter().map(|p| p.cells).sum::<u64>();
-    if partials.iter().any(|p| p.stopped.is_some()) {
-        return Search::CutShort;
-    }
-    let complete = !partials.iter().any(|p| p.truncated);
-    let leaves: Vec<Leaf> = partials.into_iter().flat_map(|p| p.recorded).collect();
-    let orphans: Vec<Orphan> = sorted
-        .iter()
-        .flat_map(|&v| orphans_of(&run.probe, v, &leaves))
-        .collect();
-    if !orphans.is_empty() {
-        Search::Found(orphans)
-    } else if complete {
-        Search::Done
-    } else {
-        Search::Deeper(group)
+impl Group {
+    /// One pass at `run.max_depth` over what is left to refine, keeping the leaves of
+    /// the group's sites (`run.record`); counts its cells in `certificate`.
+    fn search(&mut self, run: &mut Run<'_>, certificate: &mut Certificate) -> Search {
+        run.record = Some(std::mem::take(&mut self.sites));
+        let partials = run.all(&self.roots, &|_, _| {});
+        self.sites = run.record.take().expect("set above");
+        certificate.stats.cells += partials.iter().map(|p| p.cells).sum::<u64>();
+        if partials.iter().any(|p| p.stopped.is_some()) {
+            return Search::CutShort;
+        }
+        let mut held = Vec::new();
+        for p in partials {
+            self.leaves.extend(p.recorded);
+            held.extend(p.held);
+        }
+        // the held cells count as final at this depth (with candidates a superset of the
+        // sites that can be nearest in them, which can only join pieces)
+        let mut leaves = self.leaves.clone();
+        leaves.extend(held.iter().map(|(cell, kept)| Leaf {
+            lo: cell.lo,
+            hi: cell.hi,
+            kept: kept.clone(),
+        }));
+        let mut sorted: Vec<usize> = self.sites.iter().copied().collect();
+        sorted.sort_unstable();
+        let orphans: Vec<Orphan> = sorted
+            .iter()
+            .flat_map(|&v| orphans_of(&run.probe, v, &leaves))
+            .collect();
+        self.roots = held
+            .into_iter()
+            .map(|(cell, kept)| Root {
+                cell,
+                candidates: Some(kept),
+            })
+            .collect();
+        if !orphans.is_empty() {
+            Search::Found(orphans)
+        } else if self.roots.is_empty() {
+            Search::Done
+        } else {
+            Search::Deeper
+        }
     }
 }
 
@@ -381,5 +420,114 @@ fn assemble(partials: Vec<Partial>, sites: usize, max_depth: u32) -> Certificate
             deepest,
             max_depth,
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::metric::{Mesh, PiecewiseLinear, Tensor};
+    use crate::Domain;
+
+    /// A Du/Wang diagram whose regions are not all star-shaped: 36 sites under a
+    /// piecewise-linear metric of anisotropy 30 with turning axes.
+    fn turning() -> Diagram {
+        let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], 4, 4).unwrap();
+        let tensors = mesh
+            .vertices()
+            .iter()
+            .map(|p| {
+                let (s, c) = (3.0 * p[0] + 2.0 * p[1]).sin_cos();
+                let (a, b) = (900.0, 1.0);
+                Tensor::new(a * c * c + b * s * s, (a - b) * c * s, a * s * s + b * c * c).unwrap()
+            })
+            .collect();
+        let metric = MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap());
+        let sites = (0..36)
+            .map(|i| {
+                let (x, y) = ((i % 6) as f64, (i / 6) as f64);
+                [
+                    (x + 0.5 + 0.3 * (1.7 * y + x).sin()) / 6.0,
+                    (y + 0.5 + 0.3 * (2.3 * x).cos()) / 6.0,
+                ]
+            })
+            .collect();
+        Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap()
+    }
+
+    /// Final and held cells of a group, comparable as a set.
+    fn cells_of(group: &Group) -> Vec<([u64; 4], Vec<usize>)> {
+        let key = |lo: [f64; 2], hi: [f64; 2]| [lo[0], lo[1], hi[0], hi[1]].map(f64::to_bits);
+        let sorted = |k: &[usize]| {
+            let mut k = k.to_vec();
+            k.sort_unstable();
+            k
+        };
+        let mut out: Vec<([u64; 4], Vec<usize>)> = group
+            .leaves
+            .iter()
+            .map(|l| (key(l.lo, l.hi), sorted(&l.kept)))
+            .chain(group.roots.iter().map(|r| {
+                (
+                    key(r.cell.lo, r.cell.hi),
+                    sorted(r.candidates.as_deref().expect("held cells keep their candidates")),
+                )
+            }))
+            .collect();
+        out.sort();
+        out
+    }
+
+    /// A deeper orphan pass refines only the cells the one before held back, and must end
+    /// with exactly the cells one pass from the root cells to that depth makes.
+    #[test]
+    fn a_deeper_orphan_pass_makes_the_cells_of_one_pass_from_the_roots() {
+        let d = turning();
+        on_work_diagram(&d, |probe| {
+            let enc = Enclosures::new(probe.work);
+            let mut run = Run {
+                enc: &enc,
+                probe,
+                max_depth: 10,
+                cover_depth: 0,
+                record: None,
+                keep_leaves: false,
+                budget: Budget::new(u64::MAX / 2, None),
+            };
+            let mut roots: Vec<Root> = root_cells(probe.work)
+                .into_iter()
+                .map(|cell| Root { cell, candidates: None })
+                .collect();
+            let mut partials = run.all(&roots, &|_, _| {});
+            for (root, p) in roots.iter_mut().zip(partials.iter_mut()) {
+                root.candidates = Some(std::mem::take(&mut p.root_candidates));
+            }
+            let suspects: HashSet<usize> = partials.iter().flat_map(|p| p.suspects.iter().copied()).collect();
+            assert!(suspects.len() > 3, "{suspects:?}");
+            let mut certificate = assemble(partials, d.sites().len(), 10);
+            let group = || Group {
+                sites: suspects.clone(),
+                leaves: Vec::new(),
+                roots: roots.clone(),
+            };
+            let (mut stepwise, mut direct) = (group(), group());
+            let mut last = 0;
+            for depth in [3, 6, 8] {
+                run.max_depth = depth;
+                let before = certificate.stats.cells;
+                stepwise.search(&mut run, &mut certificate);
+                last = certificate.stats.cells - before;
+                let held = stepwise.roots.len();
+                assert!(
+                    held > 0,
+                    "depth {depth}: nothing held back, the test would compare nothing"
+                );
+            }
+            let before = certificate.stats.cells;
+            direct.search(&mut run, &mut certificate);
+            assert_eq!(cells_of(&stepwise), cells_of(&direct));
+            // and the last pass paid only for its new cells
+            assert!(last < certificate.stats.cells - before);
+        });
     }
 }

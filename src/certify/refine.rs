@@ -38,10 +38,11 @@ pub(super) struct Partial {
     pub recorded: Vec<Leaf>,
     /// First pass: the root cell's candidates (see [`Root::candidates`]).
     pub root_candidates: Vec<usize>,
-    /// Second pass: a cell was kept whole at the depth limit that the pass would have
-    /// split, and could still be split. When no root has one, a deeper pass would make
-    /// the same cells.
-    pub truncated: bool,
+    /// Second pass: the cells kept whole at the depth limit that the pass would have
+    /// split, and could still be split, with their candidates. They are not in
+    /// `recorded`; a deeper pass refines them alone (see [`Root`]), and when there are
+    /// none it would make the same cells.
+    pub held: Vec<(Cell, Vec<usize>)>,
     /// Why the refinement of this root cell stopped before it was finished, if it did.
     pub stopped: Option<Stop>,
     /// Final cells with their candidates and cover bound, for the cover refinement
@@ -68,12 +69,15 @@ impl Partial {
     }
 }
 
-/// A root cell, and (for the second pass) the candidates the first pass found for it,
-/// with which roots where no recorded site can be nearest are skipped at no cost.
+/// A cell refined as a root: a root cell of the domain, or in a deeper second pass a cell
+/// the pass before held back ([`Partial::held`]), whose depth it carries on from.
+#[derive(Clone)]
 pub(super) struct Root {
     /// The cell.
     pub cell: Cell,
-    /// Every site that can be nearest somewhere in it, if known.
+    /// Every site that can be nearest somewhere in it, if known (the first pass's root
+    /// candidates, or a held cell's): then they are not searched for again, and in the
+    /// second pass a root where no recorded site can be nearest is skipped at no cost.
     pub candidates: Option<Vec<usize>>,
 }
 
@@ -129,6 +133,8 @@ enum Step {
     Split,
     /// Keep it as a final cell.
     Leaf,
+    /// Second pass: keep it for a deeper pass, which would split it.
+    Hold,
 }
 
 /// A pass of the certificate over the root cells.
@@ -170,21 +176,24 @@ impl Run<'_> {
     /// Refines one root cell depth first (never inlined, so that profiles show the cost
     /// of the refinement apart from the thread pool's).
     #[inline(never)]
-    fn root(&self, root: &Root, scratch: &mut SiftScratch, allowance: Allowance<'_>) -> Partial {
+    fn root(&self, root_in: &Root, scratch: &mut SiftScratch, allowance: Allowance<'_>) -> Partial {
         let mut out = Partial::default();
-        if let (Some(record), Some(known)) = (&self.record, &root.candidates) {
+        if let (Some(record), Some(known)) = (&self.record, &root_in.candidates) {
             if !known.iter().any(|s| record.contains(s)) {
                 // second pass: only roots where a recorded site can be nearest matter
                 return out;
             }
         }
-        let root = root.cell;
+        let root = root_in.cell;
         let (c, h) = root.centre();
         // the metric over the root cell serves its candidates and its first examination
         let mut root_local = Some(self.enc.local(&root, c, h));
-        let candidates = self
-            .enc
-            .root_candidates(&root, root_local.as_ref().expect("just built"));
+        let candidates = match &root_in.candidates {
+            Some(known) => known.clone(),
+            None => self
+                .enc
+                .root_candidates(&root, root_local.as_ref().expect("just built")),
+        };
         if self
             .record
             .as_ref()
@@ -196,10 +205,6 @@ impl Run<'_> {
         if self.record.is_none() {
             out.root_candidates = candidates.clone();
         }
-        // pairs of this root cell with a witness already: their cells are not refined
-        // further (first pass only; the set is per root cell, so the result does not
-        // depend on the order in which threads finish)
-        let mut explained: HashSet<usize> = HashSet::new();
         let mut stack = vec![(root, candidates)];
         while let Some((cell, cands)) = stack.pop() {
             let stop = if out.cells >= allowance.cells {
@@ -239,7 +244,7 @@ impl Run<'_> {
                 continue;
             }
             let crowded = self.crowded(&kept, &local);
-            if crowded && allowance.settled && self.record.is_none() {
+            if crowded && (allowance.settled || !out.witnesses.is_empty()) && self.record.is_none() {
                 // the verdict is already negative and a crowded cell's pairs are not
                 // tested: splitting it would only look for more suspects, and the orphan
                 // search starts from the witnessed sites. It stays a final cell with all
@@ -259,20 +264,22 @@ impl Run<'_> {
                     for child in cell.split() {
                         stack.push((child, kept.clone()));
                     }
+                } else if cell.splittable() {
+                    out.held.push((cell, kept));
                 } else {
-                    out.truncated |= cell.splittable();
                     self.leaf(&cell, kept, u, &mut out);
                 }
                 continue;
             }
             let (kept, failing) = self.enc.sift(kept, c, h, &local, scratch, self.record.as_ref());
-            match self.step(&cell, &kept, failing, allowance.settled, &mut explained, &mut out) {
+            match self.step(&cell, &kept, failing, allowance.settled, &mut out) {
                 Step::Split => {
                     for child in cell.split() {
                         stack.push((child, kept.clone()));
                     }
                 }
                 Step::Leaf => self.leaf(&cell, kept, u, &mut out),
+                Step::Hold => out.held.push((cell, kept)),
             }
         }
         out
@@ -299,11 +306,10 @@ impl Run<'_> {
         kept: &[usize],
         failing: Option<(usize, usize)>,
         settled: bool,
-        explained: &mut HashSet<usize>,
         out: &mut Partial,
     ) -> Step {
         if let Some(record) = &self.record {
-            return self.second_pass_step(record, cell, kept, failing.is_some(), out);
+            return self.second_pass_step(record, cell, kept, failing.is_some());
         }
         let Some(pair) = failing else {
             // piecewise-constant Du/Wang: nothing to prove inside cells, but shared
@@ -314,20 +320,17 @@ impl Run<'_> {
                 Step::Leaf
             };
         };
-        if settled || explained.contains(&pair.0) || explained.contains(&pair.1) {
-            // the verdict is already negative (an earlier epoch's witness), or this
-            // region is already proven not star-shaped here: refining this pair further
-            // would prove nothing new
+        if settled || !out.witnesses.is_empty() {
+            // the verdict is already negative (a witness of an earlier epoch, or of this
+            // root cell, which depends on this root alone and not on how threads finish):
+            // refining this pair further would prove nothing new
             out.suspects.extend([pair.0, pair.1]);
             return Step::Leaf;
         }
         if !self.may_split(cell) {
             out.suspects.extend([pair.0, pair.1]);
             match self.witness_in(cell, pair) {
-                Some(w) => {
-                    explained.extend([w.site]);
-                    out.witnesses.push(w);
-                }
+                Some(w) => out.witnesses.push(w),
                 None => out.undecided.push([cell.lo, cell.hi]),
             }
             return Step::Leaf;
@@ -338,7 +341,6 @@ impl Run<'_> {
         match self.probe.witness(pair.0, c).or_else(|| self.probe.witness(pair.1, c)) {
             Some(w) => {
                 out.suspects.extend([pair.0, pair.1]);
-                explained.insert(w.site);
                 out.witnesses.push(w);
                 Step::Leaf
             }
@@ -348,22 +350,17 @@ impl Run<'_> {
 
     /// [`Run::step`] in the second pass: refine only where a recorded site competes, as
     /// deep as the first pass could, so its pieces are separated as finely as possible.
-    /// A cell it would have split but for the depth limit is [`Partial::truncated`].
-    fn second_pass_step(
-        &self,
-        record: &HashSet<usize>,
-        cell: &Cell,
-        kept: &[usize],
-        failing: bool,
-        out: &mut Partial,
-    ) -> Step {
+    /// A cell it would have split but for the depth limit is held ([`Partial::held`]).
+    fn second_pass_step(&self, record: &HashSet<usize>, cell: &Cell, kept: &[usize], failing: bool) -> Step {
         let competes = kept.len() > 1 && kept.iter().any(|s| record.contains(s));
         let refine = competes && (failing || self.refine_for_cover(cell, kept));
         if refine && self.may_split(cell) {
-            return Step::Split;
+            Step::Split
+        } else if refine && cell.splittable() {
+            Step::Hold
+        } else {
+            Step::Leaf
         }
-        out.truncated |= refine && cell.splittable();
-        Step::Leaf
     }
 
     /// Records a final cell: the cover bound, and its candidates in the second pass.

@@ -43,6 +43,11 @@ pub enum InputError {
     },
     /// No sites were given.
     NoSites,
+    /// More sites were given than [`crate::MAX_ITEMS`].
+    TooManySites {
+        /// How many were given.
+        count: usize,
+    },
     /// A site index passed to a query does not exist.
     NoSuchSite {
         /// The index given.
@@ -98,6 +103,11 @@ impl fmt::Display for InputError {
                 write!(f, "site {second}: coincides with site {first}; remove one of them")
             }
             InputError::NoSites => write!(f, "sites: at least one site is required"),
+            InputError::TooManySites { count } => write!(
+                f,
+                "sites: {count} given, at most {} are supported; split the domain",
+                crate::MAX_ITEMS
+            ),
             InputError::NoSuchSite { index, count } => {
                 write!(f, "site {index}: no such site (there are {count}, indexed from 0)")
             }
@@ -164,6 +174,13 @@ pub enum MeshError {
     },
     /// No triangles were given.
     NoTriangles,
+    /// More vertices or triangles were given than [`crate::MAX_ITEMS`].
+    TooLarge {
+        /// `"vertices"` or `"triangles"`.
+        what: &'static str,
+        /// How many were given.
+        count: usize,
+    },
     /// A triangle names a vertex index that does not exist.
     NoSuchVertex {
         /// The triangle.
@@ -231,6 +248,11 @@ impl fmt::Display for MeshError {
                 write!(f, "vertex {second} coincides with vertex {first}")
             }
             MeshError::NoTriangles => write!(f, "no triangles"),
+            MeshError::TooLarge { what, count } => write!(
+                f,
+                "{count} {what} given, at most {} are supported; split the mesh",
+                crate::MAX_ITEMS
+            ),
             MeshError::NoSuchVertex {
                 triangle,
                 index,

@@ -127,6 +127,7 @@ pub mod certify;
 mod diagram;
 pub mod dual;
 mod error;
+mod index;
 #[cfg(feature = "io")]
 pub mod io;
 pub mod mesher;
@@ -142,19 +143,30 @@ mod scaling;
 mod site_grid;
 mod walk;
 
-/// Hooks for this crate's own tests, benchmarks and fuzz targets. **Not a stable API**:
-/// anything here may change or go away in any release.
-///
-/// [`with_exact_only`] switches the filters off on the calling thread, so that every sign
-/// is computed in exact arithmetic: the oracle the tests compare the fast paths with (a
-/// verdict never depends on it). [`decide_traced`] decides one polynomial and says which
-/// [`Stage`] did; [`reset_stage_counts`] clears the thread's stage counters
-/// ([`crate::arith::stage_counts`] reads them). [`dw_quadratic_exact`] and
-/// [`param_exact`] are the exact constructions behind witnesses, which the fuzz crate's
-/// oracle compares with its own.
 pub mod internals {
+    //! Hooks for this crate's own tests, benchmarks and fuzz targets. **Not a stable API**:
+    //! anything here may change or go away in any release.
+    //!
+    //! [`with_exact_only`] switches the filters off on the calling thread, so that every sign
+    //! is computed in exact arithmetic: the oracle the tests compare the fast paths with (a
+    //! verdict never depends on it). [`decide_traced`] decides one polynomial and says which
+    //! [`Stage`] did; [`reset_stage_counts`] clears the thread's stage counters
+    //! ([`crate::arith::stage_counts`] reads them). [`dw_quadratic_exact`] and
+    //! [`param_exact`] are the exact constructions behind witnesses, which the fuzz crate's
+    //! oracle compares with its own. [`forms`] holds the polynomials the predicates decide
+    //! (generic over the arithmetic, so a test can evaluate them exactly), and
+    //! [`static_filter`] the error bounds of the fastest stage.
+
     pub use crate::arith::cascade::{decide_traced, reset_stage_counts, with_exact_only, Stage};
     pub use crate::predicates::construct::{dw_quadratic_exact, param_exact};
+    /// The polynomials the predicates decide, generic over the arithmetic.
+    pub mod forms {
+        pub use crate::predicates::forms::*;
+    }
+    /// The static filter: error bounds of the fastest stage, and its signs.
+    pub mod static_filter {
+        pub use crate::predicates::static_filter::*;
+    }
 }
 
 pub use arith::Sign;
@@ -164,6 +176,7 @@ pub use certify::{
 };
 pub use diagram::{Diagram, Distance, Domain};
 pub use error::{InputError, MeshError};
+pub use index::MAX_ITEMS;
 pub use metric::{Mesh, MetricField, PiecewiseConstant, PiecewiseLinear, Tensor};
 pub use net::NetBuilder;
 pub use samples::{jittered_grid, jittered_grid_for};

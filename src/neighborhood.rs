@@ -44,6 +44,7 @@
 //! ball holds `b`'s whole region and the list holds its Voronoi neighbors.
 
 use crate::arith::{Approx, Interval, Scalar};
+use crate::index::compact;
 use crate::metric::{site_entries, Mesh, MetricField, RefLambda, Tensor, TensorAt, TensorRef};
 use crate::predicates::LsFastSite;
 use crate::site_grid::{pruning_radius, SiteGrid};
@@ -357,7 +358,7 @@ pub(crate) fn build_dw(inputs: &DwInputs, b: usize) -> Option<Neighborhood> {
     let mesh = metric.mesh()?;
     let bp = sites[b];
     let start = *mesh.locate(bp).triangles().first()?;
-    let at_b = TensorAt::new(metric.source_at(TensorRef::Triangle(start as u32), bp));
+    let at_b = TensorAt::new(metric.source_at(TensorRef::Triangle(compact(start)), bp));
     let leaves = site_entries(&at_b);
     let ball = LsFastSite::new(bp, &leaves, in_range);
     let x = entries(&leaves)?;
@@ -386,7 +387,7 @@ pub(crate) fn build_dw(inputs: &DwInputs, b: usize) -> Option<Neighborhood> {
     let mut kept = Vec::new();
     grid.for_each_in_box(lo, hi, |s| {
         if s != b && !ball_excludes(&ball, mu, rho, sites[s]) {
-            kept.push(s as u32);
+            kept.push(compact(s));
         }
     });
     kept.sort_unstable();
@@ -397,7 +398,7 @@ pub(crate) fn build_dw(inputs: &DwInputs, b: usize) -> Option<Neighborhood> {
         ball,
         rho,
         sites: kept.into_boxed_slice(),
-        triangle: strictly_inside.then_some(start as u32),
+        triangle: strictly_inside.then_some(compact(start)),
     })
 }
 
@@ -466,7 +467,7 @@ fn tensor_bounds(
             m_lo = m_lo.min(mu_lower(&xm, x));
             m_hi = m_hi.max(mu_upper(&xm, x));
         }
-        lambda_s = lambda_s.min(ref_lambda.get(TensorRef::Triangle(t as u32)));
+        lambda_s = lambda_s.min(ref_lambda.get(TensorRef::Triangle(compact(t))));
     }
     Some((m_lo, m_hi, lambda_s))
 }
@@ -525,7 +526,7 @@ pub(crate) fn build_ls(inputs: &LsInputs, b: usize) -> Option<Neighborhood> {
             mu > 0.0 && lhs > rhs
         });
         if !excluded {
-            kept.push(s as u32);
+            kept.push(compact(s));
         }
     });
     kept.sort_unstable();
@@ -610,7 +611,7 @@ mod tests {
                         continue;
                     }
                     points += 1;
-                    for w in (0..n).filter(|&w| w != b && !hood.sites.contains(&(w as u32))) {
+                    for w in (0..n).filter(|&w| w != b && !hood.sites.contains(&compact(w))) {
                         left_out += 1;
                         let view = crate::diagram::View::PerSite;
                         assert_eq!(d.gap_in_view(&view, p, b, w), Sign::Positive, "case {case} b {b} w {w}");
@@ -676,7 +677,7 @@ mod tests {
                         continue;
                     }
                     points += 1;
-                    for w in (0..n).filter(|&w| w != b && !hood.sites.contains(&(w as u32))) {
+                    for w in (0..n).filter(|&w| w != b && !hood.sites.contains(&compact(w))) {
                         left_out += 1;
                         assert_eq!(d.compare(p, b, w).unwrap(), Ordering::Less, "case {case} b {b} w {w}");
                     }

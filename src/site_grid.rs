@@ -12,6 +12,7 @@
 //! function, so rounding can never move a point outside the cells of a box that
 //! contains it: every query returns a superset of the points in its box.
 
+use crate::index::compact;
 use std::ops::Range;
 
 /// Point indices bucketed in `dims[0] x dims[1]` cells over a box, rows of cells
@@ -58,7 +59,7 @@ impl SiteGrid {
         }
         let mut fill = grid.offsets.clone();
         for (i, &c) in ids.iter().enumerate() {
-            grid.order[fill[c] as usize] = i as u32;
+            grid.order[fill[c] as usize] = compact(i);
             fill[c] += 1;
         }
         grid

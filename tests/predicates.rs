@@ -1,10 +1,11 @@
 //! Every predicate against exact-only evaluation, on random and adversarial inputs.
 
 use orphanfree::arith::{Approx, Exact, Scalar, Sign};
+use orphanfree::internals::forms::{gap_per_site, gap_shared, ls_along, quad};
+use orphanfree::internals::static_filter;
 use orphanfree::internals::{decide_traced, with_exact_only, Stage};
 use orphanfree::metric::{ScaledTensor, TensorAt, TensorSource};
-use orphanfree::predicates::forms::{gap_per_site, gap_shared, ls_along, quad};
-use orphanfree::predicates::{clip_to_triangle, gap_sign, gap_sign_shared, ls_segment, static_filter, Along};
+use orphanfree::predicates::{clip_to_triangle, gap_sign, gap_sign_shared, ls_segment, Along};
 use orphanfree::Tensor;
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
@@ -255,7 +256,7 @@ fn ls_segment_agrees_with_dense_exact_sampling() {
         .run(&(unit(), unit(), unit(), tensor(), tensor()), |(v, q, w, tv, tw)| {
             prop_assume!(v != w);
             let (tv, tw) = (plain(tv), plain(tw));
-            let h: orphanfree::predicates::forms::Quadratic<Exact> =
+            let h: orphanfree::internals::forms::Quadratic<Exact> =
                 ls_along(&lift(v), &lift(q), &tv.exact(), &lift(w), &tw.exact(), false);
             let sampled_dip = (0..=64).any(|k| h.at_value(&Exact::from_f64(k as f64 / 64.0)).sign() == Sign::Negative);
             if sampled_dip {

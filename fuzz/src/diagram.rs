@@ -272,22 +272,22 @@ pub fn write_rust(f: &mut fmt::Formatter<'_>, spec: &DiagramSpec, samples: &[[f6
     }
 }
 
-/// The smallest nonzero magnitude a coordinate may have with a mesh metric,
-/// `spade::MIN_ALLOWED_VALUE = 2^-142` (README, "Input format").
-pub const MESH_MIN: f64 = f64::from_bits((1023 - 142) << 52);
-
 impl DiagramSpec {
     /// The samples of `specs` (the first `max`), placed like sites, relative to the
-    /// sites and earlier samples. With a mesh metric, coordinates below [`MESH_MIN`] in
-    /// magnitude are rejected by the library (documented), so they are snapped to 0.
+    /// sites and earlier samples. With a mesh metric, coordinates below
+    /// `orphanfree::metric::MIN_MESH_COORDINATE` in magnitude are rejected by the library
+    /// (documented), so they are flushed to 0 as the library flushes its own points.
     pub fn samples(&self, specs: &[PlaceSpec], max: usize) -> Vec<[f64; 2]> {
         let sites = self.sites();
         let mesh = matches!(self.metric, MetricSpec::PiecewiseConstant | MetricSpec::PiecewiseLinear);
-        let snap = |x: f64| if mesh && x.abs() < MESH_MIN { 0.0 } else { x };
         let mut all: Vec<[f64; 2]> = sites.clone();
         for spec in specs.iter().take(max) {
             let p = spec.place(&sites, &all);
-            all.push([snap(p[0]), snap(p[1])]);
+            all.push(if mesh {
+                orphanfree::metric::flush_to_mesh_range(p)
+            } else {
+                p
+            });
         }
         all.split_off(sites.len())
     }
@@ -297,11 +297,12 @@ impl DiagramSpec {
 mod tests {
     #[test]
     fn mesh_min_is_spades_limit() {
-        assert_eq!(super::MESH_MIN, 2f64.powi(-142));
+        let mesh_min = orphanfree::metric::MIN_MESH_COORDINATE;
+        assert_eq!(mesh_min, 2f64.powi(-142));
         assert!(orphanfree::Diagram::new(
             orphanfree::Distance::DuWang,
             orphanfree::Domain::unit(),
-            vec![[super::MESH_MIN, 0.5]],
+            vec![[mesh_min, 0.5]],
             orphanfree::MetricField::PiecewiseConstant(
                 orphanfree::PiecewiseConstant::new(super::grid_mesh_2x2(), vec![orphanfree::Tensor::identity(); 8])
                     .unwrap()

@@ -31,7 +31,8 @@ pub const MAX_EDITS: usize = 6;
 /// At most this many points are located.
 pub const MAX_QUERIES: usize = 8;
 
-/// The smallest nonzero coordinate magnitude of the mesh range, `2^-142`.
+/// The smallest nonzero coordinate magnitude of the mesh range, `2^-142`: the oracle's
+/// own statement of the README's range (a test checks the library's constants agree).
 pub const RANGE_MIN: f64 = f64::from_bits((1023 - 142) << 52);
 /// The largest coordinate magnitude of the mesh range, `2^201`.
 pub const RANGE_MAX: f64 = f64::from_bits((1023 + 201) << 52);
@@ -510,7 +511,7 @@ fn query(
     };
     // a query must be in the mesh range: flush tiny coordinates as the library's own
     // points are (huge or non-finite ones are skipped by the check)
-    p.map(|x| if x.abs() < RANGE_MIN { 0.0 } else { x })
+    orphanfree::metric::flush_to_mesh_range(p)
 }
 
 /// What `Mesh::new` must answer, by the oracle.
@@ -817,6 +818,13 @@ mod tests {
     use super::*;
 
     type Triangles = Vec<[usize; 3]>;
+
+    #[test]
+    fn the_oracles_range_is_the_librarys() {
+        assert_eq!(RANGE_MIN, orphanfree::metric::MIN_MESH_COORDINATE);
+        assert_eq!(RANGE_MAX, orphanfree::metric::MAX_MESH_COORDINATE);
+        assert_eq!((RANGE_MIN, RANGE_MAX), (2f64.powi(-142), 2f64.powi(201)));
+    }
 
     const SQUARE: [[f64; 2]; 4] = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
 

@@ -1,7 +1,7 @@
 //! Exact oracles written independently of the predicates' sign logic.
 
 use orphanfree::arith::{Approx, Exact, Sign};
-use orphanfree::predicates::forms::Quadratic;
+use orphanfree::internals::forms::Quadratic;
 use rug::Rational;
 
 /// Asserts that an `Approx` value's bound encloses the exact value of the same

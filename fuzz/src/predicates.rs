@@ -6,12 +6,15 @@ use crate::oracle::{assert_encloses, negative_at, rat, NegativeAt};
 use crate::{lit, lit2, lit_tensor};
 use arbitrary::Arbitrary;
 use orphanfree::arith::{Approx, Exact, Scalar, Sign};
+use orphanfree::internals::forms::{
+    dip_polys, dw_along, edge_side_along, gap_per_site, gap_shared, ls_along, Param, Quadratic,
+};
+use orphanfree::internals::static_filter;
 use orphanfree::internals::{param_exact, with_exact_only};
 use orphanfree::metric::{interpolate, lift2, orient, ScaledTensor, TensorAt, TensorSource};
-use orphanfree::predicates::forms::{dw_along, edge_side_along, gap_per_site, gap_shared, ls_along, Param, Quadratic};
 use orphanfree::predicates::{
     clip_to_triangle, dw_piece, edge_implication, gap_sign, gap_sign_shared, ls_segment, point_on_segment_in_triangle,
-    static_filter, Along, AlongSource, AlongTensor, DipAt, ParamSource, ParamValue,
+    Along, AlongSource, AlongTensor, DipAt, ParamSource, ParamValue,
 };
 use orphanfree::Tensor;
 use rug::Rational;
@@ -332,18 +335,6 @@ fn check_gap_shared(c: &PredicateCase, t: &TensorAt) {
     if v == w || mirrored(p, v, w) {
         assert_eq!(e, Sign::Zero, "equidistant point under a shared tensor");
     }
-}
-
-/// The six dip polynomials of a quadratic on `[lo, hi]` (as the predicates build them).
-fn dip_polys<T: Scalar>(h: &Quadratic<T>, lo: &Param<T>, hi: &Param<T>) -> [T; 6] {
-    [
-        h.at(lo),
-        h.at(hi),
-        h.a.clone(),
-        h.vertex_after(lo),
-        h.vertex_after(hi).neg(),
-        h.discriminant(),
-    ]
 }
 
 fn assert_quadratic_encloses(what: &str, ha: &Quadratic<Approx>, he: &Quadratic<Exact>) {

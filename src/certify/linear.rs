@@ -19,6 +19,7 @@
 
 use super::centered::Centered;
 use crate::arith::{Interval, Scalar};
+use crate::index::compact;
 use crate::metric::{lift2, orient, PiecewiseConstant, PiecewiseLinear, Tensor};
 use crate::predicates::triangle_meets_box;
 
@@ -169,7 +170,7 @@ impl LinearModel {
             let (a, b) = (model.bucket(lo), model.bucket(hi));
             for y in a[1]..=b[1] {
                 for x in a[0]..=b[0] {
-                    model.buckets[y * dims[0] + x].push(t as u32);
+                    model.buckets[y * dims[0] + x].push(compact(t));
                 }
             }
         }

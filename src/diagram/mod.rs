@@ -9,6 +9,7 @@
 //! compared at one point).
 
 use crate::error::{check_finite, InputError};
+use crate::index::compact;
 use crate::metric::{check_mesh_range, MetricField, RefLambda, TensorAt, TensorRef};
 use crate::predicates::{distance_sign, radius_sign};
 use crate::site_grid::SiteGrid;
@@ -127,6 +128,7 @@ impl Diagram {
         if sites.is_empty() {
             return Err(InputError::NoSites);
         }
+        crate::index::within_limit(sites.len()).map_err(|count| InputError::TooManySites { count })?;
         for (i, s) in sites.iter().enumerate() {
             check_finite(|| format!("site {i}"), s)?;
             if !domain.contains(*s) {
@@ -276,7 +278,7 @@ impl Diagram {
     /// `t = None`. Not for per-site fields.
     pub(crate) fn triangle_eigenvalue_bounds(&self, t: Option<usize>) -> (f64, f64) {
         self.ref_lambda
-            .bounds(t.map_or(TensorRef::Uniform, |t| TensorRef::Triangle(t as u32)))
+            .bounds(t.map_or(TensorRef::Uniform, |t| TensorRef::Triangle(compact(t))))
     }
 
     /// Every nearest site of `p` (all exactly tied sites), in increasing index order.

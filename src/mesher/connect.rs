@@ -8,6 +8,7 @@
 //! under the mean tensor of the four sites, and the quadrilateral is convex.
 
 use super::field::mean;
+use crate::index::compact;
 use spade::{DelaunayTriangulation, HasPosition, Point2, Triangulation};
 
 /// Flips at most this many times the number of triangles (the criterion takes a
@@ -54,7 +55,7 @@ fn adjacency(triangles: &[[usize; 3]]) -> Vec<[u32; 3]> {
     let mut directed: Vec<(usize, usize, u32, u8)> = Vec::with_capacity(3 * triangles.len());
     for (t, tri) in triangles.iter().enumerate() {
         for k in 0..3 {
-            directed.push((tri[(k + 1) % 3], tri[(k + 2) % 3], t as u32, k as u8));
+            directed.push((tri[(k + 1) % 3], tri[(k + 2) % 3], compact(t), k as u8));
         }
     }
     directed.sort_unstable_by_key(|&(u, v, _, _)| (u, v));
@@ -74,8 +75,8 @@ fn flip_all(points: &[[f64; 2]], q: &[[f64; 3]], triangles: &mut [[usize; 3]]) {
     let mut stack: Vec<(u32, u8)> = Vec::with_capacity(3 * triangles.len());
     for (t, across) in adj.iter().enumerate() {
         for (k, &n) in across.iter().enumerate() {
-            if n != NONE && (t as u32) < n {
-                stack.push((t as u32, k as u8));
+            if n != NONE && compact(t) < n {
+                stack.push((compact(t), k as u8));
             }
         }
     }
@@ -87,7 +88,7 @@ fn flip_all(points: &[[f64; 2]], q: &[[f64; 3]], triangles: &mut [[usize; 3]]) {
             continue;
         }
         let t2 = t2 as usize;
-        let Some(k2) = (0..3).find(|&k| adj[t2][k] == t1 as u32) else {
+        let Some(k2) = (0..3).find(|&k| adj[t2][k] == compact(t1)) else {
             continue;
         };
         let (c, a, b) = (
@@ -117,13 +118,13 @@ fn flip_all(points: &[[f64; 2]], q: &[[f64; 3]], triangles: &mut [[usize; 3]]) {
                                          // opposite b: (c, d) -> t1'; opposite c: (d, b) -> n2a
         triangles[t1] = [c, a, d];
         triangles[t2] = [d, b, c];
-        adj[t1] = [n2b, t2 as u32, n1b];
-        adj[t2] = [n1a, t1 as u32, n2a];
+        adj[t1] = [n2b, compact(t2), n1b];
+        adj[t2] = [n1a, compact(t1), n2a];
         let relink = |adj: &mut Vec<[u32; 3]>, n: u32, from: usize, to: usize| {
             if n != NONE {
                 for slot in adj[n as usize].iter_mut() {
-                    if *slot == from as u32 {
-                        *slot = to as u32;
+                    if *slot == compact(from) {
+                        *slot = compact(to);
                     }
                 }
             }
@@ -131,7 +132,7 @@ fn flip_all(points: &[[f64; 2]], q: &[[f64; 3]], triangles: &mut [[usize; 3]]) {
         relink(&mut adj, n2b, t2, t1);
         relink(&mut adj, n1a, t1, t2);
         for (t, k) in [(t1, 0), (t1, 2), (t2, 0), (t2, 2)] {
-            stack.push((t as u32, k as u8));
+            stack.push((compact(t), k as u8));
         }
     }
 }

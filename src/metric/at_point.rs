@@ -11,6 +11,7 @@ use super::{
 };
 use crate::arith::Approx;
 use crate::error::InputError;
+use crate::index::compact;
 
 /// Which tensor of a field applies: the single tensor of a uniform field, or the one a
 /// mesh triangle gives (a piecewise-constant triangle's tensor, or the piecewise-linear
@@ -57,7 +58,7 @@ impl MetricField {
                     _ => triangles().first().copied(),
                 };
                 if let Some(t) = first {
-                    f(TensorRef::Triangle(t as u32));
+                    f(TensorRef::Triangle(compact(t)));
                 }
             }
             MetricField::PiecewiseConstant(field) => {
@@ -65,7 +66,7 @@ impl MetricField {
                 for (k, &t) in triangles.iter().enumerate() {
                     // a tensor an earlier triangle has is already given
                     if !triangles[..k].iter().any(|&s| field.tensor(s) == field.tensor(t)) {
-                        f(TensorRef::Triangle(t as u32));
+                        f(TensorRef::Triangle(compact(t)));
                     }
                 }
             }

@@ -9,6 +9,7 @@
 use super::poly::{lift2, orient};
 use crate::arith::{decide, Approx, Exact, Sign};
 use crate::error::{check_finite, InputError, MeshError};
+use crate::index::compact;
 use spade::handles::{FixedFaceHandle, InnerTag};
 use spade::{ConstrainedDelaunayTriangulation, HierarchyHintGenerator, Intersection, LineIntersectionIterator, Point2};
 
@@ -78,9 +79,26 @@ impl std::fmt::Debug for Mesh {
     }
 }
 
-/// Checks a coordinate against the range in which spade's (and robust's) orientation
-/// tests are exact: zero, or magnitude in `[spade::MIN_ALLOWED_VALUE, spade::MAX_ALLOWED_VALUE]`.
-pub(crate) fn check_mesh_range(item: impl Fn() -> String, p: [f64; 2]) -> Result<(), InputError> {
+/// The smallest nonzero coordinate magnitude a mesh, or a point of a diagram with a mesh
+/// metric, may have: `2^-142` (the range in which spade's and robust's orientation tests
+/// are exact).
+pub const MIN_MESH_COORDINATE: f64 = spade::MIN_ALLOWED_VALUE;
+
+/// The largest coordinate magnitude a mesh, or a point of a diagram with a mesh metric,
+/// may have: `2^201`.
+pub const MAX_MESH_COORDINATE: f64 = spade::MAX_ALLOWED_VALUE;
+
+/// Checks a point against the range in which mesh point location is exact: each
+/// coordinate zero, or of magnitude in [`MIN_MESH_COORDINATE`]`..=`[`MAX_MESH_COORDINATE`].
+/// `item` names the point in the error.
+///
+/// ```
+/// use orphanfree::metric::check_mesh_range;
+/// assert!(check_mesh_range(|| "sample 3".into(), [0.0, 0.5]).is_ok());
+/// let e = check_mesh_range(|| "sample 3".into(), [1e-50, 0.5]).unwrap_err();
+/// assert!(e.to_string().contains("sample 3: coordinate 1e-50 is outside the range"), "{e}");
+/// ```
+pub fn check_mesh_range(item: impl Fn() -> String, p: [f64; 2]) -> Result<(), InputError> {
     check_finite(&item, &p)?;
     for v in p {
         if spade::validate_coordinate(v).is_err() {
@@ -93,13 +111,21 @@ pub(crate) fn check_mesh_range(item: impl Fn() -> String, p: [f64; 2]) -> Result
     Ok(())
 }
 
-/// `p` with every coordinate of magnitude below [`spade::MIN_ALLOWED_VALUE`] (2^-142)
-/// replaced by 0, for points the crate generates (samples, candidates). For `p` in a
+/// `p` with every coordinate of magnitude below [`MIN_MESH_COORDINATE`] (2^-142)
+/// replaced by 0, for points the crate generates (samples, candidates) and for a caller's
+/// own generated points: what comes out of a box in the range is in the range. For `p` in a
 /// box whose corners pass [`check_mesh_range`], the result is in the same box and passes
 /// it too: a coordinate `x != 0` with `|x| < 2^-142` lies between corners `lo <= x <= hi`
 /// that are each 0 or of magnitude at least 2^-142, so `lo <= 0 <= hi`; and
 /// `|x| <= max(|lo|, |hi|) <= 2^201` already.
-pub(crate) fn flush_to_mesh_range(p: [f64; 2]) -> [f64; 2] {
+///
+/// ```
+/// use orphanfree::metric::{check_mesh_range, flush_to_mesh_range};
+/// let p = flush_to_mesh_range([1e-50, 0.5]);
+/// assert_eq!(p, [0.0, 0.5]);
+/// assert!(check_mesh_range(String::new, p).is_ok());
+/// ```
+pub fn flush_to_mesh_range(p: [f64; 2]) -> [f64; 2] {
     p.map(|x| if x.abs() < spade::MIN_ALLOWED_VALUE { 0.0 } else { x })
 }
 
@@ -217,6 +243,10 @@ impl Mesh {
         check_vertices(&vertices)?;
         if triangles.is_empty() {
             return Err(InputError::BadMesh(MeshError::NoTriangles));
+        }
+        for (what, count) in [("vertices", vertices.len()), ("triangles", triangles.len())] {
+            crate::index::within_limit(count)
+                .map_err(|count| InputError::BadMesh(MeshError::TooLarge { what, count }))?;
         }
         let Oriented {
             triangles: oriented,
@@ -487,7 +517,7 @@ impl Mesh {
             let mut n = vec![[u32::MAX; 3]; self.triangles.len()];
             let mut add = |a: usize, b: usize| {
                 if let Some(slot) = n[a].iter_mut().find(|x| **x == u32::MAX) {
-                    *slot = b as u32;
+                    *slot = compact(b);
                 }
             };
             for (_, _, left, right) in self.interior_edges() {

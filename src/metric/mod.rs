@@ -11,7 +11,8 @@ pub use field::{
     interpolate, interpolate_lifted, MetricField, PiecewiseConstant, PiecewiseLinear, ScaledTensor, TensorAt,
     TensorSource,
 };
-pub(crate) use mesh::{check_mesh_range, flush_to_mesh_range, orientation, LocateHint};
+pub use mesh::{check_mesh_range, flush_to_mesh_range, MAX_MESH_COORDINATE, MIN_MESH_COORDINATE};
+pub(crate) use mesh::{orientation, LocateHint};
 pub use mesh::{Location, Mesh};
 pub use poly::{lift2, orient};
 pub use tensor::{lambda_max_upper, lambda_min_lower, static_magnitude, Tensor, MAX_STATIC_ENTRY};

@@ -26,6 +26,7 @@ use super::pending::Pending;
 use super::tree::MaxTree;
 use super::{sqrt_up, NetError};
 use crate::diagram::distance_enclosure;
+use crate::index::compact;
 use crate::metric::{approx_entries, MetricField, RefLambda, TensorAt, TensorRef};
 use crate::site_grid::{box_around, pruning_radius, SiteGrid};
 use crate::{Distance, Domain};
@@ -175,7 +176,7 @@ impl<'a> Farthest<'a> {
     /// Places fixed sites now, in order (seeds), each followed by its history entry.
     pub fn place_fixed(&mut self, sites: &[[f64; 2]]) {
         for &p in sites {
-            self.place(p, self.fixed as u32);
+            self.place(p, compact(self.fixed));
             self.fixed += 1;
             self.record();
         }
@@ -266,7 +267,7 @@ impl<'a> Farthest<'a> {
     fn place(&mut self, p: [f64; 2], slot: u32) {
         let m = self.current_max();
         let (r, lambda, q) = self.measure_of(p);
-        let k = self.sites.len() as u32;
+        let k = compact(self.sites.len());
         self.sites.push(p);
         self.site_ref.push(r);
         self.slot.push(slot);
@@ -325,7 +326,7 @@ impl<'a> Farthest<'a> {
 
     /// Places pending site `v`.
     fn place_pending(&mut self, v: usize) {
-        let slot = (self.fixed - self.pending.total() + v) as u32;
+        let slot = compact(self.fixed - self.pending.total() + v);
         self.pending.mark_placed(v);
         self.place(self.pending.pos(v), slot);
     }

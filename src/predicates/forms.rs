@@ -164,3 +164,16 @@ pub fn edge_side_along<T: Scalar>(x: &[T; 2], y: &[T; 2], v: &[T; 2], q: &[T; 2]
     let slope = oq.sub(&ov);
     [ov, slope]
 }
+
+/// The six polynomials whose signs decide whether `h` dips below zero on `[lo, hi]`:
+/// `h(lo)`, `h(hi)`, `a`, vertex after `lo`, vertex before `hi`, discriminant.
+pub fn dip_polys<T: Scalar>(h: &Quadratic<T>, lo: &Param<T>, hi: &Param<T>) -> [T; 6] {
+    [
+        h.at(lo),
+        h.at(hi),
+        h.a.clone(),
+        h.vertex_after(lo),
+        h.vertex_after(hi).neg(),
+        h.discriminant(),
+    ]
+}

@@ -4,7 +4,7 @@
 //!
 //! Every function here returns a [`Sign`] or an enum named for the answer. Each
 //! predicate is one form (a struct of its inputs implementing `filtered::Form`, whose
-//! `eval` writes the polynomials of [`forms`] once for any [`Lift`] scalar), decided by
+//! `eval` writes the polynomials of `forms` once for any [`Lift`] scalar), decided by
 //! one call of the filtered-predicate wrapper: the static filter where there is one, the
 //! `f64` filter, and exact arithmetic only for the signs the filter could not certify.
 //! The wrapper counts each decision per predicate and stage ([`predicate_counts`]).
@@ -18,10 +18,8 @@
 pub(crate) mod construct;
 mod edge_cover;
 mod filtered;
-#[doc(hidden)]
-pub mod forms;
-#[doc(hidden)]
-pub mod static_filter;
+pub(crate) mod forms;
+pub(crate) mod static_filter;
 
 pub(crate) use construct::{dw_quadratic_exact, param_exact};
 pub use edge_cover::{edge_cover, EdgeCover};
@@ -39,7 +37,7 @@ pub(crate) use owned::{FartherOnSegment, LsOwned};
 
 use crate::arith::{Approx, Exact, Scalar, Sign};
 use crate::metric::{interpolate, lift2, ScaledTensor, Tensor, TensorAt, TensorSource};
-use forms::{dw_along, edge_side_along, gap_per_site, gap_shared, ls_along, Param, Quadratic};
+use forms::{dip_polys, dw_along, edge_side_along, gap_per_site, gap_shared, ls_along, Param};
 use std::cmp::Ordering;
 
 /// A number type predicates can be evaluated in, with access to cached filter values.
@@ -53,7 +51,7 @@ pub trait Lift: Scalar {
     /// `[n0, n1]` of a tensor `n0 + t n1` along a segment.
     fn along(t: &AlongTensor) -> [[Self; 3]; 2];
     /// A rational input (a parameter): exact in [`Exact`]; in [`Approx`] its nearest
-    /// `f64`, which [`filtered`] never evaluates ([`filtered::Form::filtered`]).
+    /// `f64`, which the filtered stage never evaluates (`filtered::Form::filtered`).
     fn rational(r: &rug::Rational) -> Self;
 }
 
@@ -412,19 +410,6 @@ impl Form<2> for EdgeAlong {
     fn eval<T: Lift>(&self) -> [T; 2] {
         edge_side_along(&lift2(self.x), &lift2(self.y), &lift2(self.v), &lift2(self.q))
     }
-}
-
-/// The six polynomials whose signs decide whether `h` dips below zero on `[lo, hi]`:
-/// `h(lo)`, `h(hi)`, `a`, vertex after `lo`, vertex before `hi`, discriminant.
-fn dip_polys<T: Scalar>(h: &Quadratic<T>, lo: &Param<T>, hi: &Param<T>) -> [T; 6] {
-    [
-        h.at(lo),
-        h.at(hi),
-        h.a.clone(),
-        h.vertex_after(lo),
-        h.vertex_after(hi).neg(),
-        h.discriminant(),
-    ]
 }
 
 fn classify(s: [Sign; 6]) -> Along {

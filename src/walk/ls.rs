@@ -6,6 +6,7 @@ use super::segment::{Scratch, SegmentCtx, SegmentVerdict};
 use super::witness::{candidates, Witness};
 use crate::arith::Exact;
 use crate::arith::Sign;
+use crate::index::compact;
 use crate::metric::{lift2, TensorAt};
 use crate::predicates::forms::{ls_along, Quadratic};
 use crate::predicates::{ls_segment, ls_sign_at, same_plain, Along, LsFastSegment, LsOwned, ParamValue};
@@ -32,7 +33,7 @@ pub(super) fn ls_verdict(seg: &SegmentCtx, scratch: &mut Scratch) -> SegmentVerd
             scratch.ls_competitors.clear();
             scratch
                 .ls_competitors
-                .extend(scratch.competitors.iter().map(|&w| w as u32));
+                .extend(scratch.competitors.iter().map(|&w| compact(w)));
             &scratch.ls_competitors
         }
     };

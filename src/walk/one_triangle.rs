@@ -5,6 +5,7 @@ use super::pieces::dw_radius;
 use super::segment::{Scratch, SegmentCtx};
 use crate::arith::Approx;
 use crate::diagram::View;
+use crate::index::compact;
 use crate::metric::{lift2, Location, MetricField};
 use crate::predicates::DwOwned;
 use crate::site_grid::pruning_radius;
@@ -63,7 +64,10 @@ pub(super) fn one_triangle_inside(seg: &SegmentCtx, scratch: &mut Scratch) -> bo
     let owned = DwOwned::new(vp, q, &tv.n, &nq);
     // the neighborhood of v, when its ball holds q, holds the segment (the ball is
     // convex) and every site not in its list is strictly farther than v there
-    if let Some(hood) = seg.neighborhood(&scratch.near).filter(|h| h.triangle == Some(t as u32)) {
+    if let Some(hood) = seg
+        .neighborhood(&scratch.near)
+        .filter(|h| h.triangle == Some(compact(t)))
+    {
         scratch.tested += hood.sites.len() as u64;
         return hood.sites.iter().all(|&w| owned.stays(diagram.sites()[w as usize]));
     }

@@ -11,7 +11,7 @@ use orphanfree::internals::forms::{
 };
 use orphanfree::internals::static_filter;
 use orphanfree::internals::{param_exact, with_exact_only};
-use orphanfree::metric::{interpolate, lift2, orient, ScaledTensor, TensorAt, TensorSource};
+use orphanfree::metric::{interpolate, lift2, orient, LinearElement, ScaledTensor, TensorAt, TensorSource};
 use orphanfree::predicates::{
     clip_to_triangle, dw_piece, edge_implication, gap_sign, gap_sign_shared, ls_segment, point_on_segment_in_triangle,
     Along, AlongSource, AlongTensor, DipAt, ParamSource, ParamValue,
@@ -227,8 +227,10 @@ pub fn check_case(c: &PredicateCase) {
     if let Some(corners) = tri {
         let at = |x: [f64; 2]| {
             TensorAt::new(TensorSource::Interpolated {
-                corners,
-                tensors: [t0, t1, t2],
+                element: LinearElement {
+                    corners,
+                    tensors: [t0, t1, t2],
+                },
                 at: x,
             })
         };
@@ -242,8 +244,10 @@ pub fn check_case(c: &PredicateCase) {
     let mut shared = vec![plain(t0), plain(t1)];
     if let Some(corners) = tri {
         shared.push(TensorAt::new(TensorSource::Interpolated {
-            corners,
-            tensors: [t0, t1, t2],
+            element: LinearElement {
+                corners,
+                tensors: [t0, t1, t2],
+            },
             at: c.p,
         }));
     }
@@ -476,8 +480,10 @@ fn check_dw_piece(c: &PredicateCase, corners: &[[f64; 2]; 3], clip: Option<orpha
         (AlongSource::Constant(t0), false),
         (
             AlongSource::Linear {
-                corners: *corners,
-                tensors: [t0, t1, t2],
+                element: LinearElement {
+                    corners: *corners,
+                    tensors: [t0, t1, t2],
+                },
                 v,
                 q,
             },

@@ -6,8 +6,7 @@
 //! smallest eigenvalue per tensor and over the whole field.
 
 use super::{
-    interpolate, lambda_max_upper, lambda_min_lower, lift2, Location, MetricField, PiecewiseLinear, Tensor, TensorAt,
-    TensorSource,
+    lambda_max_upper, lambda_min_lower, lift2, Location, MetricField, PiecewiseLinear, Tensor, TensorAt, TensorSource,
 };
 use crate::arith::Approx;
 use crate::error::InputError;
@@ -79,8 +78,7 @@ impl MetricField {
             MetricField::Uniform(t) => TensorSource::Plain(*t),
             MetricField::PiecewiseConstant(f) => TensorSource::Plain(*f.tensor(triangle(r))),
             MetricField::PiecewiseLinear(f) => TensorSource::Interpolated {
-                corners: f.mesh().triangle_corners(triangle(r)),
-                tensors: f.corner_tensors(triangle(r)),
+                element: f.element(triangle(r)),
                 at,
             },
             MetricField::PerSite(_) => {
@@ -159,8 +157,8 @@ fn triangle(r: TensorRef) -> usize {
 pub(crate) fn approx_entries(src: &TensorSource) -> [f64; 3] {
     match src {
         TensorSource::Plain(t) => t.entries(),
-        TensorSource::Interpolated { corners, tensors, at } => {
-            let s = interpolate::<f64>(corners, tensors, &lift2(*at));
+        TensorSource::Interpolated { element, at } => {
+            let s = element.at::<f64>(&lift2(*at));
             let den = s.den.unwrap_or(1.0);
             s.n.map(|x| x / den)
         }

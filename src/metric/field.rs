@@ -117,6 +117,14 @@ impl PiecewiseLinear {
         self.mesh.triangle(t).map(|i| self.tensors[i])
     }
 
+    /// Triangle `t` with its corner tensors.
+    pub fn element(&self, t: usize) -> LinearElement {
+        LinearElement {
+            corners: self.mesh.triangle_corners(t),
+            tensors: self.corner_tensors(t),
+        }
+    }
+
     /// All tensors, by vertex.
     pub fn tensors(&self) -> &[Tensor] {
         &self.tensors
@@ -165,15 +173,31 @@ impl MetricField {
 pub enum TensorSource {
     /// An input tensor.
     Plain(Tensor),
-    /// The interpolated tensor at `at` on a triangle with these corners and tensors.
+    /// The interpolated tensor at `at` on a triangle of a piecewise-linear field.
     Interpolated {
-        /// Counter-clockwise corners.
-        corners: [[f64; 2]; 3],
-        /// Their tensors.
-        tensors: [Tensor; 3],
+        /// The triangle.
+        element: LinearElement,
         /// The point.
         at: [f64; 2],
     },
+}
+
+/// One triangle of a piecewise-linear field: its corners and their tensors, from which
+/// the tensor at any point (the affine extension of the triangle's field) is an exact
+/// expression over any number type.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearElement {
+    /// Counter-clockwise corners.
+    pub corners: [[f64; 2]; 3],
+    /// Their tensors.
+    pub tensors: [Tensor; 3],
+}
+
+impl LinearElement {
+    /// The tensor at `p` as an exact expression over `T` (see [`interpolate`]).
+    pub fn at<T: Scalar>(&self, p: &[T; 2]) -> ScaledTensor<T> {
+        interpolate(&self.corners, &self.tensors, p)
+    }
 }
 
 impl TensorSource {
@@ -181,7 +205,7 @@ impl TensorSource {
     pub fn lift<T: Scalar>(&self) -> ScaledTensor<T> {
         match self {
             TensorSource::Plain(t) => ScaledTensor::plain(t),
-            TensorSource::Interpolated { corners, tensors, at } => interpolate(corners, tensors, &lift2(*at)),
+            TensorSource::Interpolated { element, at } => element.at(&lift2(*at)),
         }
     }
 }

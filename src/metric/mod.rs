@@ -8,8 +8,8 @@ mod tensor;
 
 pub(crate) use at_point::{approx_entries, site_entries, triangle_lambda_lo, RefLambda, TensorRef};
 pub use field::{
-    interpolate, interpolate_lifted, MetricField, PiecewiseConstant, PiecewiseLinear, ScaledTensor, TensorAt,
-    TensorSource,
+    interpolate, interpolate_lifted, LinearElement, MetricField, PiecewiseConstant, PiecewiseLinear, ScaledTensor,
+    TensorAt, TensorSource,
 };
 pub use mesh::{check_mesh_range, flush_to_mesh_range, MAX_MESH_COORDINATE, MIN_MESH_COORDINATE};
 pub(crate) use mesh::{orientation, LocateHint};

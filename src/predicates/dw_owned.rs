@@ -157,7 +157,7 @@ impl DwOwned {
 mod tests {
     use super::*;
     use crate::arith::Interval;
-    use crate::metric::{interpolate, lift2, Tensor, TensorAt, TensorSource};
+    use crate::metric::{interpolate, lift2, LinearElement, Tensor, TensorAt, TensorSource};
     use crate::predicates::test_support::{random_tensor, Lcg};
     use crate::predicates::{
         dw_piece, dw_quadratic_exact, gap_sign_shared, orientation, Along, AlongSource, AlongTensor, ParamSource,
@@ -210,13 +210,8 @@ mod tests {
             if v == q {
                 continue;
             }
-            let at = |p: [f64; 2]| {
-                TensorAt::new(TensorSource::Interpolated {
-                    corners,
-                    tensors,
-                    at: p,
-                })
-            };
+            let element = LinearElement { corners, tensors };
+            let at = |p: [f64; 2]| TensorAt::new(TensorSource::Interpolated { element, at: p });
             let tq = at(q);
             // competitors near the segment, some very near
             let scale = [1.0, 0.1, 0.01][case % 3 / 2 + case % 2];
@@ -225,7 +220,7 @@ mod tests {
                 // v must own q against w
                 continue;
             }
-            let piece = AlongTensor::new(AlongSource::Linear { corners, tensors, v, q });
+            let piece = AlongTensor::new(AlongSource::Linear { element, v, q });
             let general = dw_piece(v, q, w, &piece, &ParamSource::Zero, &ParamSource::One);
             let n = |p: [f64; 2]| interpolate::<Approx>(&corners, &tensors, &lift2(p));
             let (nv, nq) = (n(v), n(q));

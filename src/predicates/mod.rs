@@ -36,7 +36,7 @@ pub(crate) use ls_fast::{upper_bound, LsFastSegment, LsFastSite, MAX_FAST};
 pub(crate) use owned::{FartherOnSegment, LsOwned};
 
 use crate::arith::{Approx, Exact, Scalar, Sign};
-use crate::metric::{interpolate, lift2, ScaledTensor, Tensor, TensorAt, TensorSource};
+use crate::metric::{lift2, LinearElement, ScaledTensor, Tensor, TensorAt, TensorSource};
 use forms::{dip_polys, dw_along, edge_side_along, gap_per_site, gap_shared, ls_along, Param};
 use std::cmp::Ordering;
 
@@ -101,10 +101,8 @@ pub enum AlongSource {
     /// The piecewise-linear interpolation on a triangle, evaluated at `v` and `q`
     /// (affine extension), so `n0 = N(v)`, `n1 = N(q) - N(v)`.
     Linear {
-        /// Counter-clockwise corners.
-        corners: [[f64; 2]; 3],
-        /// Their tensors.
-        tensors: [Tensor; 3],
+        /// The triangle.
+        element: LinearElement,
         /// Segment start.
         v: [f64; 2],
         /// Segment end.
@@ -116,9 +114,9 @@ impl AlongSource {
     fn lift<T: Scalar>(&self) -> [[T; 3]; 2] {
         match self {
             AlongSource::Constant(t) => [t.lift(), [T::from_f64(0.0), T::from_f64(0.0), T::from_f64(0.0)]],
-            AlongSource::Linear { corners, tensors, v, q } => {
-                let n0 = interpolate(corners, tensors, &lift2::<T>(*v)).n;
-                let nq = interpolate(corners, tensors, &lift2::<T>(*q)).n;
+            AlongSource::Linear { element, v, q } => {
+                let n0 = element.at(&lift2::<T>(*v)).n;
+                let nq = element.at(&lift2::<T>(*q)).n;
                 let n1 = [nq[0].sub(&n0[0]), nq[1].sub(&n0[1]), nq[2].sub(&n0[2])];
                 [n0, n1]
             }

@@ -35,7 +35,7 @@ fn normalizing_exponent(values: impl Iterator<Item = f64>) -> i32 {
 fn source_points(s: &TensorSource) -> Vec<[f64; 2]> {
     match s {
         TensorSource::Plain(_) => Vec::new(),
-        TensorSource::Interpolated { corners, at, .. } => corners.iter().copied().chain([*at]).collect(),
+        TensorSource::Interpolated { element, at } => element.corners.iter().copied().chain([*at]).collect(),
     }
 }
 
@@ -43,7 +43,7 @@ fn source_points(s: &TensorSource) -> Vec<[f64; 2]> {
 fn source_entries(s: &TensorSource) -> Vec<f64> {
     match s {
         TensorSource::Plain(t) => t.entries().to_vec(),
-        TensorSource::Interpolated { tensors, .. } => tensors.iter().flat_map(|t| t.entries()).collect(),
+        TensorSource::Interpolated { element, .. } => element.tensors.iter().flat_map(|t| t.entries()).collect(),
     }
 }
 
@@ -70,9 +70,9 @@ impl Frame {
                 n: self.entries(t.entries()),
                 den: None,
             },
-            TensorSource::Interpolated { corners, tensors, at } => interpolate_lifted(
-                &corners.map(|c| self.p(c)),
-                &tensors.map(|t| self.entries(t.entries())),
+            TensorSource::Interpolated { element, at } => interpolate_lifted(
+                &element.corners.map(|c| self.p(c)),
+                &element.tensors.map(|t| self.entries(t.entries())),
                 &self.p(*at),
             ),
         }
@@ -83,8 +83,9 @@ impl Frame {
     fn along(&self, s: &AlongSource) -> ([f64; 3], Option<[f64; 3]>) {
         match s {
             AlongSource::Constant(t) => (self.entries(t.entries()), None),
-            AlongSource::Linear { corners, tensors, v, q } => {
-                let (corners, tensors) = (corners.map(|c| self.p(c)), tensors.map(|t| self.entries(t.entries())));
+            AlongSource::Linear { element, v, q } => {
+                let corners = element.corners.map(|c| self.p(c));
+                let tensors = element.tensors.map(|t| self.entries(t.entries()));
                 let n0 = interpolate_lifted(&corners, &tensors, &self.p(*v)).n;
                 let nq = interpolate_lifted(&corners, &tensors, &self.p(*q)).n;
                 (n0, Some([0, 1, 2].map(|k| nq[k] - n0[k])))
@@ -142,9 +143,9 @@ pub(crate) fn dw_piece(
     let mut entries = Vec::new();
     match tensor.source() {
         AlongSource::Constant(t) => entries.extend(t.entries()),
-        AlongSource::Linear { corners, tensors, .. } => {
-            points.extend(corners);
-            entries.extend(tensors.iter().flat_map(|t| t.entries()));
+        AlongSource::Linear { element, .. } => {
+            points.extend(element.corners);
+            entries.extend(element.tensors.iter().flat_map(|t| t.entries()));
         }
     }
     for s in [lo, hi] {

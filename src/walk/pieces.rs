@@ -88,8 +88,7 @@ pub(super) fn pieces_into(diagram: &Diagram, v: [f64; 2], q: [f64; 2], triangles
         let source = match diagram.metric() {
             MetricField::PiecewiseConstant(f) => AlongSource::Constant(*f.tensor(t)),
             MetricField::PiecewiseLinear(f) => AlongSource::Linear {
-                corners,
-                tensors: f.corner_tensors(t),
+                element: f.element(t),
                 v,
                 q,
             },

@@ -263,8 +263,7 @@ pub(crate) fn applying_tensors(diagram: &Diagram, v: [f64; 2], q: [f64; 2], t: &
             .into_iter()
             .map(|tri| {
                 let source = AlongSource::Linear {
-                    corners: f.mesh().triangle_corners(tri),
-                    tensors: f.corner_tensors(tri),
+                    element: f.element(tri),
                     v,
                     q,
                 };

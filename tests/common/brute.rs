@@ -138,8 +138,7 @@ pub fn site_tensor(d: &Diagram, v: usize) -> TensorAt {
         MetricField::PiecewiseLinear(f) => {
             let t = triangle_at(f.mesh(), s);
             TensorSource::Interpolated {
-                corners: f.mesh().triangle_corners(t),
-                tensors: f.corner_tensors(t),
+                element: f.element(t),
                 at: s,
             }
         }
@@ -173,8 +172,7 @@ pub fn pieces(d: &Diagram, v: [f64; 2], q: [f64; 2]) -> Vec<Piece> {
         MetricField::PerSite(_) => Vec::new(),
         MetricField::PiecewiseConstant(f) => clipped(f.mesh(), &|t| AlongSource::Constant(*f.tensor(t))),
         MetricField::PiecewiseLinear(f) => clipped(f.mesh(), &|t| AlongSource::Linear {
-            corners: f.mesh().triangle_corners(t),
-            tensors: f.corner_tensors(t),
+            element: f.element(t),
             v,
             q,
         }),

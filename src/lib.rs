@@ -141,6 +141,8 @@ pub mod render;
 mod samples;
 mod scaling;
 mod site_grid;
+#[cfg(test)]
+mod test_support;
 mod walk;
 
 pub mod internals {

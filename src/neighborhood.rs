@@ -548,12 +548,7 @@ mod tests {
     use crate::{Diagram, Distance, Domain, MetricField, Tensor};
     use std::cmp::Ordering;
 
-    pub(super) fn rng(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*state >> 11) as f64 / (1u64 << 53) as f64
-    }
+    pub(super) use crate::test_support::lcg_unit as rng;
 
     fn tensor(s: &mut u64, ratio: f64, th: f64) -> Tensor {
         let (l1, l2) = (1.0 + ratio * rng(s), 1.0 + rng(s));

@@ -17,12 +17,7 @@ use common::brute::{self, Outcome};
 use common::build::{build, field, grid_mesh, rotated, t, unit_diagram, Kind};
 use common::strategies::{distance, kind, runner, sites, tensor as tensor_strategy};
 
-fn rng(state: &mut u64) -> f64 {
-    *state = state
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    (*state >> 11) as f64 / (1u64 << 53) as f64
-}
+use common::lcg as rng;
 
 fn tensor(s: &mut u64, ratio: f64) -> Tensor {
     let (l1, l2, th) = (1.0 + ratio * rng(s), 1.0 + rng(s), 3.2 * rng(s));

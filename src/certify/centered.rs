@@ -263,12 +263,7 @@ mod tests {
         ];
         let interval = |i: usize, j: usize| Interval::new(ends[i % ends.len()], ends[j % ends.len()]);
         let mut state = 77u64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 33) as usize
-        };
+        let mut next = move || (crate::test_support::lcg_next(&mut state) >> 33) as usize;
         for _ in 0..20_000 {
             let mut k = || interval(next(), next());
             let f = Centered::new(k(), [k(), k()], [k(), k(), k()]);
@@ -312,12 +307,7 @@ mod tests {
         use rug::Rational;
         let r = |x: f64| Rational::from_f64(x).unwrap();
         let mut state = 12345u64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut next = move || crate::test_support::lcg_unit(&mut state) * 2.0 - 1.0;
         for scale in [1e-200, 1e-3, 1.0, 1e100] {
             for _ in 0..200 {
                 let k: Vec<f64> = (0..6).map(|_| next() * scale).collect();

@@ -158,10 +158,10 @@ mod tests {
     use super::*;
     use crate::arith::Interval;
     use crate::metric::{interpolate, lift2, LinearElement, Tensor, TensorAt, TensorSource};
-    use crate::predicates::test_support::{random_tensor, Lcg};
     use crate::predicates::{
         dw_piece, dw_quadratic_exact, gap_sign_shared, orientation, Along, AlongSource, AlongTensor, ParamSource,
     };
+    use crate::test_support::{random_tensor, Lcg};
 
     fn tensor(rng: &mut Lcg, ratio: f64) -> Tensor {
         random_tensor(rng, ratio, 1.0)

@@ -211,8 +211,8 @@ mod tests {
     use super::*;
     use crate::arith::{Exact, Scalar};
     use crate::metric::{Tensor, TensorAt, TensorSource};
-    use crate::predicates::test_support::{random_tensor, Lcg};
     use crate::predicates::{gap_sign, ls_segment, Along};
+    use crate::test_support::{random_tensor, Lcg};
     use rug::Rational;
 
     fn exact_entries(t: &Tensor) -> [Approx; 3] {

@@ -28,8 +28,6 @@ pub use filtered::{predicate_counts, Predicate, PredicateCounts};
 mod dw_owned;
 mod ls_fast;
 mod owned;
-#[cfg(test)]
-mod test_support;
 
 pub(crate) use dw_owned::DwOwned;
 pub(crate) use ls_fast::{upper_bound, LsFastSegment, LsFastSite, MAX_FAST};
@@ -825,13 +823,8 @@ mod tests {
     #[test]
     fn side_of_line_agrees_with_robust_in_the_mesh_range() {
         let mut state = 7u64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            // few distinct values, so collinear triples are common
-            ((state >> 59) as f64) * 0.125 - 1.0
-        };
+        // few distinct values, so collinear triples are common
+        let mut next = move || ((crate::test_support::lcg_next(&mut state) >> 59) as f64) * 0.125 - 1.0;
         for _ in 0..2000 {
             let [a, b, p] = [[next(), next()], [next(), next()], [next(), next()]];
             let c = |q: [f64; 2]| robust::Coord { x: q[0], y: q[1] };

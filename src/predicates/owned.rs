@@ -175,7 +175,7 @@ mod tests {
     use super::*;
     use crate::metric::TensorSource;
     use crate::predicates::gap_sign;
-    use crate::predicates::test_support::{random_tensor, Lcg};
+    use crate::test_support::{random_tensor, Lcg};
 
     /// The entries as exact leaves, or (`rounded`) as leaves within an ulp, as an
     /// interpolated tensor's are (exact values are trivially within an ulp).

@@ -10,12 +10,7 @@ use super::*;
 use crate::predicates::{dw_piece, proven_farther_on_segment, Along, TensorBox};
 use crate::{Diagram, Distance, Domain, Mesh, MetricField, PiecewiseLinear, Tensor};
 
-fn rng(state: &mut u64) -> f64 {
-    *state = state
-        .wrapping_mul(6364136223846793005)
-        .wrapping_add(1442695040888963407);
-    (*state >> 11) as f64 / (1u64 << 53) as f64
-}
+use crate::test_support::lcg_unit as rng;
 
 /// Sites that can be strictly closer than `v` somewhere on `[v, q]`, in increasing
 /// index order, `v` excluded. Every other site is proven farther by eigenvalue bounds.

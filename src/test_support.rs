@@ -1,19 +1,29 @@
-//! Random inputs for the predicates' unit tests (the predicates layer sits below
-//! `samples`, so it has its own generator).
+//! Random inputs for the unit tests: the crate's one linear congruential generator
+//! (Knuth's MMIX constants), so every unit test's fixed inputs come from the same
+//! sequence definition.
 
 use crate::metric::Tensor;
 
-/// A linear congruential generator.
+/// Advances `state` by one step of the generator and returns it.
+pub(crate) fn lcg_next(state: &mut u64) -> u64 {
+    *state = state
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    *state
+}
+
+/// A uniform value in `[0, 1)` from the next step (its top 53 bits).
+pub(crate) fn lcg_unit(state: &mut u64) -> f64 {
+    (lcg_next(state) >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// The generator as a value.
 pub(crate) struct Lcg(pub(crate) u64);
 
 impl Lcg {
     /// A uniform value in `[0, 1)`.
     pub(crate) fn next_unit(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        lcg_unit(&mut self.0)
     }
 }
 

@@ -27,7 +27,7 @@
 //! The generalized eigenvalues are the roots of `det(X_s - m X_b) = det_b m^2 - T m +
 //! det_s` with `T = a_b c_s + c_b a_s - 2 b_b b_s`; the smaller one is
 //! `mu = 2 det_s / (T + sqrt(T^2 - 4 det_b det_s))`, evaluated in interval arithmetic
-//! on enclosures of the entries (the filter leaves of the site tensors, widened by their
+//! on enclosures of the entries (the filter inputs of the site tensors, widened by their
 //! error bounds), which gives a rigorous lower bound.
 //!
 //! Sites far from `b` are excluded without that test: on the ball,
@@ -128,7 +128,7 @@ impl Neighborhoods {
     }
 }
 
-/// An enclosure of an entry given as a filter leaf.
+/// An enclosure of an entry given as a filter input.
 fn entry(e: &Approx) -> Option<Interval> {
     let r = e.error_bound()?;
     let x = e.value();
@@ -188,14 +188,14 @@ fn mu_lower(xs: &[Interval; 3], xb: &[Interval; 3]) -> f64 {
 const QUICK_MIN: f64 = f64::from_bits((1023 - 900) << 52);
 
 /// A rigorous lower bound of the smallest eigenvalue of a site tensor given by its
-/// filter leaves (0 when none is available).
-pub(crate) fn lambda_lower(leaves: &[Approx; 3]) -> f64 {
+/// filter inputs (0 when none is available).
+pub(crate) fn lambda_lower(inputs: &[Approx; 3]) -> f64 {
     let identity = [
         Interval::from_f64(1.0),
         Interval::from_f64(0.0),
         Interval::from_f64(1.0),
     ];
-    entries(leaves).map_or(0.0, |x| mu_lower(&x, &identity))
+    entries(inputs).map_or(0.0, |x| mu_lower(&x, &identity))
 }
 
 /// The exclusion test of the module docs in `f64` with cheaper bounds, for the many
@@ -236,10 +236,10 @@ struct QuickBall {
     rho: f64,
 }
 
-/// The largest error bound of a tensor's filter leaves (infinite when one is
+/// The largest error bound of a tensor's filter inputs (infinite when one is
 /// unavailable).
-fn leaf_error(leaves: &[Approx; 3]) -> f64 {
-    leaves
+fn input_error(inputs: &[Approx; 3]) -> f64 {
+    inputs
         .iter()
         .map(|e| e.error_bound().unwrap_or(f64::INFINITY))
         .fold(0.0, f64::max)
@@ -359,10 +359,10 @@ pub(crate) fn build_dw(inputs: &DwInputs, b: usize) -> Option<Neighborhood> {
     let bp = sites[b];
     let start = *mesh.locate(bp).triangles().first()?;
     let at_b = TensorAt::new(metric.source_at(TensorRef::Triangle(compact(start)), bp));
-    let leaves = site_entries(&at_b);
-    let ball = LsFastSite::new(bp, &leaves, in_range);
-    let x = entries(&leaves)?;
-    let lambda_x = lambda_lower(&leaves);
+    let inputs = site_entries(&at_b);
+    let ball = LsFastSite::new(bp, &inputs, in_range);
+    let x = entries(&inputs)?;
+    let lambda_x = lambda_lower(&inputs);
     let rho = ball_radius(&ball, grid, sites, b)?;
     let (lo, hi) = ball_box(&x, rho, bp)?;
     let set = triangles_meeting(mesh, start, lo, hi)?;
@@ -476,13 +476,13 @@ fn tensor_bounds(
 pub(crate) fn build_ls(inputs: &LsInputs, b: usize) -> Option<Neighborhood> {
     let LsInputs {
         sites,
-        entries: leaves,
+        entries: inputs,
         fast,
         lambdas,
         grid,
         lambda_lo,
     } = *inputs;
-    let xb = entries(&leaves[b])?;
+    let xb = entries(&inputs[b])?;
     let bp = sites[b];
     let rho = ball_radius(&fast[b], grid, sites, b)?;
     // every site outside this Euclidean radius is strictly farther on the ball
@@ -497,7 +497,7 @@ pub(crate) fn build_ls(inputs: &LsInputs, b: usize) -> Option<Neighborhood> {
     let quick = rho >= QUICK_MIN;
     let ball = QuickBall {
         site: fast[b],
-        err: leaf_error(&leaves[b]),
+        err: input_error(&inputs[b]),
         lambda: lambda_b,
         trace: (xb[0].hi() + xb[2].hi()).next_up(),
         rho,
@@ -511,10 +511,10 @@ pub(crate) fn build_ls(inputs: &LsInputs, b: usize) -> Option<Neighborhood> {
         if s == b {
             return;
         }
-        if quick && quick_excluded(&ball, &fast[s], leaf_error(&leaves[s]), lambdas[s]) {
+        if quick && quick_excluded(&ball, &fast[s], input_error(&inputs[s]), lambdas[s]) {
             return;
         }
-        let excluded = entries(&leaves[s]).is_some_and(|xs| {
+        let excluded = entries(&inputs[s]).is_some_and(|xs| {
             let mu = mu_lower(&xs, &xb);
             let d2 = form(&xb, [0, 1].map(|k| Interval::difference(sites[s][k], bp[k]))).lo();
             // mu D^2 > 2 (1 + mu) rho, with the left side rounded down, the right up
@@ -699,26 +699,26 @@ mod tests {
             let tb = tensor(&mut s, 10.0, th);
             let turn = 0.2 * rng(&mut s);
             let ts = tensor(&mut s, 10.0, th + turn);
-            let leaves = |t: &Tensor| t.entries().map(<Approx as Scalar>::from_f64);
+            let inputs = |t: &Tensor| t.entries().map(<Approx as Scalar>::from_f64);
             let (b, p) = (
                 [0.5, 0.5],
                 [0.5 + 0.2 * rng(&mut s) - 0.1, 0.5 + 0.2 * rng(&mut s) - 0.1],
             );
             let (fb, fs) = (
-                LsFastSite::new(b, &leaves(&tb), true),
-                LsFastSite::new(p, &leaves(&ts), true),
+                LsFastSite::new(b, &inputs(&tb), true),
+                LsFastSite::new(p, &inputs(&ts), true),
             );
             let rho = 1e-3 * rng(&mut s);
-            let xb = entries(&leaves(&tb)).unwrap();
-            let xs = entries(&leaves(&ts)).unwrap();
+            let xb = entries(&inputs(&tb)).unwrap();
+            let xs = entries(&inputs(&ts)).unwrap();
             let ball = QuickBall {
                 site: fb,
                 err: 0.0,
-                lambda: lambda_lower(&leaves(&tb)),
+                lambda: lambda_lower(&inputs(&tb)),
                 trace: (xb[0].hi() + xb[2].hi()).next_up(),
                 rho,
             };
-            if quick_excluded(&ball, &fs, 0.0, lambda_lower(&leaves(&ts))) {
+            if quick_excluded(&ball, &fs, 0.0, lambda_lower(&inputs(&ts))) {
                 quick += 1;
                 let mu = mu_lower(&xs, &xb);
                 let d2 = form(&xb, [0, 1].map(|k| Interval::difference(p[k], b[k]))).lo();

@@ -13,7 +13,7 @@
 //! ```
 //!
 //! where `k` counts the rounding factors `(1 + delta)` that can accumulate on one
-//! monomial of the expanded expression: leaves have `k = 0`, a sum has
+//! monomial of the expanded expression: inputs have `k = 0`, a sum has
 //! `max(k_a, k_b) + 1` and a product `k_a + k_b + 1`. The computed permanent rounds
 //! too: `m >= P (1 - u)^k`, so `|v - exact| <= k u / (1 - 2 k u) * m <= k u (1 + 4 k u) m`
 //! for `2 k u <= 1/2`. [`Approx::certain_sign`] evaluates `(k u * m) * (1 + 8 k u)`; its
@@ -27,7 +27,7 @@
 //! is below `2^-969` (and not exactly zero) poison the bound (it becomes infinite, so
 //! the sign is uncertain and the exact stage decides). Above that threshold
 //! `2^-1075 <= u^2 m`, which is covered by counting every product as two roundings
-//! (`k_a + k_b + 2`). A permanent of exactly zero means every leaf below it was zero,
+//! (`k_a + k_b + 2`). A permanent of exactly zero means every input below it was zero,
 //! so the value is exactly zero. Overflow makes `m` infinite (rounding is monotone, so
 //! `|v| <= m` holds throughout) and a NaN value fails every comparison: both give
 //! "uncertain", never a sign.
@@ -98,7 +98,7 @@ impl Approx {
     /// The sign of the exact value if the bound certifies it, `None` otherwise.
     ///
     /// Never returns `Some(Sign::Zero)` unless the value is zero with no possible
-    /// error (every leaf of the expression was zero).
+    /// error (every input of the expression was zero).
     #[inline(always)]
     pub fn certain_sign(&self) -> Option<Sign> {
         if self.permanent() == 0.0 {
@@ -135,7 +135,7 @@ impl Approx {
 }
 
 impl Approx {
-    /// A leaf standing for an exact value `X` within `ulps` ulps of `x`:
+    /// An input standing for an exact value `X` within `ulps` ulps of `x`:
     /// `|X - x| <= ulps * ulp(x)`, with `ulp(x)` the spacing of `f64`s at `|x|`. With
     /// `ulps = 0` it is `x` itself (error count 0). Otherwise `x` must be normal; then
     /// `|X - x| <= 2 k u |x| <= 2 k u (|X| + |X - x|)` for `k = ulps`, so
@@ -253,7 +253,7 @@ mod tests {
         );
     }
 
-    /// A leaf within `k` ulps encloses its exact value, alone and in products and sums,
+    /// An input within `k` ulps encloses its exact value, alone and in products and sums,
     /// at the worst place: `X` exactly `k` ulps from `x`, at binade edges too.
     #[test]
     fn leaves_within_ulps_enclose_their_exact_values() {
@@ -272,13 +272,13 @@ mod tests {
                 for sign in [-1.0, 1.0] {
                     // X = x + sign k ulp, exactly
                     let exact = Exact::from_f64(x).0 + Exact::from_f64(sign * ulp).0 * k;
-                    let leaf = Approx::within_ulps(x, k);
+                    let input = Approx::within_ulps(x, k);
                     assert!(
-                        leaf.error_bound().is_some() && encloses(&leaf, &exact),
+                        input.error_bound().is_some() && encloses(&input, &exact),
                         "{x} {k} {sign}"
                     );
                     let y = Approx::from_f64(0.75);
-                    let prod = leaf.mul(&leaf).add(&y);
+                    let prod = input.mul(&input).add(&y);
                     let exact_prod = Rational::from(&exact * &exact) + Exact::from_f64(0.75).0;
                     assert!(encloses(&prod, &exact_prod), "{x} {k} {sign}");
                 }

@@ -17,7 +17,7 @@ use std::sync::OnceLock;
 pub(super) struct Index {
     /// The sites' bucketing grid ([`SiteGrid`]).
     pub(super) grid: SiteGrid,
-    /// Labelle/Shewchuk: each site tensor's entries as filter leaves
+    /// Labelle/Shewchuk: each site tensor's entries as filter inputs
     /// ([`site_entries`]) and the sites as the semi-static filter reads them, formed on
     /// first use (only the walk and the nearest-site query read them, so building a
     /// diagram for the certificate or the net does not pay for them).
@@ -45,7 +45,7 @@ impl Index {
 /// The Labelle/Shewchuk sites as the walk's filters read them.
 #[derive(Clone, Debug)]
 pub(crate) struct LsSites {
-    /// Each site tensor's entries as filter leaves ([`site_entries`]).
+    /// Each site tensor's entries as filter inputs ([`site_entries`]).
     pub(crate) entries: Vec<[Approx; 3]>,
     /// Each site for the semi-static filter.
     pub(crate) fast: Vec<LsFastSite>,
@@ -93,7 +93,7 @@ impl Diagram {
         })
     }
 
-    /// Labelle/Shewchuk: the entries of site `v`'s tensor as filter leaves.
+    /// Labelle/Shewchuk: the entries of site `v`'s tensor as filter inputs.
     pub(crate) fn site_entries(&self, v: usize) -> &[Approx; 3] {
         &self.ls_sites().entries[v]
     }

@@ -249,7 +249,7 @@ impl Diagram {
     /// `b` and the list. The views are those of [`Diagram::views_at`]: from the exact
     /// (hinted) location of `p`, or, when the ball lies strictly inside one triangle,
     /// that triangle's tensor alone. The filter's estimates use each view's numerators
-    /// as leaves, with `p` as the centre of the form (`d_s(p) = (s - p)^T Q_p (s - p)`).
+    /// as filter inputs, with `p` as the centre of the form (`d_s(p) = (s - p)^T Q_p (s - p)`).
     /// Records the location and the views for the walk, as the general query does.
     /// `false` (with `out` untouched) when no ball holds `p`.
     fn dw_nearest_in_hood(&self, p: [f64; 2], scratch: &mut NearScratch, out: &mut Vec<usize>) -> bool {
@@ -303,7 +303,7 @@ impl Diagram {
             let View::Shared { tensor, .. } = view else {
                 unreachable!("Du/Wang views are shared: this is a bug in orphanfree")
             };
-            // the numerators of `Q_p = N / den` as leaves: a common positive denominator
+            // the numerators of `Q_p = N / den` as filter inputs: a common positive denominator
             // scales every estimate and its bound alike, so comparisons are unchanged
             let at_p = LsFastSite::new(p, &tensor.fast.n, in_range);
             let estimate = |s: usize| at_p.distance_with_error(self.sites[s]);

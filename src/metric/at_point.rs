@@ -1,7 +1,7 @@
 //! The metric at a point, for the diagram and the net code alike: which tensors of a
 //! field apply at `p` (closure semantics), where each comes from (a [`TensorSource`],
 //! so the exact stage can rebuild it from the inputs), its plain `f64` value (to guide
-//! constructions only), its entries as filter leaves ([`site_entries`], for the
+//! constructions only), its entries as filter inputs ([`site_entries`], for the
 //! Labelle/Shewchuk filters and the site neighborhoods), and rigorous lower bounds of the
 //! smallest eigenvalue per tensor and over the whole field.
 
@@ -165,7 +165,7 @@ pub(crate) fn approx_entries(src: &TensorSource) -> [f64; 3] {
     }
 }
 
-/// A tensor's entries `[a, b, c]` as filter leaves: exact for a plain input tensor; for
+/// A tensor's entries `[a, b, c]` as filter inputs: exact for a plain input tensor; for
 /// an interpolated one `N / den`, an `f64` within a few ulps of the exact rational
 /// entry ([`Approx::within_ulps`]), from the filter's enclosures of `N` and `den`, or
 /// from the exact rationals when those are too loose. Lets filters skip the

@@ -67,7 +67,7 @@ pub(crate) struct LsFastSite {
 }
 
 impl LsFastSite {
-    /// The site `p` with its tensor's entries as filter leaves (exact, or within a
+    /// The site `p` with its tensor's entries as filter inputs (exact, or within a
     /// bound of the exact entries); `in_range` says whether the domain lies within
     /// [`MAX_FAST`].
     pub(crate) fn new(p: [f64; 2], entries: &[Approx; 3], in_range: bool) -> LsFastSite {

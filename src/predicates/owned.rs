@@ -24,7 +24,7 @@ use crate::metric::TensorAt;
 /// or after `1` and the minimum is at `t = 1`) and `b^2 - 4ac > 0` (otherwise the
 /// minimum value `(4ac - b^2) / (4a)` is nonnegative). [`LsOwned::along`] tries to
 /// refute them one by one with the filter, on the entries of the site tensors as filter
-/// leaves (exact, or within a few ulps of an interpolated tensor's exact entries, see
+/// inputs (exact, or within a few ulps of an interpolated tensor's exact entries, see
 /// `Diagram`'s site entries). If it refutes one, the segment stays; otherwise, and
 /// always under [`crate::internals::with_exact_only`], the answer is [`ls_segment`]'s, so
 /// the result is the same in every case. When both tensors are the same plain input
@@ -177,7 +177,7 @@ mod tests {
     use crate::predicates::gap_sign;
     use crate::test_support::{random_tensor, Lcg};
 
-    /// The entries as exact leaves, or (`rounded`) as leaves within an ulp, as an
+    /// The entries as exact inputs, or (`rounded`) as inputs within an ulp, as an
     /// interpolated tensor's are (exact values are trivially within an ulp).
     fn entries(t: &TensorAt, rounded: bool) -> [Approx; 3] {
         t.exact().n.map(|x| Approx::within_ulps(x.to_f64(), u32::from(rounded)))

@@ -114,6 +114,17 @@ const WAVE: usize = 256;
 /// [`WAVE`] (see [`Run::all`]).
 const FIRST_WAVE: usize = 4;
 
+/// Where the epochs of `total` roots start (epoch `k` is roots `[starts[k], starts[k +
+/// 1])`): [`FIRST_WAVE`] roots, twice as many, and so on up to [`WAVE`].
+fn epoch_starts(total: usize) -> Vec<usize> {
+    let mut starts = vec![0usize];
+    while *starts.last().expect("starts at 0") < total {
+        let k = starts.len() - 1;
+        starts.push(starts[k] + (FIRST_WAVE << k.min(16)).min(WAVE));
+    }
+    starts
+}
+
 /// A cell of a mesh model with more candidates than this is split without testing their
 /// pairs (above the depth limit): the pair tests cost `k^2` times the triangles meeting
 /// the cell, and
@@ -178,48 +189,17 @@ impl Run<'_> {
     #[inline(never)]
     fn root(&self, root_in: &Root, scratch: &mut SiftScratch, allowance: Allowance<'_>) -> Partial {
         let mut out = Partial::default();
-        if let (Some(record), Some(known)) = (&self.record, &root_in.candidates) {
-            if !known.iter().any(|s| record.contains(s)) {
-                // second pass: only roots where a recorded site can be nearest matter
-                return out;
-            }
-        }
-        let root = root_in.cell;
-        let (c, h) = root.centre();
-        // the metric over the root cell serves its candidates and its first examination
-        let mut root_local = Some(self.enc.local(&root, c, h));
-        let candidates = match &root_in.candidates {
-            Some(known) => known.clone(),
-            None => self
-                .enc
-                .root_candidates(&root, root_local.as_ref().expect("just built")),
-        };
-        if self
-            .record
-            .as_ref()
-            .is_some_and(|r| !candidates.iter().any(|s| r.contains(s)))
-        {
-            // second pass: only roots where a recorded site can be nearest matter
+        let Some((candidates, local)) = self.start(root_in) else {
             return out;
-        }
+        };
         if self.record.is_none() {
             out.root_candidates = candidates.clone();
         }
-        let mut stack = vec![(root, candidates)];
+        // the metric over the root cell serves its first examination
+        let mut root_local = Some(local);
+        let mut stack = vec![(root_in.cell, candidates)];
         while let Some((cell, cands)) = stack.pop() {
-            let stop = if out.cells >= allowance.cells {
-                Some(Stop::Cap(allowance.cells))
-            } else if allowance
-                .wave
-                .is_some_and(|used| used.fetch_add(1, Ordering::Relaxed) >= allowance.cells)
-            {
-                Some(Stop::Abandoned)
-            } else if self.budget.out_of_time() {
-                Some(Stop::Time)
-            } else {
-                None
-            };
-            if let Some(why) = stop {
+            if let Some(why) = self.stop(&out, allowance) {
                 out.stopped = Some(why);
                 out.open(&cell);
                 for (rest, _) in stack.drain(..) {
@@ -243,46 +223,85 @@ impl Run<'_> {
                 // belongs to the regions searched
                 continue;
             }
-            let crowded = self.crowded(&kept, &local);
-            if crowded && (allowance.settled || !out.witnesses.is_empty()) && self.record.is_none() {
-                // the verdict is already negative and a crowded cell's pairs are not
-                // tested: splitting it would only look for more suspects, and the orphan
-                // search starts from the witnessed sites. It stays a final cell with all
-                // its candidates, a superset of the sites that can be nearest in it
-                let kept: Vec<usize> = kept.iter().map(|k| k.site).collect();
-                self.leaf(&cell, kept, u, &mut out);
-                continue;
-            }
-            if crowded && (self.may_split(&cell) || self.record.is_some()) {
-                // too many candidates for their pairs to be worth testing: the metric's
-                // enclosure over the cell is too wide to separate them, and the quarters
-                // will be cheaper (splitting is always sound); at the depth limit of the
-                // second pass the unsifted candidates are kept, a superset of the sites
-                // that can be nearest there, which can only join pieces, never cut one off
-                let kept: Vec<usize> = kept.iter().map(|k| k.site).collect();
-                if self.may_split(&cell) {
-                    for child in cell.split() {
-                        stack.push((child, kept.clone()));
-                    }
-                } else if cell.splittable() {
-                    out.held.push((cell, kept));
-                } else {
-                    self.leaf(&cell, kept, u, &mut out);
-                }
-                continue;
-            }
-            let (kept, failing) = self.enc.sift(kept, c, h, &local, scratch, self.record.as_ref());
-            match self.step(&cell, &kept, failing, allowance.settled, &mut out) {
-                Step::Split => {
-                    for child in cell.split() {
-                        stack.push((child, kept.clone()));
-                    }
-                }
+            let settled = allowance.settled || !out.witnesses.is_empty();
+            // at the first pass's depth limit, before the verdict is settled, even a
+            // crowded cell's pairs are tested: that is where witnesses are looked for
+            let untested = self.record.is_some() || settled || self.may_split(&cell);
+            let (kept, step) = if untested && self.crowded(&kept, &local) {
+                (kept.iter().map(|k| k.site).collect(), self.crowded_step(&cell, settled))
+            } else {
+                let (kept, failing) = self.enc.sift(kept, c, h, &local, scratch, self.record.as_ref());
+                let step = self.step(&cell, &kept, failing, allowance.settled, &mut out);
+                (kept, step)
+            };
+            match step {
+                Step::Split => stack.extend(cell.split().map(|child| (child, kept.clone()))),
                 Step::Leaf => self.leaf(&cell, kept, u, &mut out),
                 Step::Hold => out.held.push((cell, kept)),
             }
         }
         out
+    }
+
+    /// A root cell's candidates and the metric over it; `None` in the second pass when
+    /// no recorded site can be nearest in it (known from the first pass's candidates
+    /// when given, without building anything).
+    fn start(&self, root: &Root) -> Option<(Vec<usize>, Local)> {
+        let none_recorded = |cands: &[usize]| {
+            self.record
+                .as_ref()
+                .is_some_and(|r| !cands.iter().any(|s| r.contains(s)))
+        };
+        if root.candidates.as_deref().is_some_and(none_recorded) {
+            return None;
+        }
+        let (c, h) = root.cell.centre();
+        let local = self.enc.local(&root.cell, c, h);
+        let candidates = match &root.candidates {
+            Some(known) => known.clone(),
+            None => self.enc.root_candidates(&root.cell, &local),
+        };
+        (!none_recorded(&candidates)).then_some((candidates, local))
+    }
+
+    /// Why the refinement must stop before the next cell, if it must: this root's cells
+    /// are spent, the wave's are, or the time is up.
+    fn stop(&self, out: &Partial, allowance: Allowance<'_>) -> Option<Stop> {
+        if out.cells >= allowance.cells {
+            Some(Stop::Cap(allowance.cells))
+        } else if allowance
+            .wave
+            .is_some_and(|used| used.fetch_add(1, Ordering::Relaxed) >= allowance.cells)
+        {
+            Some(Stop::Abandoned)
+        } else if self.budget.out_of_time() {
+            Some(Stop::Time)
+        } else {
+            None
+        }
+    }
+
+    /// What becomes of a crowded cell ([`Run::crowded`]), whose pairs are not tested.
+    ///
+    /// Too many candidates for their pairs to be worth testing: the metric's enclosure
+    /// over the cell is too wide to separate them, and the quarters will be cheaper
+    /// (splitting is always sound). Once the verdict is `settled` negative (first pass),
+    /// splitting would only look for more suspects, and the orphan search starts from
+    /// the witnessed sites: the cell stays final. At the depth limit of the second pass
+    /// it is held for a deeper pass, or, when `f64` cannot split it, kept final. A final
+    /// crowded cell keeps all its candidates, a superset of the sites that can be nearest
+    /// in it, which can only join pieces of a region, never cut one off.
+    fn crowded_step(&self, cell: &Cell, settled: bool) -> Step {
+        if self.record.is_none() && settled {
+            return Step::Leaf;
+        }
+        if self.may_split(cell) {
+            Step::Split
+        } else if cell.splittable() {
+            Step::Hold
+        } else {
+            Step::Leaf
+        }
     }
 
     /// Whether a cell may be split: above the depth limit, and while `f64` can split it.
@@ -416,12 +435,7 @@ impl Run<'_> {
         let report = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
         let mut out: Vec<Partial> = Vec::with_capacity(total);
         let mut scratch = SiftScratch::default();
-        // epoch k: roots [starts[k], starts[k + 1])
-        let mut starts = vec![0usize];
-        while *starts.last().expect("starts at 0") < total {
-            let k = starts.len() - 1;
-            starts.push(starts[k] + (FIRST_WAVE << k.min(16)).min(WAVE));
-        }
+        let starts = epoch_starts(total);
         while out.len() < total {
             let next = out.len();
             let left = self.budget.left();

@@ -43,3 +43,33 @@ pub(crate) fn random_tensor(rng: &mut Lcg, ratio: f64, scale: f64) -> Tensor {
     )
     .unwrap()
 }
+
+/// A Du/Wang diagram of `n x n` jittered sites in the unit square under a
+/// piecewise-linear metric of anisotropy 30 whose axes turn across the square (on a 4 x 4
+/// grid mesh): many of its regions are not star-shaped, so the certificate's pairs fail
+/// often.
+pub(crate) fn turning_du_wang(n: usize) -> crate::Diagram {
+    use crate::metric::{Mesh, MetricField, PiecewiseLinear};
+    let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], 4, 4).unwrap();
+    let tensors = mesh
+        .vertices()
+        .iter()
+        .map(|p| {
+            let (s, c) = (3.0 * p[0] + 2.0 * p[1]).sin_cos();
+            let (a, b) = (900.0, 1.0);
+            Tensor::new(a * c * c + b * s * s, (a - b) * c * s, a * s * s + b * c * c).unwrap()
+        })
+        .collect();
+    let metric = MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap());
+    let k = n as f64;
+    let sites = (0..n * n)
+        .map(|i| {
+            let (x, y) = ((i % n) as f64, (i / n) as f64);
+            [
+                (x + 0.5 + 0.3 * (1.7 * y + x).sin()) / k,
+                (y + 0.5 + 0.3 * (2.3 * x).cos()) / k,
+            ]
+        })
+        .collect();
+    crate::Diagram::new(crate::Distance::DuWang, crate::Domain::unit(), sites, metric).unwrap()
+}

@@ -426,34 +426,7 @@ fn assemble(partials: Vec<Partial>, sites: usize, max_depth: u32) -> Certificate
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::metric::{Mesh, PiecewiseLinear, Tensor};
-    use crate::Domain;
-
-    /// A Du/Wang diagram whose regions are not all star-shaped: 36 sites under a
-    /// piecewise-linear metric of anisotropy 30 with turning axes.
-    fn turning() -> Diagram {
-        let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], 4, 4).unwrap();
-        let tensors = mesh
-            .vertices()
-            .iter()
-            .map(|p| {
-                let (s, c) = (3.0 * p[0] + 2.0 * p[1]).sin_cos();
-                let (a, b) = (900.0, 1.0);
-                Tensor::new(a * c * c + b * s * s, (a - b) * c * s, a * s * s + b * c * c).unwrap()
-            })
-            .collect();
-        let metric = MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap());
-        let sites = (0..36)
-            .map(|i| {
-                let (x, y) = ((i % 6) as f64, (i / 6) as f64);
-                [
-                    (x + 0.5 + 0.3 * (1.7 * y + x).sin()) / 6.0,
-                    (y + 0.5 + 0.3 * (2.3 * x).cos()) / 6.0,
-                ]
-            })
-            .collect();
-        Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap()
-    }
+    use crate::test_support::turning_du_wang;
 
     /// Final and held cells of a group, comparable as a set.
     fn cells_of(group: &Group) -> Vec<([u64; 4], Vec<usize>)> {
@@ -482,7 +455,7 @@ mod tests {
     /// with exactly the cells one pass from the root cells to that depth makes.
     #[test]
     fn a_deeper_orphan_pass_makes_the_cells_of_one_pass_from_the_roots() {
-        let d = turning();
+        let d = turning_du_wang(6);
         on_work_diagram(&d, |probe| {
             let enc = Enclosures::new(probe.work);
             let mut run = Run {

@@ -454,31 +454,8 @@ mod tests {
     fn a_focused_sift_keeps_every_nearest_site_and_fails_only_on_its_pairs() {
         use super::super::cell::Cell;
         use super::SiftScratch;
-        use crate::metric::{Mesh, MetricField, PiecewiseLinear, Tensor};
-        use crate::{Diagram, Distance, Domain};
         use std::collections::HashSet;
-        let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], 4, 4).unwrap();
-        // anisotropy 30 with axes turning across the square
-        let tensors = mesh
-            .vertices()
-            .iter()
-            .map(|p| {
-                let (s, c) = (3.0 * p[0] + 2.0 * p[1]).sin_cos();
-                let (a, b) = (900.0, 1.0);
-                Tensor::new(a * c * c + b * s * s, (a - b) * c * s, a * s * s + b * c * c).unwrap()
-            })
-            .collect();
-        let metric = MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap());
-        let sites: Vec<[f64; 2]> = (0..64)
-            .map(|i| {
-                let (x, y) = ((i % 8) as f64, (i / 8) as f64);
-                [
-                    (x + 0.5 + 0.3 * (1.7 * y + x).sin()) / 8.0,
-                    (y + 0.5 + 0.3 * (2.3 * x).cos()) / 8.0,
-                ]
-            })
-            .collect();
-        let d = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
+        let d = crate::test_support::turning_du_wang(8);
         let enc = super::Enclosures::new(&d);
         let mut scratch = SiftScratch::default();
         let (mut focused_sifts, mut failures) = (0, 0);

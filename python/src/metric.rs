@@ -196,16 +196,11 @@ impl PiecewiseConstant {
         triangles: &Bound<'_, PyAny>,
         tensors: &Bound<'_, PyAny>,
     ) -> PyResult<PyClassInitializer<Self>> {
-        let t = self::tensors(tensors, "triangle", "T")?;
-        let v = arrays::rows::<2>(vertices, "vertices", "V")?;
-        let tri = arrays::index_rows::<3>(triangles, "triangles", "T")?;
-        let field = py
-            .detach(|| Mesh::new(v, tri).and_then(|m| Pc::new(m, t)))
-            .map_err(errors::input)?;
-        Ok(
-            PyClassInitializer::from(Metric::new(MetricField::PiecewiseConstant(field)))
-                .add_subclass(PiecewiseConstant),
-        )
+        let tensors = self::tensors(tensors, "triangle", "T")?;
+        let field = mesh_field(py, vertices, triangles, |m| {
+            Pc::new(m, tensors).map(MetricField::PiecewiseConstant)
+        })?;
+        Ok(PyClassInitializer::from(Metric::new(field)).add_subclass(PiecewiseConstant))
     }
 }
 
@@ -224,14 +219,26 @@ impl PiecewiseLinear {
         triangles: &Bound<'_, PyAny>,
         tensors: &Bound<'_, PyAny>,
     ) -> PyResult<PyClassInitializer<Self>> {
-        let t = self::tensors(tensors, "vertex", "V")?;
-        let v = arrays::rows::<2>(vertices, "vertices", "V")?;
-        let tri = arrays::index_rows::<3>(triangles, "triangles", "T")?;
-        let field = py
-            .detach(|| Mesh::new(v, tri).and_then(|m| Pl::new(m, t)))
-            .map_err(errors::input)?;
-        Ok(PyClassInitializer::from(Metric::new(MetricField::PiecewiseLinear(field))).add_subclass(PiecewiseLinear))
+        let tensors = self::tensors(tensors, "vertex", "V")?;
+        let field = mesh_field(py, vertices, triangles, |m| {
+            Pl::new(m, tensors).map(MetricField::PiecewiseLinear)
+        })?;
+        Ok(PyClassInitializer::from(Metric::new(field)).add_subclass(PiecewiseLinear))
     }
+}
+
+/// A mesh field from Python arrays: the mesh of ``vertices`` ``(V, 2)`` and
+/// ``triangles`` ``(T, 3)``, then ``build`` on it, both with the interpreter released;
+/// errors become Python exceptions naming the item.
+fn mesh_field(
+    py: Python<'_>,
+    vertices: &Bound<'_, PyAny>,
+    triangles: &Bound<'_, PyAny>,
+    build: impl FnOnce(Mesh) -> Result<MetricField, orphanfree::InputError> + Send,
+) -> PyResult<MetricField> {
+    let v = arrays::rows::<2>(vertices, "vertices", "V")?;
+    let tri = arrays::index_rows::<3>(triangles, "triangles", "T")?;
+    py.detach(|| Mesh::new(v, tri).and_then(build)).map_err(errors::input)
 }
 
 /// The field of a Metric object.

@@ -187,15 +187,36 @@ fn mu_lower(xs: &[Interval; 3], xb: &[Interval; 3]) -> f64 {
 /// normal in [`quick_excluded`] (or overflows, which claims nothing).
 const QUICK_MIN: f64 = f64::from_bits((1023 - 900) << 52);
 
+/// Tensors whose largest entry has a binary exponent beyond this (either way) are
+/// brought near 1 by a power of two before [`mu_lower`], whose determinant and
+/// discriminant would overflow (or underflow) there: the bound is then 0 no more.
+const LAMBDA_RESCALE: i32 = 400;
+
 /// A rigorous lower bound of the smallest eigenvalue of a site tensor given by its
-/// filter inputs (0 when none is available).
+/// filter inputs (0 when none is available). Entries of every magnitude get a useful
+/// bound: `lambda_min(2^-e X) = 2^-e lambda_min(X)`, so a tensor of huge or tiny entries
+/// is scaled near 1 (each end rounded outward), bounded, and the bound scaled back
+/// (rounded down).
 pub(crate) fn lambda_lower(inputs: &[Approx; 3]) -> f64 {
     let identity = [
         Interval::from_f64(1.0),
         Interval::from_f64(0.0),
         Interval::from_f64(1.0),
     ];
-    entries(inputs).map_or(0.0, |x| mu_lower(&x, &identity))
+    let Some(x) = entries(inputs) else {
+        return 0.0;
+    };
+    let big = x.iter().map(|i| i.lo().abs().max(i.hi().abs())).fold(0.0, f64::max);
+    if !(big.is_finite() && big > 0.0) || crate::scaling::exponent(big).abs() <= LAMBDA_RESCALE {
+        return mu_lower(&x, &identity);
+    }
+    let e = crate::scaling::exponent(big);
+    // 2^-e in two normal factors (|e| may exceed 1022)
+    let (f1, f2) = (2f64.powi(-e / 2), 2f64.powi(-e - (-e / 2)));
+    let scaled = x.map(|i| i.scale(f1).scale(f2));
+    let m = mu_lower(&scaled, &identity);
+    // back by 2^e: exact while normal; a subnormal or overflowed product is stepped down
+    crate::arith::step_down(crate::scaling::mul_pow2(m, e)).max(0.0)
 }
 
 /// The exclusion test of the module docs in `f64` with cheaper bounds, for the many
@@ -554,6 +575,48 @@ mod tests {
         let (l1, l2) = (1.0 + ratio * rng(s), 1.0 + rng(s));
         let (c, n) = (th.cos(), th.sin());
         Tensor::new(l1 * c * c + l2 * n * n, (l1 - l2) * c * n, l1 * n * n + l2 * c * c).unwrap()
+    }
+
+    /// The eigenvalue bound is rigorous and useful at every scale: `X - L I` is positive
+    /// semidefinite (checked in exact rationals) and `L` is within a factor 2 of the
+    /// smallest eigenvalue, for tensors of anisotropy up to 100 scaled up to `2^1000`
+    /// (where the determinant overflows), and down to the filter's range; below it,
+    /// rigorous only.
+    #[test]
+    fn the_eigenvalue_bound_holds_and_is_tight_at_every_scale() {
+        use rug::Rational;
+        let mut state = 5u64;
+        let mut tight = 0;
+        for k in (-1000..=1000).step_by(50) {
+            for _ in 0..20 {
+                let th = 3.2 * rng(&mut state);
+                let t = tensor(&mut state, 99.0, th);
+                let [a, b, c] = t.entries().map(|x| crate::scaling::mul_pow2(x, k));
+                let inputs = [a, b, c].map(<Approx as crate::arith::Scalar>::from_f64);
+                let l = lambda_lower(&inputs);
+                let r = |x: f64| Rational::from_f64(x).unwrap();
+                let (am, cm) = (r(a) - r(l), r(c) - r(l));
+                let det = Rational::from(&am * &cm) - r(b) * r(b);
+                assert!(
+                    am >= 0 && cm >= 0 && det >= 0,
+                    "2^{k}: {l} above lambda_min of {:?}",
+                    [a, b, c]
+                );
+                // lambda_min from the closed form, in f64 on the unscaled tensor
+                let [a0, b0, c0] = t.entries();
+                let mid = 0.5 * (a0 + c0);
+                let lambda = mid - (0.25 * (a0 - c0) * (a0 - c0) + b0 * b0).sqrt();
+                let lambda = crate::scaling::mul_pow2(lambda, k);
+                // (below the filter's range the inputs have no enclosure, and the bound is
+                // 0: the neighborhoods are not built there anyway)
+                if entries(&inputs).is_some() {
+                    assert!(l >= 0.5 * lambda, "2^{k}: {l} far below {lambda}");
+                    tight += 1;
+                }
+            }
+        }
+        // every scale from the filter's lower limit up to 2^1000 was checked for tightness
+        assert!(tight >= 20 * 30, "{tight}");
     }
 
     /// At random points of each ball (decided exactly), every site left out of the

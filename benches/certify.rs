@@ -58,7 +58,7 @@ fn main() {
                 let start = Instant::now();
                 // the verdict and the depth-0 cover bound, as measured before the default
                 // cover depth became 6 (benches/README.md)
-                let c = certify(&d, &CertifyOptions::default().cover_depth(0)).unwrap();
+                let c = certify(&d, &CertifyOptions::default().cover_depth(0));
                 let secs = start.elapsed().as_secs_f64();
                 if stats {
                     // every counter and the bound to the last bit, to compare runs

@@ -35,7 +35,7 @@ fn main() {
                 let start = Instant::now();
                 // both without the cover radius refinement, which the dual does not need
                 let options = || CertifyOptions::default().cover_depth(0);
-                let c = certify(&d, &options()).unwrap();
+                let c = certify(&d, &options());
                 let certify_secs = start.elapsed().as_secs_f64();
                 let start = Instant::now();
                 let du = dual(&d, &DualOptions::default().certify(options())).unwrap();

@@ -29,7 +29,7 @@ fn best_of_three(d: &Diagram, options: &CertifyOptions<'_>) -> (Certificate, f64
     let mut best: Option<(Certificate, f64)> = None;
     for _ in 0..3 {
         let start = Instant::now();
-        let c = certify(d, options).unwrap();
+        let c = certify(d, options);
         let seconds = start.elapsed().as_secs_f64();
         if best.as_ref().is_none_or(|(_, b)| seconds < *b) {
             best = Some((c, seconds));

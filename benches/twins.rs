@@ -22,7 +22,7 @@ fn ulps(x: f64, k: u32) -> f64 {
 /// The certificate's verdict, seconds and cells of a diagram.
 fn run(d: &Diagram) -> (String, f64, u64) {
     let start = Instant::now();
-    let c = certify(d, &CertifyOptions::default().cover_depth(0)).unwrap();
+    let c = certify(d, &CertifyOptions::default().cover_depth(0));
     (
         c.verdict.as_str().to_owned(),
         start.elapsed().as_secs_f64(),

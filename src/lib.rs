@@ -47,7 +47,7 @@
 //! use orphanfree::{certify, CertifyOptions, Diagram, Distance, Domain, MetricField, Tensor, Verdict};
 //! let metric = MetricField::PerSite(vec![Tensor::new(1.0, 0.0, 50.0)?, Tensor::new(50.0, 0.0, 1.0)?]);
 //! let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), vec![[0.45, 0.5], [0.55, 0.5]], metric)?;
-//! let c = certify(&d, &CertifyOptions::default())?;
+//! let c = certify(&d, &CertifyOptions::default());
 //! assert_eq!(c.verdict, Verdict::Orphans);
 //! # Ok::<(), orphanfree::InputError>(())
 //! ```
@@ -61,7 +61,7 @@
 //! let metric = MetricField::Uniform(Tensor::new(4.0, 1.0, 1.0)?);
 //! let net = NetBuilder::new(Distance::DuWang, Domain::unit(), &metric).stop(StopAt::Count(50)).build()?;
 //! let d = Diagram::new(Distance::DuWang, Domain::unit(), net.sites, metric)?;
-//! assert_eq!(certify(&d, &CertifyOptions::default())?.verdict, Verdict::Certified);
+//! assert_eq!(certify(&d, &CertifyOptions::default()).verdict, Verdict::Certified);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
@@ -76,7 +76,7 @@
 //! let net = NetBuilder::new(Distance::LabelleShewchuk, Domain::unit(), &metric)
 //!     .candidates(Candidates::PerAxis(40)).stop(StopAt::Count(30)).build()?;
 //! let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), net.sites, metric)?;
-//! let eps = certify(&d, &CertifyOptions::default())?.stats.eps_upper;
+//! let eps = certify(&d, &CertifyOptions::default()).stats.eps_upper;
 //! let check = TheoremCheck::new(&d, eps, 0.0, sigma_upper(d.metric()))?;
 //! // a uniform metric does not vary (sigma = 0): the theorem applies exactly when the
 //! // packing holds at the certified eps, which a greedy net may miss by one insertion

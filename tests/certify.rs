@@ -13,7 +13,7 @@ use common::build::{between, crossing_pair, grid_mesh, strong_jump, t, unit_diag
 use common::strategies::{runner, tensor, unit_point};
 
 fn run(d: &Diagram) -> orphanfree::certify::Certificate {
-    certify(d, &CertifyOptions::default().max_depth(8)).unwrap()
+    certify(d, &CertifyOptions::default().max_depth(8))
 }
 
 /// The largest sampled `min_v D(v, q)`: a lower estimate of the cover radius.
@@ -122,7 +122,7 @@ fn a_depth_limit_of_zero_leaves_undecided_cells_but_never_a_false_certificate() 
     // the crossing pair again, with no refinement allowed: either a witness is found at a
     // root cell or the cells are undecided; never certified
     let d = crossing_pair();
-    let c = certify(&d, &CertifyOptions::default().max_depth(0)).unwrap();
+    let c = certify(&d, &CertifyOptions::default().max_depth(0));
     assert_ne!(c.verdict, Verdict::Certified);
     assert_eq!(c.stats.deepest, 0);
 }
@@ -170,7 +170,7 @@ fn certified_diagrams_never_have_walk_violations() {
                 }
             };
             let d = unit_diagram(distance, sites, metric);
-            let c = certify(&d, &CertifyOptions::default().max_depth(5)).unwrap();
+            let c = certify(&d, &CertifyOptions::default().max_depth(5));
             for w in &c.witnesses {
                 prop_assert!(verify_witness(&d, w).is_ok());
             }
@@ -284,14 +284,8 @@ fn du_wang_with_a_steep_field_is_not_certified_when_the_walk_finds_violations() 
 fn cover_refinement_tightens_the_bound_and_keeps_it_above_samples() {
     let sites = jittered_grid(&Domain::unit(), 8, 3);
     let d = unit_diagram(Distance::DuWang, sites, MetricField::Uniform(t(3.0, 1.0, 1.0)));
-    let coarse = certify(&d, &CertifyOptions::default().cover_depth(0))
-        .unwrap()
-        .stats
-        .eps_upper;
-    let fine = certify(&d, &CertifyOptions::default().cover_depth(3))
-        .unwrap()
-        .stats
-        .eps_upper;
+    let coarse = certify(&d, &CertifyOptions::default().cover_depth(0)).stats.eps_upper;
+    let fine = certify(&d, &CertifyOptions::default().cover_depth(3)).stats.eps_upper;
     let sampled = sampled_cover(&d, &jittered_grid(d.domain(), 80, 9));
     assert!(fine < coarse, "coarse {coarse}, fine {fine}");
     assert!(fine >= sampled, "{fine} < {sampled}");

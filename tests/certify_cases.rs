@@ -20,7 +20,7 @@ fn load(name: &str) -> Diagram {
 }
 
 fn run(d: &Diagram) -> Certificate {
-    certify(d, &CertifyOptions::default()).unwrap()
+    certify(d, &CertifyOptions::default())
 }
 
 /// Every witness and orphan point of a certificate verifies exactly on the diagram, and
@@ -182,7 +182,7 @@ fn a_tiny_domain_and_huge_coordinates_get_verdicts() {
 fn the_budget_stops_a_run_with_what_is_proven() {
     let d = load("random_dw_pl_1.json");
     // far fewer cells than the first pass needs
-    let c = certify(&d, &CertifyOptions::default().max_cells(60)).unwrap();
+    let c = certify(&d, &CertifyOptions::default().max_cells(60));
     assert_eq!(c.stats.exhausted, Some(Exhausted::Cells));
     assert!(c.stats.cells <= 60);
     assert!(c.orphans.is_empty(), "a cut-short run proves no orphan");
@@ -193,7 +193,7 @@ fn the_budget_stops_a_run_with_what_is_proven() {
     );
     assert_evidence_verifies(&d, &c);
     let net = load("rotating_dw_pl_net160.json");
-    let c = certify(&net, &CertifyOptions::default().time_limit(Duration::ZERO)).unwrap();
+    let c = certify(&net, &CertifyOptions::default().time_limit(Duration::ZERO));
     assert_eq!(c.stats.exhausted, Some(Exhausted::Time));
     assert_eq!(c.verdict, Verdict::Undecided);
     assert!(!c.undecided.is_empty());
@@ -208,7 +208,7 @@ fn a_negative_run_cut_by_the_budget_is_the_same_on_every_thread_count() {
     let d = load("random_dw_pl_1.json");
     let on = |threads: usize, options: &CertifyOptions| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| certify(&d, options).unwrap())
+        pool.install(|| certify(&d, options))
     };
     for cells in [60, 100, 150, 200, 300, 400, 1000] {
         let options = CertifyOptions::default().max_cells(cells);
@@ -232,7 +232,7 @@ fn refinement_stops_where_f64_cannot_split_a_cell() {
         Tensor::new(50.0, 0.0, 1.0).unwrap(),
     ]);
     let d = Diagram::new(Distance::LabelleShewchuk, domain, sites, metric).unwrap();
-    let c = certify(&d, &CertifyOptions::default().max_depth(2000)).unwrap();
+    let c = certify(&d, &CertifyOptions::default().max_depth(2000));
     assert!(c.stats.deepest <= 2, "deepest level {}", c.stats.deepest);
     assert_eq!(c.stats.exhausted, None);
     assert_eq!(c.stats.max_depth, 2000);
@@ -281,7 +281,7 @@ fn random_du_wang_diagrams_on_coarse_meshes_are_certified_only_when_a_dense_walk
         };
         let sites = rng.sites(4 + case % 5);
         let d = unit_diagram(Distance::DuWang, sites, metric);
-        let c = certify(&d, &CertifyOptions::default().max_depth(8)).unwrap();
+        let c = certify(&d, &CertifyOptions::default().max_depth(8));
         assert_evidence_verifies(&d, &c);
         match c.verdict {
             Verdict::Certified => {
@@ -315,9 +315,9 @@ proptest::proptest! {
         let metric = MetricField::PerSite((0..n).map(|_| rng.tensor(40.0)).collect());
         let d = unit_diagram(Distance::LabelleShewchuk, rng.sites(n), metric);
         let options = CertifyOptions::default().max_depth(6);
-        let c0 = certify(&d, &options).unwrap();
+        let c0 = certify(&d, &options);
         let scaled = with_tensors_scaled(&with_coordinates_scaled(&d, coords), tensors);
-        let c = certify(&scaled, &options).unwrap();
+        let c = certify(&scaled, &options);
         proptest::prop_assert_eq!(c.verdict, c0.verdict);
         proptest::prop_assert_eq!(c.stats.cells, c0.stats.cells);
         proptest::prop_assert_eq!(c.witnesses.len(), c0.witnesses.len());
@@ -384,7 +384,7 @@ fn mildly_varying_du_wang_fields_on_coarse_meshes_are_certified_only_when_a_dens
         };
         let sites = rng.sites(3 + case % 4);
         let d = unit_diagram(Distance::DuWang, sites, metric);
-        let c = certify(&d, &CertifyOptions::default().max_depth(8)).unwrap();
+        let c = certify(&d, &CertifyOptions::default().max_depth(8));
         assert_evidence_verifies(&d, &c);
         if c.verdict == Verdict::Certified {
             *if pl { &mut linear } else { &mut constant } += 1;
@@ -471,7 +471,7 @@ fn mesher_vertices(name: &str, field: fields::SizeField, distance: Distance) -> 
 fn a_meshers_shock_and_boundary_layer_are_refuted_in_few_cells_a_site() {
     for (name, field) in [("shock", fields::shock as fields::SizeField), ("layer", fields::layer)] {
         let d = mesher_vertices(name, field, Distance::DuWang);
-        let c = certify(&d, &CertifyOptions::default().cover_depth(0)).unwrap();
+        let c = certify(&d, &CertifyOptions::default().cover_depth(0));
         assert!(
             matches!(c.verdict, Verdict::Orphans | Verdict::NotStarShaped),
             "{name}: {:?}",

@@ -102,7 +102,7 @@ fn theorem(input: &Path) -> Value {
 
 fn certificate(diagram: &Diagram) -> orphanfree::certify::Certificate {
     // the CLI refines final cells up to six more times for the cover bound
-    certify(diagram, &CertifyOptions::default().cover_depth(6)).unwrap()
+    certify(diagram, &CertifyOptions::default().cover_depth(6))
 }
 
 #[test]

@@ -28,7 +28,7 @@ fn crossing() -> (PathBuf, Diagram) {
 
 /// The certificate `render --certify` runs: `certify`'s defaults.
 fn default_certificate(d: &Diagram) -> Certificate {
-    certify(d, &CertifyOptions::default().max_depth(10).cover_depth(2)).unwrap()
+    certify(d, &CertifyOptions::default().max_depth(10).cover_depth(2))
 }
 
 /// Decoded 8-bit RGB: width, height, pixels.

@@ -153,7 +153,7 @@ fn exact_ties_on_pixel_centres_are_boundary() {
 }
 
 fn certificate(d: &Diagram) -> Certificate {
-    certify(d, &CertifyOptions::default().max_depth(8)).unwrap()
+    certify(d, &CertifyOptions::default().max_depth(8))
 }
 
 #[test]

@@ -87,7 +87,7 @@ fn twin_sites_are_decided_with_a_witness() {
     for distance in [Distance::LabelleShewchuk, Distance::DuWang] {
         let sites = net(distance, 70);
         let alone = Diagram::new(distance, Domain::unit(), sites.clone(), smooth_metric()).unwrap();
-        let base = certify(&alone, &CertifyOptions::default()).unwrap();
+        let base = certify(&alone, &CertifyOptions::default());
         assert_eq!(base.verdict, Verdict::Certified, "{distance:?}");
         let per_site: &[bool] = if distance == Distance::LabelleShewchuk {
             &[false, true]
@@ -97,7 +97,7 @@ fn twin_sites_are_decided_with_a_witness() {
         for &ps in per_site {
             for shift in [[1, 0], [0, 1], [1, 1], [4, 0], [0, 2]] {
                 let d = with_twin(distance, &sites, host(&sites), shift, ps);
-                let c = certify(&d, &CertifyOptions::default()).unwrap();
+                let c = certify(&d, &CertifyOptions::default());
                 let case = format!("{distance:?} per-site {ps} shift {shift:?}");
                 assert!(
                     matches!(c.verdict, Verdict::NotStarShaped | Verdict::Orphans),
@@ -127,10 +127,10 @@ fn twin_sites_are_decided_with_a_witness() {
 fn a_budget_cut_gives_the_same_report_for_every_thread_count() {
     let sites = net(Distance::LabelleShewchuk, 70);
     let d = with_twin(Distance::LabelleShewchuk, &sites, host(&sites), [1, 0], false);
-    let full = certify(&d, &CertifyOptions::default()).unwrap();
+    let full = certify(&d, &CertifyOptions::default());
     let on = |threads: usize, options: &CertifyOptions| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| certify(&d, options).unwrap())
+        pool.install(|| certify(&d, options))
     };
     let mut cut = 0;
     for cells in [
@@ -199,7 +199,7 @@ fn a_twin_with_the_same_tensor_is_certified() {
         MetricField::PerSite(tensors),
     )
     .unwrap();
-    let c = certify(&d, &CertifyOptions::default()).unwrap();
+    let c = certify(&d, &CertifyOptions::default());
     assert_eq!(c.verdict, Verdict::Certified);
     // the site nearest the bottom edge: the field is the identity along y = 0 on the
     // bottom row of triangles, so its tensors vary in y only there
@@ -209,7 +209,7 @@ fn a_twin_with_the_same_tensor_is_certified() {
         .unwrap();
     assert!(sites[low][1] < 0.125, "{:?}", sites[low]);
     let d = with_twin(Distance::LabelleShewchuk, &sites, low, [1, 0], false);
-    let c = certify(&d, &CertifyOptions::default()).unwrap();
+    let c = certify(&d, &CertifyOptions::default());
     assert_eq!(c.verdict, Verdict::Certified);
     assert!(c.stats.cells < 2_000, "{}", c.stats.cells);
 }

@@ -177,7 +177,7 @@ fn read_vtu(bytes: &[u8]) -> Vtu {
 }
 
 fn certificate(d: &Diagram) -> Certificate {
-    certify(d, &CertifyOptions::default().max_depth(8)).unwrap()
+    certify(d, &CertifyOptions::default().max_depth(8))
 }
 
 /// An image as read back from a `.vti`: its extent, origin, spacing and cell fields.

@@ -76,7 +76,7 @@ fn every_witness_of_the_diagonal_jump_verifies_independently() {
     for v in &r.violations {
         check_witness(&d, &v.witness).unwrap_or_else(|e| panic!("{e}: {v:?}"));
     }
-    let c = certify(&d, &CertifyOptions::default()).unwrap();
+    let c = certify(&d, &CertifyOptions::default());
     assert!(!c.witnesses.is_empty());
     for w in &c.witnesses {
         check_witness(&d, w).unwrap_or_else(|e| panic!("{e}: {w:?}"));
@@ -135,7 +135,7 @@ fn every_witness_on_every_test_input_passes_the_independent_check() {
         let d = orphanfree::io::read_input(&path).unwrap().diagram;
         let name = path.display().to_string();
         let r = walk(&d, &jittered_grid_for(d.domain(), d.metric(), 96, 2), |_| {}).unwrap();
-        let c = certify(&d, &CertifyOptions::default()).unwrap();
+        let c = certify(&d, &CertifyOptions::default());
         let library = r.violations.into_iter().map(|v| v.witness).chain(c.witnesses);
         let cli = ["walk", "certify"].into_iter().flat_map(|command| {
             let run = common::run(&[command, &name, "--json"]);

@@ -80,7 +80,7 @@ pub const POOL_SEEDS: [(u64, Option<u64>); 23] = [
 ];
 
 fn certified(name: String, diagram: Diagram, options: &CertifyOptions) -> Entry {
-    let certificate = certify(&diagram, options).expect("a valid diagram");
+    let certificate = certify(&diagram, options);
     Entry {
         name,
         diagram,

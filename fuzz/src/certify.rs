@@ -54,7 +54,7 @@ pub fn check(input: &CertifyInput) -> bool {
 /// Every certificate property on one diagram. `uniform`: regions are convex, so no
 /// witness and no orphan may exist.
 pub fn check_diagram(d: &Diagram, samples: &[[f64; 2]], uniform: bool) {
-    let c = certify(d, &CertifyOptions::default().max_depth(MAX_DEPTH)).expect("a valid diagram");
+    let c = certify(d, &CertifyOptions::default().max_depth(MAX_DEPTH));
     for w in &c.witnesses {
         assert!(
             verify_witness(d, w).is_ok(),

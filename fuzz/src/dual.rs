@@ -549,8 +549,7 @@ mod slow {
         )
         .unwrap();
         let start = std::time::Instant::now();
-        let c =
-            orphanfree::certify::certify(&d, &CertifyOptions::default().max_depth(MAX_DEPTH).max_cells(CELLS)).unwrap();
+        let c = orphanfree::certify::certify(&d, &CertifyOptions::default().max_depth(MAX_DEPTH).max_cells(CELLS));
         println!(
             "certify: {:?} {} cells {:?} in {:.2}s",
             c.verdict,

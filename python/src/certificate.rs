@@ -421,7 +421,7 @@ pub fn certify(
         (c, start.elapsed().as_secs_f64())
     });
     Ok(Certificate {
-        inner: result.map_err(errors::input)?,
+        inner: result,
         sites: d.sites().len(),
         seconds,
     })

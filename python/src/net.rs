@@ -22,10 +22,10 @@ const MAX_SITES: usize = 1 << 24;
 
 /// The certificate the command line runs for a net (`certify_quietly`: the library's
 /// defaults but for `max_depth`).
-fn certify_quietly(d: &orphanfree::Diagram, max_depth: u32) -> Result<(orphanfree::Certificate, f64), InputError> {
+fn certify_quietly(d: &orphanfree::Diagram, max_depth: u32) -> (orphanfree::Certificate, f64) {
     let start = Instant::now();
-    let c = orphanfree::certify(d, &CertifyOptions::default().max_depth(max_depth))?;
-    Ok((c, start.elapsed().as_secs_f64()))
+    let c = orphanfree::certify(d, &CertifyOptions::default().max_depth(max_depth));
+    (c, start.elapsed().as_secs_f64())
 }
 
 /// `until_certified`'s judge: the certificate.
@@ -42,7 +42,7 @@ impl Judge for Certifier<'_> {
 
     fn judge(&mut self, net: &orphanfree::net::Net) -> Result<Judged<Self::Evidence>, InputError> {
         let d = orphanfree::Diagram::new(self.distance, self.domain, net.sites.clone(), self.metric.clone())?;
-        let (c, seconds) = certify_quietly(&d, self.max_depth)?;
+        let (c, seconds) = certify_quietly(&d, self.max_depth);
         Ok(Judged {
             accepted: c.verdict == Verdict::Certified,
             verdict: c.verdict.as_str(),
@@ -374,7 +374,7 @@ pub fn net(
             if bound {
                 let d = orphanfree::Diagram::new(distance, domain, net.sites.clone(), (*field).clone())
                     .map_err(SearchError::Judge)?;
-                let c = certify_quietly(&d, max_depth).map_err(SearchError::Judge)?;
+                let c = certify_quietly(&d, max_depth);
                 Ok((net, Some(c), 1))
             } else {
                 Ok((net, None, 0))
@@ -526,7 +526,7 @@ pub fn theorem(py: Python<'_>, diagram: &Bound<'_, Diagram>, eps: Option<f64>, m
         .detach(|| {
             let eps = match eps {
                 Some(e) => e,
-                None => certify_quietly(d, max_depth)?.0.stats.eps_upper,
+                None => certify_quietly(d, max_depth).0.stats.eps_upper,
             };
             TheoremCheck::compute(d, eps)
         })

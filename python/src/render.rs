@@ -180,7 +180,7 @@ pub fn render(
             None if certify => match drawn_dual {
                 Some(du) => Some(&du.certificate),
                 None => {
-                    owned = orphanfree::certify(d, &CertifyOptions::default()).map_err(errors::input)?;
+                    owned = orphanfree::certify(d, &CertifyOptions::default());
                     Some(&owned)
                 }
             },

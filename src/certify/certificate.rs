@@ -49,7 +49,6 @@ use super::orphans::{orphans_of, Leaf, Orphan};
 use super::probe::Probe;
 use super::refine::{Partial, Root, Run};
 use crate::diagram::{Diagram, Distance};
-use crate::error::InputError;
 use crate::metric::MetricField;
 use crate::scaling::Scale;
 use crate::walk::Witness;
@@ -131,18 +130,18 @@ pub struct Certificate {
 /// use orphanfree::{Diagram, Distance, Domain, MetricField, Tensor};
 /// let sites = vec![[0.2, 0.3], [0.7, 0.6], [0.4, 0.8]];
 /// let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), sites, MetricField::Uniform(Tensor::new(2.0, 0.5, 1.0)?))?;
-/// let c = certify(&d, &CertifyOptions::default())?;
+/// let c = certify(&d, &CertifyOptions::default());
 /// assert_eq!(c.verdict, Verdict::Certified);
 /// assert!(c.stats.eps_upper > 0.0);
 /// # Ok::<(), orphanfree::InputError>(())
 /// ```
-pub fn certify(diagram: &Diagram, options: &CertifyOptions<'_>) -> Result<Certificate, InputError> {
-    Ok(on_work_diagram(diagram, |probe| {
+pub fn certify(diagram: &Diagram, options: &CertifyOptions<'_>) -> Certificate {
+    on_work_diagram(diagram, |probe| {
         let scale = probe.scale;
         let enc = Enclosures::new(probe.work);
         let (certificate, _) = certify_work(probe, &enc, options, false);
         to_input(certificate, scale)
-    }))
+    })
 }
 
 /// Runs `f` on an exact power-of-two rescaling of `diagram` whose magnitudes are near 1

@@ -185,7 +185,7 @@ impl Certificate {
     ///     vec![[0.25, 0.5], [0.75, 0.5]],
     ///     MetricField::Uniform(Tensor::identity()),
     /// )?;
-    /// let mut c = certify(&d, &CertifyOptions::default())?;
+    /// let mut c = certify(&d, &CertifyOptions::default());
     /// assert_eq!((c.verdict, c.contradiction()), (Verdict::Certified, None));
     /// c.verdict = Verdict::NotStarShaped;
     /// assert_eq!(c.contradiction(), Some("no witness is listed"));

@@ -128,7 +128,7 @@ impl<'a> CertifyOptions<'a> {
     /// let options = CertifyOptions::default().progress(|_done, _total| {
     ///     finished.fetch_add(1, Ordering::Relaxed);
     /// });
-    /// certify(&d, &options)?;
+    /// certify(&d, &options);
     /// assert!(finished.load(Ordering::Relaxed) > 0);
     /// # Ok::<(), orphanfree::InputError>(())
     /// ```

@@ -54,7 +54,7 @@ pub struct CertifyArgs {
 pub fn run(args: &CertifyArgs, reader: &Reader) -> Result<ExitCode, Failure> {
     let vtk = super::render::vtk_files(&args.vtk)?;
     let diagram = args.source.diagram(reader)?;
-    let (certificate, seconds) = certify_with_bar(&diagram, args).map_err(|e| args.source.named(&e))?;
+    let (certificate, seconds) = certify_with_bar(&diagram, args);
     let raster = || super::render::raster_for(&diagram, args.vtk_size);
     super::render::write_vtk(&vtk, &diagram, raster, Some(&certificate))?;
     stdout_written(write(&certificate, seconds, args.json))?;
@@ -97,7 +97,7 @@ pub fn options<'a>(
 
 /// Runs the certificate with the progress line ([`super::Progress`]: root cells done,
 /// on a terminal, unless `--json`).
-fn certify_with_bar(diagram: &Diagram, args: &CertifyArgs) -> Result<(Certificate, f64), orphanfree::InputError> {
+fn certify_with_bar(diagram: &Diagram, args: &CertifyArgs) -> (Certificate, f64) {
     let progress = std::sync::Mutex::new(super::Progress::on_terminal_if(!args.json));
     let start = Instant::now();
     let options = options(args.max_depth, args.max_cells, args.time_limit).cover_depth(args.cover_depth);
@@ -111,7 +111,7 @@ fn certify_with_bar(diagram: &Diagram, args: &CertifyArgs) -> Result<(Certificat
     if let Ok(mut p) = progress.into_inner() {
         p.clear();
     }
-    result.map(|c| (c, start.elapsed().as_secs_f64()))
+    (result, start.elapsed().as_secs_f64())
 }
 
 /// Writes the certificate as one JSON object or as a summary.

@@ -90,10 +90,7 @@ pub fn run(args: &CheckNetArgs, reader: &Reader) -> Result<ExitCode, Failure> {
         return Err(Failure(format!("--eps: {eps} is not a finite radius >= 0")));
     }
     let named = |e: InputError| args.source.named(&e);
-    let bound = certify_quietly(&diagram, args.max_depth)
-        .map_err(named)?
-        .stats
-        .eps_upper;
+    let bound = certify_quietly(&diagram, args.max_depth).stats.eps_upper;
     let cover = if bound <= eps {
         Cover::Proven
     } else {

@@ -23,7 +23,7 @@ pub struct Failure(pub String);
 
 /// The certificate without a progress bar (the commands built on it print their own
 /// result only).
-pub fn certify_quietly(diagram: &Diagram, max_depth: u32) -> Result<Certificate, orphanfree::InputError> {
+pub fn certify_quietly(diagram: &Diagram, max_depth: u32) -> Certificate {
     certify(diagram, &CertifyOptions::default().max_depth(max_depth))
 }
 

@@ -449,7 +449,7 @@ impl Setting<'_> {
     fn certify(&self, net: &Net) -> Result<Certificate, InputError> {
         let p = self.parts;
         let diagram = Diagram::new(p.distance, p.domain, net.sites.clone(), p.metric.clone())?;
-        certify_quietly(&diagram, self.max_depth)
+        Ok(certify_quietly(&diagram, self.max_depth))
     }
 }
 

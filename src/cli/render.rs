@@ -259,8 +259,7 @@ fn evidence(
         if let Some(d) = dual {
             return Ok(Some(d.certificate.clone()));
         }
-        let certificate =
-            super::certify_quietly(diagram, CertifyOptions::DEFAULT_MAX_DEPTH).map_err(|e| args.source.named(&e))?;
+        let certificate = super::certify_quietly(diagram, CertifyOptions::DEFAULT_MAX_DEPTH);
         return Ok(Some(certificate));
     }
     Ok(None)

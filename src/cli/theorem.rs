@@ -72,10 +72,7 @@ fn sigma_lower(check: &TheoremCheck, metric: &MetricField) -> Option<f64> {
 pub fn run(args: &TheoremArgs, reader: &Reader) -> Result<ExitCode, Failure> {
     let diagram = args.source.diagram(reader)?;
     let named = |e: InputError| args.source.named(&e);
-    let eps = certify_quietly(&diagram, args.max_depth)
-        .map_err(named)?
-        .stats
-        .eps_upper;
+    let eps = certify_quietly(&diagram, args.max_depth).stats.eps_upper;
     let check = TheoremCheck::compute(&diagram, eps).map_err(named)?;
     if args.json {
         print_json(&TheoremJson {

@@ -46,7 +46,7 @@
 //!     vec![[0.45, 0.5], [0.55, 0.5]],
 //!     MetricField::PerSite(vec![Tensor::new(1.0, 0.0, 50.0)?, Tensor::new(50.0, 0.0, 1.0)?]),
 //! )?;
-//! let c = certify(&d, &CertifyOptions::default().max_depth(8))?;
+//! let c = certify(&d, &CertifyOptions::default().max_depth(8));
 //! let text = format_certificate(&c, 0.25);
 //! let file = parse_certificate(&text)?;
 //! assert_eq!((&file.certificate, file.sites, file.seconds), (&c, 2, 0.25));

@@ -321,7 +321,7 @@ impl Picture {
     ///     vec![[0.45, 0.5], [0.55, 0.5]],
     ///     MetricField::PerSite(vec![Tensor::new(1.0, 0.0, 50.0)?, Tensor::new(50.0, 0.0, 1.0)?]),
     /// )?;
-    /// let c = certify(&d, &CertifyOptions::default().max_depth(8))?;
+    /// let c = certify(&d, &CertifyOptions::default().max_depth(8));
     /// assert_eq!(c.verdict, Verdict::Orphans);
     /// let picture = Picture::new(&d, &RenderOptions::default().size_px(200))?.with_certificate(&c)?;
     /// let svg = picture.to_svg();

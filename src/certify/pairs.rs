@@ -37,6 +37,21 @@ pub(crate) struct SiftScratch {
 /// chooses between two sound enclosures.
 const NEAR_COINCIDENT: i32 = 24;
 
+/// Which of a cell's candidate pairs [`Enclosures::sift`] tests.
+#[derive(Clone, Copy)]
+pub(crate) enum Tests<'a> {
+    /// Every pair, for domination and then the radial criterion.
+    All,
+    /// Only pairs with a site in the set (the orphan search, which needs to know only
+    /// where those sites can be nearest): the sites returned are every candidate not
+    /// proven strictly farther than another one by such a pair, which still includes
+    /// every site nearest somewhere in the box, and the failing pair is one with a site
+    /// in the set.
+    Focus(&'a HashSet<usize>),
+    /// Every pair for domination, and no criterion: no pair is reported failing.
+    DominationOnly,
+}
+
 /// What the domination test says about a candidate pair.
 enum Dominance {
     /// This site is strictly farther than the other on the whole cell.
@@ -326,11 +341,7 @@ impl Enclosures<'_> {
     /// first pair that fails: a pair with a dominated site needs no test (that site is
     /// nearest nowhere in the box), and one failing pair is enough to split the cell.
     ///
-    /// With a `focus`, only pairs with a site in it are tested (the orphan search, which
-    /// needs to know only where the focused sites can be nearest): the sites returned are
-    /// every candidate not proven strictly farther than another one by such a pair, which
-    /// still includes every site nearest somewhere in the box, and the failing pair is
-    /// one with a site in the focus.
+    /// [`Tests`] says which pairs are tested and whether the criterion is.
     pub fn sift(
         &self,
         kept: Vec<Candidate>,
@@ -338,24 +349,13 @@ impl Enclosures<'_> {
         h: [f64; 2],
         local: &Local,
         scratch: &mut SiftScratch,
-        focus: Option<&HashSet<usize>>,
+        tests: Tests<'_>,
     ) -> (Vec<usize>, Option<(usize, usize)>) {
-        self.sift_with(kept, c, h, local, scratch, true, focus)
-    }
-
-    /// [`Enclosures::sift`], with the radial criterion checked only when `criterion`
-    /// (otherwise no pair is reported failing: domination alone).
-    #[allow(clippy::too_many_arguments)]
-    pub fn sift_with(
-        &self,
-        kept: Vec<Candidate>,
-        c: [f64; 2],
-        h: [f64; 2],
-        local: &Local,
-        scratch: &mut SiftScratch,
-        criterion: bool,
-        focus: Option<&HashSet<usize>>,
-    ) -> (Vec<usize>, Option<(usize, usize)>) {
+        let (criterion, focus) = match tests {
+            Tests::All => (true, None),
+            Tests::Focus(f) => (true, Some(f)),
+            Tests::DominationOnly => (false, None),
+        };
         // `kept` comes sorted by upper bound, so strong sites dominate weak ones early and
         // a dominated site's remaining pairs are skipped: it is nearest nowhere in the box
         let SiftScratch {
@@ -481,7 +481,7 @@ mod tests {
             for &v in cands.iter().take(4) {
                 let focus = HashSet::from([v]);
                 let kept = enc.cell_candidates(&cands, &cell, &local).0;
-                let (alive, failing) = enc.sift(kept, c, h, &local, &mut scratch, Some(&focus));
+                let (alive, failing) = enc.sift(kept, c, h, &local, &mut scratch, super::Tests::Focus(&focus));
                 assert!(
                     owners.iter().all(|s| alive.contains(s)),
                     "{owners:?} not all in {alive:?}"

@@ -8,7 +8,7 @@ use super::cover::{CoverCell, CONSTANT_COVER_DEPTH};
 use super::linear::Local;
 use super::model::{Enclosures, Model};
 use super::orphans::Leaf;
-use super::pairs::SiftScratch;
+use super::pairs::{SiftScratch, Tests};
 use super::probe::Probe;
 use crate::walk::Witness;
 use rayon::prelude::*;
@@ -230,7 +230,8 @@ impl Run<'_> {
             let (kept, step) = if untested && self.crowded(&kept, &local) {
                 (kept.iter().map(|k| k.site).collect(), self.crowded_step(&cell, settled))
             } else {
-                let (kept, failing) = self.enc.sift(kept, c, h, &local, scratch, self.record.as_ref());
+                let tests = self.record.as_ref().map_or(Tests::All, Tests::Focus);
+                let (kept, failing) = self.enc.sift(kept, c, h, &local, scratch, tests);
                 let step = self.step(&cell, &kept, failing, allowance.settled, &mut out);
                 (kept, step)
             };

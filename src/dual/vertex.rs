@@ -23,7 +23,7 @@ use crate::certify::cell::Cell;
 use crate::certify::centered::Centered;
 use crate::certify::linear::Local;
 use crate::certify::model::{Enclosures, Model};
-use crate::certify::pairs::SiftScratch;
+use crate::certify::pairs::{SiftScratch, Tests};
 use crate::metric::{ScaledTensor, TensorSource};
 use crate::Distance;
 use rug::Rational;
@@ -277,7 +277,7 @@ pub(crate) fn alive_in(
         }
     };
     let (kept, _) = enc.cell_candidates(candidates, cell, local);
-    let (mut alive, _) = enc.sift_with(kept, c, h, local, scratch, false, None);
+    let (mut alive, _) = enc.sift(kept, c, h, local, scratch, Tests::DominationOnly);
     alive.sort_unstable();
     alive
 }

@@ -293,72 +293,10 @@ fn assemble(
     start: Instant,
 ) -> Dual {
     let sites = diagram.sites();
-    let mut seen = std::collections::HashSet::new();
-    let mut vertices = Vec::new();
-    let mut degenerate = Vec::new();
-    let mut triangles = Vec::new();
-    for v in found.vertices {
-        if !seen.insert(v.sites.clone()) {
-            continue;
-        }
-        let (bounds, exact) = match v.located {
-            Located::Box(b) => (scale.box_to_input(b), None),
-            Located::Exact(p) => {
-                let p = scale.rational_to_input(&p);
-                let b = [
-                    [crate::arith::round_down(&p[0]), crate::arith::round_down(&p[1])],
-                    [crate::arith::round_up(&p[0]), crate::arith::round_up(&p[1])],
-                ];
-                (b, Some(p))
-            }
-        };
-        if v.sites.len() == 3 {
-            triangles.push(counter_clockwise(sites, [v.sites[0], v.sites[1], v.sites[2]]));
-        } else {
-            let point = exact
-                .clone()
-                .expect("only exact vertices have four sites: this is a bug in orphanfree");
-            let ring = around(sites, &v.sites, &point);
-            let fan: Vec<[usize; 3]> = (1..ring.len() - 1).map(|i| [ring[0], ring[i], ring[i + 1]]).collect();
-            triangles.extend(fan.iter().map(|&t| counter_clockwise(sites, t)));
-            degenerate.push(DegenerateVertex {
-                sites: ring,
-                point: point.clone(),
-                triangles: fan,
-            });
-        }
-        vertices.push(VoronoiVertex {
-            sites: v.sites,
-            bounds,
-            exact,
-        });
-    }
-    let mut edges: Vec<[usize; 2]> = triangles
-        .iter()
-        .flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]])
-        .map(|[a, b]| [a.min(b), a.max(b)])
-        .collect();
-    // the pairs of the proven vertices' sites (sorted sets, so pairs come sorted)
-    let vertex_pairs: std::collections::HashSet<[usize; 2]> = vertices
-        .iter()
-        .flat_map(|v| {
-            let s = &v.sites;
-            (0..s.len()).flat_map(move |i| (i + 1..s.len()).map(move |j| [s[i], s[j]]))
-        })
-        .collect();
-    let in_vertex = |e: &[usize; 2]| vertex_pairs.contains(e);
-    let mut edge_proofs = Vec::new();
-    let mut proven_alone = std::collections::HashSet::new();
-    for e in found.edges {
-        if in_vertex(&e.sites) || !proven_alone.insert(e.sites) {
-            continue;
-        }
-        edges.push(e.sites);
-        edge_proofs.push(EdgeProof {
-            sites: e.sites,
-            segment: [scale.to_input(e.from), scale.to_input(e.to)],
-        });
-    }
+    let (vertices, degenerate, triangles) = vertices_and_triangles(sites, scale, found.vertices);
+    let edge_proofs = lone_edge_proofs(scale, found.edges, &vertices);
+    let mut edges = triangle_edges(&triangles);
+    edges.extend(edge_proofs.iter().map(|e| e.sites));
     edges.sort_unstable();
     edges.dedup();
     let undecided: Vec<UndecidedCell> = found
@@ -372,19 +310,7 @@ fn assemble(
     let lone: Vec<[usize; 2]> = edge_proofs.iter().map(|e| e.sites).collect();
     let embedding = embed::check_embedding(sites, &triangles, &lone, diagram.domain())
         .expect("the dual's triangles and edges are distinct valid sets: this is a bug in orphanfree");
-    let verdict = match (undecided.is_empty(), embedding.verdict) {
-        (true, embed::EmbeddingVerdict::Embedded) => DualVerdict::Embedded,
-        (true, embed::EmbeddingVerdict::NotEmbedded) => DualVerdict::NotEmbedded,
-        (false, _) if embedding.evidence.iter().any(definitive) => DualVerdict::NotEmbedded,
-        (false, _) => DualVerdict::Undecided,
-    };
-    let evidence = match verdict {
-        DualVerdict::Undecided => Vec::new(),
-        DualVerdict::NotEmbedded if !undecided.is_empty() => {
-            embedding.evidence.into_iter().filter(definitive).collect()
-        }
-        _ => embedding.evidence,
-    };
+    let (verdict, evidence) = verdict_and_evidence(embedding.verdict, embedding.evidence, undecided.is_empty());
     let embedded = verdict == DualVerdict::Embedded;
     let triangles = embedding.triangles;
     Dual {
@@ -407,4 +333,134 @@ fn assemble(
         undecided,
         certificate,
     }
+}
+
+/// The proven vertices `found` (in leaf order) of a diagram with sites `sites`, one per
+/// site set (the first found), in the input's coordinates. Returns `(vertices,
+/// degenerate, triangles)`: the vertices, the degenerate ones with their fans, and the
+/// triangles counter-clockwise in the vertices' order (one for a vertex of three sites,
+/// the fan of a degenerate one).
+fn vertices_and_triangles(
+    sites: &[[f64; 2]],
+    scale: crate::scaling::Scale,
+    found: Vec<vertex::ProvenVertex>,
+) -> (Vec<VoronoiVertex>, Vec<DegenerateVertex>, Vec<[usize; 3]>) {
+    let mut seen = std::collections::HashSet::new();
+    let mut vertices = Vec::new();
+    let mut degenerate = Vec::new();
+    let mut triangles = Vec::new();
+    for v in found {
+        if !seen.insert(v.sites.clone()) {
+            continue;
+        }
+        let (bounds, exact) = input_location(scale, v.located);
+        if v.sites.len() == 3 {
+            triangles.push(counter_clockwise(sites, [v.sites[0], v.sites[1], v.sites[2]]));
+        } else {
+            let point = exact
+                .clone()
+                .expect("only exact vertices have four sites: this is a bug in orphanfree");
+            let fan = degenerate_fan(sites, &v.sites, point);
+            triangles.extend(fan.triangles.iter().map(|&t| counter_clockwise(sites, t)));
+            degenerate.push(fan);
+        }
+        vertices.push(VoronoiVertex {
+            sites: v.sites,
+            bounds,
+            exact,
+        });
+    }
+    (vertices, degenerate, triangles)
+}
+
+/// Where a proven vertex is, in the input's coordinates: `(bounds, exact)`, its box
+/// (for an exact vertex, the `f64` box around the point) and the exact point when there
+/// is one.
+fn input_location(scale: crate::scaling::Scale, located: Located) -> ([[f64; 2]; 2], Option<[Rational; 2]>) {
+    match located {
+        Located::Box(b) => (scale.box_to_input(b), None),
+        Located::Exact(p) => {
+            let p = scale.rational_to_input(&p);
+            let b = [
+                [crate::arith::round_down(&p[0]), crate::arith::round_down(&p[1])],
+                [crate::arith::round_up(&p[0]), crate::arith::round_up(&p[1])],
+            ];
+            (b, Some(p))
+        }
+    }
+}
+
+/// The degenerate vertex of `members` (four or more sites, positions in `sites`) at the
+/// exact `point`: its sites counter-clockwise around it from the lowest index, and their
+/// fan `[s0, s_i, s_i+1]` as it is stored (not reoriented).
+fn degenerate_fan(sites: &[[f64; 2]], members: &[usize], point: [Rational; 2]) -> DegenerateVertex {
+    let ring = around(sites, members, &point);
+    let fan: Vec<[usize; 3]> = (1..ring.len() - 1).map(|i| [ring[0], ring[i], ring[i + 1]]).collect();
+    DegenerateVertex {
+        sites: ring,
+        point,
+        triangles: fan,
+    }
+}
+
+/// Every side of `triangles` as a sorted pair, in triangle order (repeats kept).
+fn triangle_edges(triangles: &[[usize; 3]]) -> Vec<[usize; 2]> {
+    triangles
+        .iter()
+        .flat_map(|t| [[t[0], t[1]], [t[1], t[2]], [t[2], t[0]]])
+        .map(|[a, b]| [a.min(b), a.max(b)])
+        .collect()
+}
+
+/// The edges proven by a sign change (`found`, in leaf order) that belong to no proven
+/// vertex of `vertices`, each once (the first proof found), with their segments in the
+/// input's coordinates.
+fn lone_edge_proofs(
+    scale: crate::scaling::Scale,
+    found: Vec<nerve::ProvenEdge>,
+    vertices: &[VoronoiVertex],
+) -> Vec<EdgeProof> {
+    // the pairs of the proven vertices' sites (sorted sets, so pairs come sorted)
+    let vertex_pairs: std::collections::HashSet<[usize; 2]> = vertices
+        .iter()
+        .flat_map(|v| {
+            let s = &v.sites;
+            (0..s.len()).flat_map(move |i| (i + 1..s.len()).map(move |j| [s[i], s[j]]))
+        })
+        .collect();
+    let in_vertex = |e: &[usize; 2]| vertex_pairs.contains(e);
+    let mut edge_proofs = Vec::new();
+    let mut proven_alone = std::collections::HashSet::new();
+    for e in found {
+        if in_vertex(&e.sites) || !proven_alone.insert(e.sites) {
+            continue;
+        }
+        edge_proofs.push(EdgeProof {
+            sites: e.sites,
+            segment: [scale.to_input(e.from), scale.to_input(e.to)],
+        });
+    }
+    edge_proofs
+}
+
+/// The dual's verdict and the evidence it reports, from the embedding check's `verdict`
+/// and `evidence` and whether every cell was decided (`decided`): with undecided cells,
+/// only definitive evidence counts and is kept, and an undecided dual reports none.
+fn verdict_and_evidence(
+    verdict: embed::EmbeddingVerdict,
+    evidence: Vec<embed::EmbeddingEvidence>,
+    decided: bool,
+) -> (DualVerdict, Vec<embed::EmbeddingEvidence>) {
+    let verdict = match (decided, verdict) {
+        (true, embed::EmbeddingVerdict::Embedded) => DualVerdict::Embedded,
+        (true, embed::EmbeddingVerdict::NotEmbedded) => DualVerdict::NotEmbedded,
+        (false, _) if evidence.iter().any(definitive) => DualVerdict::NotEmbedded,
+        (false, _) => DualVerdict::Undecided,
+    };
+    let evidence = match verdict {
+        DualVerdict::Undecided => Vec::new(),
+        DualVerdict::NotEmbedded if !decided => evidence.into_iter().filter(definitive).collect(),
+        _ => evidence,
+    };
+    (verdict, evidence)
 }

@@ -394,38 +394,49 @@ fn absences_in(
     limits: Limits,
     scratch: &mut SiftScratch,
 ) -> Found {
-    let mut out = Found::default();
     let mut alive = leaf.kept.clone();
     alive.sort_unstable();
     // the sets to decide: a sub-cell's alive sites are among the leaf's
     let unknown = known.unknown_in(&alive);
     if unknown.is_empty() {
-        return out;
+        return Found::default();
     }
     let root = Cell {
         lo: leaf.lo,
         hi: leaf.hi,
         depth: 0,
     };
+    let (mut out, open_cells) = refine_leaf(enc, probe, root, alive, &unknown, limits, scratch);
+    // one report per leaf: the box around its open cells and every set open in one
+    out.open.extend(merge_open(&open_cells));
+    out
+}
+
+/// The refinement of one leaf, the cell `root` with `alive` its alive sites (sorted),
+/// deciding the sets `unknown` (see the module docs). Returns the evidence found in
+/// sub-cells and the cells examined, and the cells left open with their open sets.
+fn refine_leaf(
+    enc: &Enclosures<'_>,
+    probe: &Probe<'_>,
+    root: Cell,
+    alive: Vec<usize>,
+    unknown: &[Vec<usize>],
+    limits: Limits,
+    scratch: &mut SiftScratch,
+) -> (Found, Vec<Open>) {
+    let mut out = Found::default();
     // sets proven present inside this leaf's refinement (step 1 already looked in the
     // leaf itself)
     let mut local_known = Known::default();
     let mut open_cells: Vec<Open> = Vec::new();
     let mut stack: Vec<(Cell, Vec<usize>)> = vec![(root, alive)];
     while let Some((cell, parent)) = stack.pop() {
-        let open_sets = |alive: &[usize], k: &Known| -> Vec<Vec<usize>> {
-            unknown
-                .iter()
-                .filter(|s| s.iter().all(|x| alive.binary_search(x).is_ok()) && !k.has(s))
-                .cloned()
-                .collect()
-        };
         if out.cells >= limits.cells {
             // the allowance is spent: what is left of the leaf stays open
             open_cells.push(Open {
                 lo: cell.lo,
                 hi: cell.hi,
-                sets: open_sets(&parent, &local_known),
+                sets: open_sets(unknown, &parent, &local_known),
             });
             continue;
         }
@@ -435,45 +446,18 @@ fn absences_in(
         } else {
             alive_in(enc, &cell, &parent, None, scratch)
         };
-        let mut open = open_sets(&alive, &local_known);
+        let mut open = open_sets(unknown, &alive, &local_known);
         if open.is_empty() {
             continue;
         }
-        let (centre, h) = cell.centre();
-        let exclusions = Exclusions {
-            enc,
-            centre,
-            h,
-            local: enc.local(&cell, centre, h),
-            memo: Default::default(),
-            distances: Default::default(),
-        };
-        let mut excluded_pairs: Vec<Vec<usize>> = Vec::new();
-        // pairs first: a triple with an excluded pair needs no test of its own
-        open.sort_by_key(|s| s.len());
-        open.retain(|set| {
-            let pair_gone = set.len() == 3 && excluded_pairs.iter().any(|p| p.iter().all(|s| set.contains(s)));
-            let gone = pair_gone || exclusions.excluded(set, &alive, scratch);
-            if gone && set.len() == 2 {
-                excluded_pairs.push(set.clone());
-            }
-            !gone
-        });
+        drop_excluded(enc, &cell, &alive, &mut open, scratch);
         if open.is_empty() {
             continue;
         }
         if cell.depth > 0 {
-            let wanted = |s: &[usize]| open.iter().any(|o| o == s);
-            let found = evidence_in(enc, probe, &cell, &alive, &wanted, scratch);
-            for v in &found.vertices {
-                local_known.add_vertex(&v.sites);
-            }
-            for e in &found.edges {
-                local_known.pairs.insert(e.sites);
-            }
+            let found = sub_cell_evidence(enc, probe, &cell, &alive, &mut open, &mut local_known, scratch);
             out.vertices.extend(found.vertices);
             out.edges.extend(found.edges);
-            open.retain(|s| !local_known.has(s));
             if open.is_empty() {
                 continue;
             }
@@ -488,22 +472,90 @@ fn absences_in(
             });
         }
     }
-    // one report per leaf: the box around its open cells and every set open in one
-    if let Some(first) = open_cells.first() {
-        let (mut lo, mut hi) = (first.lo, first.hi);
-        let mut sets: Vec<Vec<usize>> = Vec::new();
-        for o in &open_cells {
-            for k in 0..2 {
-                lo[k] = lo[k].min(o.lo[k]);
-                hi[k] = hi[k].max(o.hi[k]);
-            }
-            sets.extend(o.sets.iter().cloned());
+    (out, open_cells)
+}
+
+/// The sets of `unknown` that are still open in a cell: those whose sites are all in
+/// `alive` (the cell's alive sites, sorted) and that `known` lacks.
+fn open_sets(unknown: &[Vec<usize>], alive: &[usize], known: &Known) -> Vec<Vec<usize>> {
+    unknown
+        .iter()
+        .filter(|s| s.iter().all(|x| alive.binary_search(x).is_ok()) && !known.has(s))
+        .cloned()
+        .collect()
+}
+
+/// Removes from `open` (pairs and triples of `alive`, the cell's alive sites) the sets
+/// proven absent from `cell`, leaving the rest sorted by size (pairs first).
+fn drop_excluded(
+    enc: &Enclosures<'_>,
+    cell: &Cell,
+    alive: &[usize],
+    open: &mut Vec<Vec<usize>>,
+    scratch: &mut SiftScratch,
+) {
+    let (centre, h) = cell.centre();
+    let exclusions = Exclusions {
+        enc,
+        centre,
+        h,
+        local: enc.local(cell, centre, h),
+        memo: Default::default(),
+        distances: Default::default(),
+    };
+    let mut excluded_pairs: Vec<Vec<usize>> = Vec::new();
+    // pairs first: a triple with an excluded pair needs no test of its own
+    open.sort_by_key(|s| s.len());
+    open.retain(|set| {
+        let pair_gone = set.len() == 3 && excluded_pairs.iter().any(|p| p.iter().all(|s| set.contains(s)));
+        let gone = pair_gone || exclusions.excluded(set, alive, scratch);
+        if gone && set.len() == 2 {
+            excluded_pairs.push(set.clone());
         }
-        sets.sort();
-        sets.dedup();
-        out.open.push(Open { lo, hi, sets });
+        !gone
+    });
+}
+
+/// The evidence a sub-cell of the refinement gives for the sets in `open` (with `alive`
+/// its alive sites): what it proves is added to `local_known`, and the sets now known
+/// are removed from `open`. Returns the vertices and edges found.
+fn sub_cell_evidence(
+    enc: &Enclosures<'_>,
+    probe: &Probe<'_>,
+    cell: &Cell,
+    alive: &[usize],
+    open: &mut Vec<Vec<usize>>,
+    local_known: &mut Known,
+    scratch: &mut SiftScratch,
+) -> Found {
+    let wanted = |s: &[usize]| open.iter().any(|o| o == s);
+    let found = evidence_in(enc, probe, cell, alive, &wanted, scratch);
+    for v in &found.vertices {
+        local_known.add_vertex(&v.sites);
     }
-    out
+    for e in &found.edges {
+        local_known.pairs.insert(e.sites);
+    }
+    open.retain(|s| !local_known.has(s));
+    found
+}
+
+/// One open region for a leaf: the box around its `open_cells` and every set open in one
+/// of them (sorted, each once); `None` when no cell stayed open.
+fn merge_open(open_cells: &[Open]) -> Option<Open> {
+    let first = open_cells.first()?;
+    let (mut lo, mut hi) = (first.lo, first.hi);
+    let mut sets: Vec<Vec<usize>> = Vec::new();
+    for o in open_cells {
+        for k in 0..2 {
+            lo[k] = lo[k].min(o.lo[k]);
+            hi[k] = hi[k].max(o.hi[k]);
+        }
+        sets.extend(o.sets.iter().cloned());
+    }
+    sets.sort();
+    sets.dedup();
+    Some(Open { lo, hi, sets })
 }
 
 /// Step 2 on every leaf (in parallel, merged in leaf order).

@@ -240,36 +240,13 @@ pub fn check_embedding(
             .filter(|&t| signs[t] == Sign::Zero)
             .map(|triangle| EmbeddingEvidence::Flat { triangle }),
     );
-    let mut manifold_edges = true;
-    for e in 0..edges.len() {
-        if edges.triangles(e).len() >= 3 {
-            manifold_edges = false;
-            evidence.push(EmbeddingEvidence::NonManifoldEdge {
-                edge: edges.vertices[e],
-                triangles: edges.triangles(e).to_vec(),
-            });
-        }
-    }
-    let mut fans = FanCounter::new(triangles.len(), edges.len());
-    for vertex in 0..points.len() {
-        let star = stars.of(vertex);
-        if star.len() >= 2 {
-            let fans = fans.fans(vertex, star, triangles, &edges);
-            if fans >= 2 {
-                evidence.push(EmbeddingEvidence::NonManifoldVertex { vertex, fans });
-            }
-        }
-    }
+    let manifold_edges = non_manifold_edges(&edges, &mut evidence);
+    non_manifold_vertices(points.len(), triangles, &edges, &stars, &mut evidence);
     let components = manifold_edges.then(|| orient::orient(triangles, &edges, &signs, &mut evidence));
 
     let mut boundary = None;
     if evidence.is_empty() {
-        let b = Boundary::new(points, &ccw, &edges);
-        b.crossings(points, &mut evidence);
-        if evidence.is_empty() {
-            b.nesting(points, &mut evidence);
-        }
-        boundary = Some(b);
+        boundary = Some(checked_boundary(points, &ccw, &edges, &mut evidence));
     }
     let embedded = evidence.is_empty();
     let (disk, covers_domain) = match (&boundary, &components) {
@@ -292,6 +269,61 @@ pub fn check_embedding(
         disk,
         covers_domain,
     })
+}
+
+/// Pushes `NonManifoldEdge` to `evidence` for every edge of `edges` in three triangles
+/// or more, in edge order. Returns whether there is none.
+fn non_manifold_edges(edges: &Edges, evidence: &mut Vec<EmbeddingEvidence>) -> bool {
+    let mut manifold_edges = true;
+    for e in 0..edges.len() {
+        if edges.triangles(e).len() >= 3 {
+            manifold_edges = false;
+            evidence.push(EmbeddingEvidence::NonManifoldEdge {
+                edge: edges.vertices[e],
+                triangles: edges.triangles(e).to_vec(),
+            });
+        }
+    }
+    manifold_edges
+}
+
+/// Pushes `NonManifoldVertex` to `evidence` for every one of the `points` vertices whose
+/// star (in `stars`, of `triangles` with their `edges`) falls into two fans or more, in
+/// vertex order.
+fn non_manifold_vertices(
+    points: usize,
+    triangles: &[[usize; 3]],
+    edges: &Edges,
+    stars: &Stars,
+    evidence: &mut Vec<EmbeddingEvidence>,
+) {
+    let mut fans = FanCounter::new(triangles.len(), edges.len());
+    for vertex in 0..points {
+        let star = stars.of(vertex);
+        if star.len() >= 2 {
+            let fans = fans.fans(vertex, star, triangles, edges);
+            if fans >= 2 {
+                evidence.push(EmbeddingEvidence::NonManifoldVertex { vertex, fans });
+            }
+        }
+    }
+}
+
+/// The boundary of the counter-clockwise triangles `ccw` (their sides in `edges`), for a
+/// complex that passed the local checks, after its own checks: the crossings, then the
+/// nesting when nothing crosses, each pushing its evidence to `evidence`.
+fn checked_boundary(
+    points: &[[f64; 2]],
+    ccw: &[[usize; 3]],
+    edges: &Edges,
+    evidence: &mut Vec<EmbeddingEvidence>,
+) -> Boundary {
+    let b = Boundary::new(points, ccw, edges);
+    b.crossings(points, evidence);
+    if evidence.is_empty() {
+        b.nesting(points, evidence);
+    }
+    b
 }
 
 /// `CoincidentPoints` for every vertex of an item that is the same point as a lower

@@ -195,49 +195,10 @@ pub fn mesh(
     progress: &mut dyn FnMut(&str),
 ) -> Result<MeshResult, MeshError> {
     let start = Instant::now();
-    if matches!(metric, MetricField::PerSite(_)) {
-        return Err(MeshError::PerSiteMetric);
-    }
-    if !(options.net_radius.is_finite() && options.net_radius > 0.0) {
-        return Err(MeshError::BadOption("the net radius must be finite and positive"));
-    }
-    if !(options.side_spacing.is_finite() && options.side_spacing > 0.0) {
-        return Err(MeshError::BadOption("the side spacing must be finite and positive"));
-    }
+    check_options(metric, options)?;
     let field = Field::new(metric);
-    progress("placing the boundary and the interior net");
-    let boundary = sides::boundary_sites(domain, &field, options.side_spacing);
-    let net = NetBuilder::new(distance, *domain, metric)
-        .seeds(boundary)
-        .stop(StopAt::Eps(options.net_radius))
-        .build()
-        .map_err(MeshError::Net)?;
-    let mut sites = Sites::new(net.sites, *domain, &field);
-    for round in 0..options.shape_rounds {
-        progress(&format!(
-            "shaping: round {} of {}, {} sites",
-            round + 1,
-            options.shape_rounds,
-            sites.points.len()
-        ));
-        let triangles = sites.triangulation();
-        sites.split_and_collapse(&triangles);
-        // two smoothing steps per triangulation: the neighbours barely change
-        let mut triangles = sites.triangulation();
-        for step in 0..options.smoothing_steps {
-            if step > 0 && step % 2 == 0 {
-                triangles = sites.triangulation();
-            }
-            sites.smooth(&triangles);
-        }
-    }
-    // a last few steps with fresh neighbours each time, after the sites stopped changing
-    for _ in 0..options.smoothing_steps {
-        let triangles = sites.triangulation();
-        sites.smooth(&triangles);
-    }
+    let mut points = shaped_sites(metric, domain, distance, options, &field, progress)?;
     let shaping_seconds = start.elapsed().as_secs_f64();
-    let mut points = sites.points;
     let mut rounds = Vec::new();
     let max_rounds = options.max_rounds.max(1);
     loop {
@@ -271,15 +232,7 @@ pub fn mesh(
         if added.is_empty() {
             progress("measuring the quality");
             let triangles = d.triangles.clone();
-            let tensors: Vec<Tensor> = points
-                .iter()
-                .map(|&p| {
-                    let [a, b, c] = field.at(p);
-                    Tensor::new(a, b, c).unwrap_or(Tensor::identity())
-                })
-                .collect();
-            let q = quality(metric, &points, &triangles).map_err(MeshError::Quality)?;
-            let q_mmg = quality_mmg(&tensors, &points, &triangles).map_err(MeshError::Quality)?;
+            let (q, q_mmg) = qualities(metric, &field, &points, &triangles)?;
             return Ok(MeshResult {
                 sites: points,
                 triangles,
@@ -294,4 +247,86 @@ pub fn mesh(
         }
         points.extend(added);
     }
+}
+
+/// Refuses what [`mesh`] cannot run on: a per-site `metric`, or `options` with a net
+/// radius or side spacing that is not finite and positive.
+fn check_options(metric: &MetricField, options: &MeshOptions) -> Result<(), MeshError> {
+    if matches!(metric, MetricField::PerSite(_)) {
+        return Err(MeshError::PerSiteMetric);
+    }
+    if !(options.net_radius.is_finite() && options.net_radius > 0.0) {
+        return Err(MeshError::BadOption("the net radius must be finite and positive"));
+    }
+    if !(options.side_spacing.is_finite() && options.side_spacing > 0.0) {
+        return Err(MeshError::BadOption("the side spacing must be finite and positive"));
+    }
+    Ok(())
+}
+
+/// Steps 1 and 2 of the module docs: the boundary sites and the interior net of
+/// `domain` for `metric` (in `f64` as `field`) under `distance`, then shaped by the
+/// rounds of `options`. Returns the sites; `progress` receives a message per stage and
+/// per shape round.
+fn shaped_sites(
+    metric: &MetricField,
+    domain: &Domain,
+    distance: Distance,
+    options: &MeshOptions,
+    field: &Field<'_>,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Vec<[f64; 2]>, MeshError> {
+    progress("placing the boundary and the interior net");
+    let boundary = sides::boundary_sites(domain, field, options.side_spacing);
+    let net = NetBuilder::new(distance, *domain, metric)
+        .seeds(boundary)
+        .stop(StopAt::Eps(options.net_radius))
+        .build()
+        .map_err(MeshError::Net)?;
+    let mut sites = Sites::new(net.sites, *domain, field);
+    for round in 0..options.shape_rounds {
+        progress(&format!(
+            "shaping: round {} of {}, {} sites",
+            round + 1,
+            options.shape_rounds,
+            sites.points.len()
+        ));
+        let triangles = sites.triangulation();
+        sites.split_and_collapse(&triangles);
+        // two smoothing steps per triangulation: the neighbours barely change
+        let mut triangles = sites.triangulation();
+        for step in 0..options.smoothing_steps {
+            if step > 0 && step % 2 == 0 {
+                triangles = sites.triangulation();
+            }
+            sites.smooth(&triangles);
+        }
+    }
+    // a last few steps with fresh neighbours each time, after the sites stopped changing
+    for _ in 0..options.smoothing_steps {
+        let triangles = sites.triangulation();
+        sites.smooth(&triangles);
+    }
+    Ok(sites.points)
+}
+
+/// The quality of the mesh of `points` and `triangles`: `(ours, MMG's)`, in this
+/// project's semantics under `metric` and in MMG's with the tensors of `field` at the
+/// points (the identity where a tensor is not valid).
+fn qualities(
+    metric: &MetricField,
+    field: &Field<'_>,
+    points: &[[f64; 2]],
+    triangles: &[[usize; 3]],
+) -> Result<(QualityReport, QualityReport), MeshError> {
+    let tensors: Vec<Tensor> = points
+        .iter()
+        .map(|&p| {
+            let [a, b, c] = field.at(p);
+            Tensor::new(a, b, c).unwrap_or(Tensor::identity())
+        })
+        .collect();
+    let q = quality(metric, points, triangles).map_err(MeshError::Quality)?;
+    let q_mmg = quality_mmg(&tensors, points, triangles).map_err(MeshError::Quality)?;
+    Ok((q, q_mmg))
 }

@@ -141,36 +141,47 @@ impl<'a> Sites<'a> {
                     }
                 }
                 Place::Side(s) => {
-                    // along the side, between the two neighbours on it
-                    let axis = if s % 2 == 0 { 0 } else { 1 };
-                    let along: Vec<f64> = ns
-                        .iter()
-                        .filter(|&&j| matches!(self.places[j], Place::Corner) || self.places[j] == Place::Side(s))
-                        .map(|&j| self.points[j][axis])
-                        .collect();
-                    let (below, above) = (
-                        along
-                            .iter()
-                            .copied()
-                            .filter(|&x| x < p[axis])
-                            .fold(f64::NEG_INFINITY, f64::max),
-                        along
-                            .iter()
-                            .copied()
-                            .filter(|&x| x > p[axis])
-                            .fold(f64::INFINITY, f64::min),
-                    );
-                    if below.is_finite() && above.is_finite() {
-                        let x = p[axis] + DAMPING * (0.5 * (below + above) - p[axis]);
-                        if x > below && x < above {
-                            moved[i][axis] = x;
-                        }
+                    if let Some((axis, x)) = self.along_side(p, s, &ns) {
+                        moved[i][axis] = x;
                     }
                 }
             }
         }
         self.points = moved;
         self.tensors = self.points.iter().map(|&p| self.field.at(p)).collect();
+    }
+
+    /// Where one smoothing step moves a site at `p` on side `s` with neighbours `ns`:
+    /// `(axis, x)`, the coordinate along the side that changes and its new value, part
+    /// of the way to the middle of its two neighbours on the side (corners included);
+    /// `None` when it lacks one of them or the move would not stay strictly between them.
+    fn along_side(&self, p: [f64; 2], s: u8, ns: &[usize]) -> Option<(usize, f64)> {
+        // along the side, between the two neighbours on it
+        let axis = if s % 2 == 0 { 0 } else { 1 };
+        let along: Vec<f64> = ns
+            .iter()
+            .filter(|&&j| matches!(self.places[j], Place::Corner) || self.places[j] == Place::Side(s))
+            .map(|&j| self.points[j][axis])
+            .collect();
+        let (below, above) = (
+            along
+                .iter()
+                .copied()
+                .filter(|&x| x < p[axis])
+                .fold(f64::NEG_INFINITY, f64::max),
+            along
+                .iter()
+                .copied()
+                .filter(|&x| x > p[axis])
+                .fold(f64::INFINITY, f64::min),
+        );
+        if below.is_finite() && above.is_finite() {
+            let x = p[axis] + DAMPING * (0.5 * (below + above) - p[axis]);
+            if x > below && x < above {
+                return Some((axis, x));
+            }
+        }
+        None
     }
 
     /// Splits the long edges and collapses the short ones of `triangles` (see the module

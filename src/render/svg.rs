@@ -253,26 +253,8 @@ fn legend_symbol(symbol: Symbol, [x, y]: [f64; 2], b: f64, s: f64) -> String {
             num(y + b),
             hex(palette::BOUNDARY)
         ),
-        Symbol::Label => format!(
-            r#"{}<text x="{}" y="{}" font-size="{}" font-weight="bold" fill="{}" stroke="{}" stroke-width="{}" paint-order="stroke">7</text>"#,
-            regions_symbol([x, y], b),
-            num(x + s),
-            num(y + 7.0 * s),
-            num(10.0 * s),
-            hex(palette::LABEL),
-            hex(palette::LABEL_HALO),
-            num(2.0 * s)
-        ),
-        Symbol::OrphanLink => format!(
-            r#"<line x1="{x0}" y1="{cy}" x2="{x1}" y2="{cy}" stroke="{}" stroke-width="{}"/><line x1="{x0}" y1="{cy}" x2="{x1}" y2="{cy}" stroke="{}" stroke-width="{}"/>"#,
-            hex(palette::BOUNDARY),
-            num(4.0 * s),
-            hex(palette::fill(0)),
-            num(2.0 * s),
-            x0 = num(x),
-            x1 = num(x + b),
-            cy = num(c[1])
-        ),
+        Symbol::Label => label_symbol([x, y], b, s),
+        Symbol::OrphanLink => orphan_link_symbol([x, c[1]], b, s),
         Symbol::DualEdge => format!(
             r#"<line x1="{}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="{s}"/>"#,
             num(x),
@@ -281,21 +263,8 @@ fn legend_symbol(symbol: Symbol, [x, y]: [f64; 2], b: f64, s: f64) -> String {
             num(y),
             hex(palette::DUAL)
         ),
-        Symbol::DualEvidence => format!(
-            r#"<path d="M{}L{}L{}Z" fill="{w}" fill-opacity="0.35" stroke="{w}" stroke-width="{s}"/>"#,
-            point([x, y + b]),
-            point([x + b, y + b]),
-            point([c[0], y]),
-            w = hex(palette::DUAL_WARNING)
-        ),
-        Symbol::DualUndecided => format!(
-            r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{}" stroke-width="{s}"/>"#,
-            num(x + 0.5),
-            num(y + 0.5),
-            num(b - 1.0),
-            num(b - 1.0),
-            hex(palette::DUAL_UNDECIDED)
-        ),
+        Symbol::DualEvidence => dual_evidence_symbol([x, y], b, s),
+        Symbol::DualUndecided => cell_symbol([x, y], b, s, palette::DUAL_UNDECIDED),
         Symbol::Site => format!(
             r#"<circle class="legend-site" cx="{}" cy="{}" r="{}" fill="{}"/>"#,
             num(c[0]),
@@ -312,28 +281,82 @@ fn legend_symbol(symbol: Symbol, [x, y]: [f64; 2], b: f64, s: f64) -> String {
             hex(palette::ELLIPSE)
         ),
         Symbol::OrphanPiece => orphan_piece_symbol([x, y], b, s),
-        Symbol::OrphanPoint => format!(
-            r#"<path d="{}" fill="none" stroke="{o}" stroke-width="{}"/><path d="{}" fill="{o}"/>"#,
-            ring(c, 0.4 * b),
-            num(1.5 * s),
-            ring(c, 1.5 * s),
-            o = hex(palette::ORPHAN)
-        ),
+        Symbol::OrphanPoint => orphan_point_symbol(c, b, s),
         Symbol::Witness => witness_symbol([x, c[1]], b, s),
         Symbol::Violation => format!(
             r#"<path d="{}" fill="{}"/>"#,
             diamond(c, 0.45 * b),
             hex(palette::VIOLATION)
         ),
-        Symbol::Undecided => format!(
-            r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{}" stroke-width="{s}"/>"#,
-            num(x + 0.5),
-            num(y + 0.5),
-            num(b - 1.0),
-            num(b - 1.0),
-            hex(palette::UNDECIDED)
-        ),
+        Symbol::Undecided => cell_symbol([x, y], b, s, palette::UNDECIDED),
     }
+}
+
+/// A site number on two region fills in the box of side `b` at `[x, y]`, for line
+/// width `s`.
+fn label_symbol([x, y]: [f64; 2], b: f64, s: f64) -> String {
+    format!(
+        r#"{}<text x="{}" y="{}" font-size="{}" font-weight="bold" fill="{}" stroke="{}" stroke-width="{}" paint-order="stroke">7</text>"#,
+        regions_symbol([x, y], b),
+        num(x + s),
+        num(y + 7.0 * s),
+        num(10.0 * s),
+        hex(palette::LABEL),
+        hex(palette::LABEL_HALO),
+        num(2.0 * s)
+    )
+}
+
+/// A cased orphan link across the box of side `b` from `[x, cy]` (its left end, at the
+/// box's mid-height), for line width `s`.
+fn orphan_link_symbol([x, cy]: [f64; 2], b: f64, s: f64) -> String {
+    format!(
+        r#"<line x1="{x0}" y1="{cy}" x2="{x1}" y2="{cy}" stroke="{}" stroke-width="{}"/><line x1="{x0}" y1="{cy}" x2="{x1}" y2="{cy}" stroke="{}" stroke-width="{}"/>"#,
+        hex(palette::BOUNDARY),
+        num(4.0 * s),
+        hex(palette::fill(0)),
+        num(2.0 * s),
+        x0 = num(x),
+        x1 = num(x + b),
+        cy = num(cy)
+    )
+}
+
+/// A translucent dual warning triangle filling the box of side `b` at `[x, y]`, for
+/// line width `s`.
+fn dual_evidence_symbol([x, y]: [f64; 2], b: f64, s: f64) -> String {
+    format!(
+        r#"<path d="M{}L{}L{}Z" fill="{w}" fill-opacity="0.35" stroke="{w}" stroke-width="{s}"/>"#,
+        point([x, y + b]),
+        point([x + b, y + b]),
+        point([x + b / 2.0, y]),
+        w = hex(palette::DUAL_WARNING)
+    )
+}
+
+/// An orphan point (a ring around a dot) centred at `c` in a box of side `b`, for line
+/// width `s`.
+fn orphan_point_symbol(c: [f64; 2], b: f64, s: f64) -> String {
+    format!(
+        r#"<path d="{}" fill="none" stroke="{o}" stroke-width="{}"/><path d="{}" fill="{o}"/>"#,
+        ring(c, 0.4 * b),
+        num(1.5 * s),
+        ring(c, 1.5 * s),
+        o = hex(palette::ORPHAN)
+    )
+}
+
+/// An undecided cell: the outline of the box of side `b` at `[x, y]` (inset by half a
+/// pixel), stroked in `colour` at line width `s`.
+fn cell_symbol([x, y]: [f64; 2], b: f64, s: f64, colour: Rgb) -> String {
+    format!(
+        r#"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{}" stroke-width="{s}"/>"#,
+        num(x + 0.5),
+        num(y + 0.5),
+        num(b - 1.0),
+        num(b - 1.0),
+        hex(colour)
+    )
 }
 
 /// Two region fills side by side in the box of side `b` at `[x, y]`.

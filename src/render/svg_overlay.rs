@@ -1,6 +1,7 @@
 //! The SVG of the dual, of the links from orphan points to their sites, and of the site
 //! numbers (see [`Picture::to_svg`] for the elements).
 
+use super::dual::DualMarks;
 use super::palette;
 use super::svg::{hex, num, outline_group, point, ring};
 use super::Picture;
@@ -55,6 +56,12 @@ impl Picture {
             );
         }
         out.push_str("</g>\n");
+        self.svg_dual_undecided(out, dual, u);
+    }
+
+    /// The dual's undecided cells, outlined at line width `u`: a rectangle per cell at
+    /// least 2 pixels wide and high, then one path of the pixels of the smaller ones.
+    fn svg_dual_undecided(&self, out: &mut String, dual: &DualMarks, u: f64) {
         if dual.undecided.is_empty() {
             return;
         }

@@ -226,22 +226,9 @@ impl fmt::Display for MeditProblem {
                 triangle,
                 index,
                 vertices,
-            } => write!(
-                f,
-                "triangle {triangle} uses vertex {index}, but the mesh has {vertices} vertices \
-                 (indices are 1-based: expected 1 to {vertices})"
-            ),
-            MeditProblem::VertexOutOfRange { item, index, vertices } => write!(
-                f,
-                "{item} uses vertex {index}, but the mesh has {vertices} vertices \
-                 (indices are 1-based: expected 1 to {vertices})"
-            ),
-            MeditProblem::NotOnBox { edge, points } => write!(
-                f,
-                "boundary edge {} {} ({:?} to {:?}) lies on no side of the box: the triangles must tile the \
-                 box exactly",
-                edge[0], edge[1], points[0], points[1]
-            ),
+            } => out_of_range(f, format_args!("triangle {triangle}"), *index, *vertices),
+            MeditProblem::VertexOutOfRange { item, index, vertices } => out_of_range(f, item, *index, *vertices),
+            MeditProblem::NotOnBox { edge, points } => not_on_box(f, edge, points),
             MeditProblem::NonFinite { item } => write!(f, "{item}: every number must be finite (no NaN or infinity)"),
             MeditProblem::BadSize { item, size } => write!(
                 f,
@@ -257,24 +244,9 @@ impl fmt::Display for MeditProblem {
                 item,
                 component: "m33",
                 value,
-            } => write!(
-                f,
-                "{item}: m33 = {value:?} must be positive: m33 is ignored in the plane, but the Dimension 3 \
-                 tensor m11 m12 m22 m13 m23 m33 must still be a metric"
-            ),
-            MeditProblem::NotPlanarTensor { item, component, value } => write!(
-                f,
-                "not planar: {item} has {component} = {value:?}; orphanfree reads a Dimension 3 tensor \
-                 m11 m12 m22 m13 m23 m33 as the planar m11 m12 m22 only when m13 and m23 are exactly 0"
-            ),
-            MeditProblem::NotPositiveDefinite {
-                item,
-                entries: [a, b, c],
-            } => write!(
-                f,
-                "{item}: tensor m11 m12 m22 = {a:?} {b:?} {c:?} is not positive definite \
-                 (need m11 > 0 and m11*m22 - m12*m12 > 0, decided exactly)"
-            ),
+            } => m33_not_positive(f, item, *value),
+            MeditProblem::NotPlanarTensor { item, component, value } => not_planar_tensor(f, item, component, *value),
+            MeditProblem::NotPositiveDefinite { item, entries } => not_positive_definite(f, item, entries),
             MeditProblem::CountMismatch {
                 keyword,
                 found,
@@ -296,6 +268,57 @@ impl fmt::Display for MeditProblem {
             ),
         }
     }
+}
+
+/// The message of a vertex index out of range: `item` (`"triangle 7"`, `"edge 3"`)
+/// names vertex `index`, but the mesh has `vertices` vertices.
+fn out_of_range(f: &mut fmt::Formatter<'_>, item: impl fmt::Display, index: i64, vertices: usize) -> fmt::Result {
+    write!(
+        f,
+        "{item} uses vertex {index}, but the mesh has {vertices} vertices \
+         (indices are 1-based: expected 1 to {vertices})"
+    )
+}
+
+/// The message of [`MeditProblem::NotOnBox`]: the boundary edge `edge` (1-based
+/// vertices) from `points[0]` to `points[1]` lies on no side of the box.
+fn not_on_box(f: &mut fmt::Formatter<'_>, edge: &[usize; 2], points: &[[f64; 2]; 2]) -> fmt::Result {
+    write!(
+        f,
+        "boundary edge {} {} ({:?} to {:?}) lies on no side of the box: the triangles must tile the \
+         box exactly",
+        edge[0], edge[1], points[0], points[1]
+    )
+}
+
+/// The message of [`MeditProblem::NotPlanarTensor`] for `m33`: the `m33` of the
+/// tensor `item` is `value`, not positive.
+fn m33_not_positive(f: &mut fmt::Formatter<'_>, item: &str, value: f64) -> fmt::Result {
+    write!(
+        f,
+        "{item}: m33 = {value:?} must be positive: m33 is ignored in the plane, but the Dimension 3 \
+         tensor m11 m12 m22 m13 m23 m33 must still be a metric"
+    )
+}
+
+/// The message of [`MeditProblem::NotPlanarTensor`] for `m13` or `m23`: that
+/// `component` of the tensor `item` is `value`, not 0.
+fn not_planar_tensor(f: &mut fmt::Formatter<'_>, item: &str, component: &str, value: f64) -> fmt::Result {
+    write!(
+        f,
+        "not planar: {item} has {component} = {value:?}; orphanfree reads a Dimension 3 tensor \
+         m11 m12 m22 m13 m23 m33 as the planar m11 m12 m22 only when m13 and m23 are exactly 0"
+    )
+}
+
+/// The message of [`MeditProblem::NotPositiveDefinite`]: the tensor `item` with
+/// entries `[m11, m12, m22]` is not positive definite.
+fn not_positive_definite(f: &mut fmt::Formatter<'_>, item: &str, [a, b, c]: &[f64; 3]) -> fmt::Result {
+    write!(
+        f,
+        "{item}: tensor m11 m12 m22 = {a:?} {b:?} {c:?} is not positive definite \
+         (need m11 > 0 and m11*m22 - m12*m12 > 0, decided exactly)"
+    )
 }
 
 /// `"vertex"` for `"vertices"`, `"triangle"` for `"triangles"`.

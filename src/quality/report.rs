@@ -252,6 +252,16 @@ impl fmt::Display for QualityReport {
     /// MMG2D's `MMG2D_outqua` and `MMG2D_prilen` output, line for line, at verbosity 5
     /// and above (triangle and vertex numbers are 1-based, as MMG prints them).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.write_qualities(f)?;
+        self.write_lengths(f)
+    }
+}
+
+impl QualityReport {
+    /// `MMG2D_outqua`'s part of the text: the `-- MESH QUALITY` line, the best, mean and
+    /// worst quality, the shares above 0.12 and 0.5, and the histogram from the best bin
+    /// down.
+    fn write_qualities(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let (nt, q) = (self.triangles, &self.quality);
         writeln!(f, "\n  -- MESH QUALITY   {nt}")?;
         writeln!(
@@ -285,6 +295,13 @@ impl fmt::Display for QualityReport {
                 percent_f32(n, nt)
             )?;
         }
+        Ok(())
+    }
+
+    /// `MMG2D_prilen`'s part of the text: the `-- RESULTING EDGE LENGTHS` line, then, when
+    /// there are interior edges, the mean, smallest and largest length, the near-unit
+    /// line and the length histogram.
+    fn write_lengths(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let ned = self.edges;
         writeln!(f, "\n  -- RESULTING EDGE LENGTHS  {ned}")?;
         let Some(l) = &self.length else {

@@ -349,9 +349,10 @@ impl Group {
             held.extend(p.held);
         }
         // the held cells count as final at this depth (with candidates a superset of the
-        // sites that can be nearest in them, which can only join pieces)
-        let mut leaves = self.leaves.clone();
-        leaves.extend(held.iter().map(|(cell, kept)| Leaf {
+        // sites that can be nearest in them, which can only join pieces); they leave the
+        // list again afterwards, for the next pass refines them
+        let kept_leaves = self.leaves.len();
+        self.leaves.extend(held.iter().map(|(cell, kept)| Leaf {
             lo: cell.lo,
             hi: cell.hi,
             kept: kept.clone(),
@@ -360,8 +361,9 @@ impl Group {
         sorted.sort_unstable();
         let orphans: Vec<Orphan> = sorted
             .iter()
-            .flat_map(|&v| orphans_of(&run.probe, v, &leaves))
+            .flat_map(|&v| orphans_of(&run.probe, v, &self.leaves))
             .collect();
+        self.leaves.truncate(kept_leaves);
         self.roots = held
             .into_iter()
             .map(|(cell, kept)| Root {

@@ -214,11 +214,7 @@ impl Run<'_> {
             let (c, h) = cell.centre();
             let local = root_local.take().unwrap_or_else(|| self.enc.local(&cell, c, h));
             let (kept, u) = self.enc.cell_candidates(&cands, &cell, &local);
-            if self
-                .record
-                .as_ref()
-                .is_some_and(|r| !kept.iter().any(|k| r.contains(&k.site)))
-            {
+            if self.none_recorded(kept.iter().map(|k| k.site)) {
                 // second pass: no recorded site can be nearest here, so nothing here
                 // belongs to the regions searched
                 continue;
@@ -232,7 +228,7 @@ impl Run<'_> {
             } else {
                 let tests = self.record.as_ref().map_or(Tests::All, Tests::Focus);
                 let (kept, failing) = self.enc.sift(kept, c, h, &local, scratch, tests);
-                let step = self.step(&cell, &kept, failing, allowance.settled, &mut out);
+                let step = self.step(&cell, &kept, failing, settled, &mut out);
                 (kept, step)
             };
             match step {
@@ -248,12 +244,11 @@ impl Run<'_> {
     /// no recorded site can be nearest in it (known from the first pass's candidates
     /// when given, without building anything).
     fn start(&self, root: &Root) -> Option<(Vec<usize>, Local)> {
-        let none_recorded = |cands: &[usize]| {
-            self.record
-                .as_ref()
-                .is_some_and(|r| !cands.iter().any(|s| r.contains(s)))
-        };
-        if root.candidates.as_deref().is_some_and(none_recorded) {
+        if root
+            .candidates
+            .as_ref()
+            .is_some_and(|known| self.none_recorded(known.iter().copied()))
+        {
             return None;
         }
         let (c, h) = root.cell.centre();
@@ -262,7 +257,14 @@ impl Run<'_> {
             Some(known) => known.clone(),
             None => self.enc.root_candidates(&root.cell, &local),
         };
-        (!none_recorded(&candidates)).then_some((candidates, local))
+        (!self.none_recorded(candidates.iter().copied())).then_some((candidates, local))
+    }
+
+    /// Second pass: whether none of `sites` is a recorded site (so nothing where only
+    /// they can be nearest belongs to the regions searched). Always `false` in the first
+    /// pass.
+    fn none_recorded(&self, mut sites: impl Iterator<Item = usize>) -> bool {
+        self.record.as_ref().is_some_and(|r| !sites.any(|s| r.contains(&s)))
     }
 
     /// Why the refinement must stop before the next cell, if it must: this root's cells
@@ -319,7 +321,8 @@ impl Run<'_> {
     }
 
     /// Whether a cell is split or becomes a leaf, recording witnesses, suspects and
-    /// undecided cells on the way (`settled`: see [`Allowance::settled`]).
+    /// undecided cells on the way. `settled`: the verdict is already negative, by a
+    /// witness of an earlier epoch ([`Allowance::settled`]) or of this root cell.
     fn step(
         &self,
         cell: &Cell,
@@ -340,7 +343,7 @@ impl Run<'_> {
                 Step::Leaf
             };
         };
-        if settled || !out.witnesses.is_empty() {
+        if settled {
             // the verdict is already negative (a witness of an earlier epoch, or of this
             // root cell, which depends on this root alone and not on how threads finish):
             // refining this pair further would prove nothing new

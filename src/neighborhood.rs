@@ -207,10 +207,13 @@ pub(crate) fn lambda_lower(inputs: &[Approx; 3]) -> f64 {
         return 0.0;
     };
     let big = x.iter().map(|i| i.lo().abs().max(i.hi().abs())).fold(0.0, f64::max);
-    if !(big.is_finite() && big > 0.0) || crate::scaling::exponent(big).abs() <= LAMBDA_RESCALE {
+    if !(big.is_finite() && big > 0.0) {
         return mu_lower(&x, &identity);
     }
     let e = crate::scaling::exponent(big);
+    if e.abs() <= LAMBDA_RESCALE {
+        return mu_lower(&x, &identity);
+    }
     // 2^-e in two normal factors (|e| may exceed 1022)
     let (f1, f2) = (2f64.powi(-e / 2), 2f64.powi(-e - (-e / 2)));
     let scaled = x.map(|i| i.scale(f1).scale(f2));

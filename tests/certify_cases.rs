@@ -478,8 +478,11 @@ fn a_meshers_shock_and_boundary_layer_are_refuted_in_few_cells_a_site() {
             c.verdict
         );
         assert_evidence_verifies(&d, &c);
+        // at f9a2c74 they were 60 and 72 cells a site; the layer's cells are halved
+        // across it alone since (13.5 cells a site with quarters)
+        let most = if name == "shock" { 15.0 } else { 6.0 };
         assert!(
-            c.stats.cells_per_site < 25.0,
+            c.stats.cells_per_site < most,
             "{name}: {} cells a site",
             c.stats.cells_per_site
         );

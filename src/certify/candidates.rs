@@ -5,7 +5,7 @@
 use super::cell::Cell;
 use super::centered::Centered;
 use super::linear::Local;
-use super::model::{Enclosures, Model};
+use super::model::{enclosed_lambda_min_lower, Enclosures, Model};
 use crate::arith::{step_down, Interval};
 
 /// A site that can be nearest in a cell, with `d_s` over the cell as a centred form
@@ -98,10 +98,17 @@ impl Enclosures<'_> {
             .copied()
             .min_by(|&a, &b| euclid(a).total_cmp(&euclid(b)))
             .map_or(f64::INFINITY, |s| self.distance_range(s, c, h, local).hi());
+        // under Du/Wang every distance at a point of the cell uses a tensor the union of
+        // the triangles meeting it encloses, whose eigenvalue bound is the field's near
+        // a fine region's cells, not its coarsest
+        let cell_lambda_lo = local
+            .union
+            .as_ref()
+            .map_or(self.lambda_lo, |u| enclosed_lambda_min_lower(&u.q).max(self.lambda_lo));
         let mut kept: Vec<Candidate> = Vec::with_capacity(cands.len());
         let mut lower: Vec<f64> = Vec::with_capacity(cands.len());
         for &s in cands {
-            let l = self.lower_bound(s, cell);
+            let l = self.lower_bound(s, cell, cell_lambda_lo);
             if l <= u0 || u0.is_nan() {
                 kept.push(self.candidate(s, c, h, local).0);
                 lower.push(l);
@@ -117,11 +124,12 @@ impl Enclosures<'_> {
         (kept, u)
     }
 
-    /// A rigorous lower bound of `d_s` on the cell: `lambda_lo` (the site's own under
-    /// Labelle/Shewchuk) times the squared Euclidean distance from the site to the box,
-    /// every step rounded down (0 when no positive `lambda_lo` is known).
-    fn lower_bound(&self, s: usize, cell: &Cell) -> f64 {
-        let lambda_lo = self.site_lambda_lo.get(s).copied().unwrap_or(self.lambda_lo);
+    /// A rigorous lower bound of `d_s` on the cell: a lower bound of `lambda_min` of the
+    /// tensor `d_s` uses there (the site's own under Labelle/Shewchuk, `cell_lambda_lo`
+    /// under Du/Wang) times the squared Euclidean distance from the site to the box,
+    /// every step rounded down (0 when no positive bound is known).
+    fn lower_bound(&self, s: usize, cell: &Cell, cell_lambda_lo: f64) -> f64 {
+        let lambda_lo = self.site_lambda_lo.get(s).copied().unwrap_or(cell_lambda_lo);
         if lambda_lo.is_nan() || lambda_lo <= 0.0 {
             return 0.0;
         }
@@ -137,5 +145,81 @@ impl Enclosures<'_> {
         // does not underflow on the way
         let part = |g: f64| step_down(step_down(lambda_lo * g).max(0.0) * g).max(0.0);
         step_down(part(gap(0)) + part(gap(1))).max(0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::cell::Cell;
+    use super::super::model::Enclosures;
+    use crate::metric::{Mesh, MetricField, PiecewiseLinear};
+    use crate::test_support::Lcg;
+    use crate::{Diagram, Distance, Domain, Tensor};
+    use std::collections::HashSet;
+
+    /// A Du/Wang diagram whose metric grows from 1 at `x = 0` to `10^4` at `x = 1`
+    /// (sizes 100 times finer on the right), with sites spaced accordingly.
+    fn graded_du_wang() -> Diagram {
+        let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], 4, 4).unwrap();
+        let tensors = mesh
+            .vertices()
+            .iter()
+            .map(|p| {
+                let a = 10f64.powf(4.0 * p[0]);
+                Tensor::new(a, 0.1 * a, 2.0 * a).unwrap()
+            })
+            .collect();
+        let metric = MetricField::PiecewiseLinear(PiecewiseLinear::new(mesh, tensors).unwrap());
+        let mut rng = Lcg(7);
+        let sites = (0..600)
+            .map(|_| {
+                // denser on the right
+                let x = 1.0 - rng.next_unit().powi(3);
+                [x, rng.next_unit()]
+            })
+            .collect();
+        Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap()
+    }
+
+    /// The cell's eigenvalue bound prunes candidates before their enclosures are built;
+    /// no site that is exactly nearest at a point of the cell may be pruned. Checked on
+    /// random cells of many sizes, at 16 points each with the exact nearest-site query,
+    /// on a field whose coarsest eigenvalue is `10^4` times below its finest (so the
+    /// field-wide bound, which was used before, is far looser than the cell's).
+    #[test]
+    fn the_cells_eigenvalue_bound_keeps_every_nearest_site() {
+        let d = graded_du_wang();
+        let enc = Enclosures::new(&d);
+        let mut rng = Lcg(11);
+        let (mut cells, mut tighter) = (0, 0);
+        for _ in 0..300 {
+            let side = 2f64.powi(-(2 + (rng.next_unit() * 8.0) as i32));
+            let lo = [rng.next_unit() * (1.0 - side), rng.next_unit() * (1.0 - side)];
+            let cell = Cell {
+                lo,
+                hi: [lo[0] + side, lo[1] + side],
+                depth: 0,
+            };
+            let (c, h) = cell.centre();
+            let local = enc.local(&cell, c, h);
+            let all: Vec<usize> = (0..d.sites().len()).collect();
+            let (kept, _) = enc.cell_candidates(&all, &cell, &local);
+            let kept: HashSet<usize> = kept.iter().map(|k| k.site).collect();
+            let owners: HashSet<usize> = (0..16)
+                .flat_map(|k| {
+                    let t = [0.05 + 0.3 * (k % 4) as f64, 0.05 + 0.3 * (k / 4) as f64];
+                    d.nearest_unchecked([lo[0] + side * t[0], lo[1] + side * t[1]])
+                })
+                .collect();
+            assert!(
+                owners.is_subset(&kept),
+                "{owners:?} not all kept in {kept:?} at {lo:?} + {side}"
+            );
+            let cell_bound = super::enclosed_lambda_min_lower(&local.union.as_ref().unwrap().q);
+            cells += 1;
+            tighter += usize::from(cell_bound > 100.0 * enc.lambda_lo);
+        }
+        // the check bites where the cell's bound is far above the field's
+        assert!(tighter > cells / 3, "{tighter} of {cells} cells");
     }
 }

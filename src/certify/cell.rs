@@ -31,6 +31,66 @@ impl Cell {
         (0..2).all(|k| self.lo[k] < c[k] && c[k] < self.hi[k])
     }
 
+    /// Which of its sides `f64` can halve (the centre lies strictly inside in that
+    /// coordinate), as `halve` asks, or `None` when it can halve none of them. A side
+    /// asked for that cannot be halved is left whole, and when neither asked for can be,
+    /// the other one is halved.
+    pub fn plan(&self, halve: Halve) -> Option<Halve> {
+        let (c, _) = self.centre();
+        let can = [0, 1].map(|k| self.lo[k] < c[k] && c[k] < self.hi[k]);
+        let wants = match halve {
+            Halve::Both => [true, true],
+            Halve::X => [true, false],
+            Halve::Y => [false, true],
+        };
+        let pick = |sides: [bool; 2]| match sides {
+            [true, true] => Some(Halve::Both),
+            [true, false] => Some(Halve::X),
+            [false, true] => Some(Halve::Y),
+            [false, false] => None,
+        };
+        pick([0, 1].map(|k| wants[k] && can[k])).or_else(|| pick(can))
+    }
+
+    /// The halves or quarters of the cell that `halve` asks for, in [`Cell::split`]'s
+    /// order (they cover the cell exactly: they share the `f64` split lines). Each is
+    /// one level deeper. The caller checks with [`Cell::plan`] that the split lines lie
+    /// strictly inside.
+    pub fn split_by(&self, halve: Halve) -> impl Iterator<Item = Cell> {
+        let (c, _) = self.centre();
+        let d = self.depth + 1;
+        let (cells, n) = match halve {
+            Halve::Both => (self.split(), 4),
+            Halve::X => {
+                let left = Cell {
+                    lo: self.lo,
+                    hi: [c[0], self.hi[1]],
+                    depth: d,
+                };
+                let right = Cell {
+                    lo: [c[0], self.lo[1]],
+                    hi: self.hi,
+                    depth: d,
+                };
+                ([left, right, left, right], 2)
+            }
+            Halve::Y => {
+                let below = Cell {
+                    lo: self.lo,
+                    hi: [self.hi[0], c[1]],
+                    depth: d,
+                };
+                let above = Cell {
+                    lo: [self.lo[0], c[1]],
+                    hi: self.hi,
+                    depth: d,
+                };
+                ([below, above, below, above], 2)
+            }
+        };
+        cells.into_iter().take(n)
+    }
+
     /// The four quarters (they cover the cell exactly: they share the f64 split lines).
     pub fn split(&self) -> [Cell; 4] {
         let (c, _) = self.centre();
@@ -63,6 +123,43 @@ impl Cell {
     pub fn points(&self) -> [[f64; 2]; 5] {
         let (c, _) = self.centre();
         [c, self.lo, self.hi, [self.lo[0], self.hi[1]], [self.hi[0], self.lo[1]]]
+    }
+}
+
+/// Which sides of a cell a split halves: both (quarters), or only the one that is longer
+/// in the metric over the cell.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Halve {
+    /// Both sides: four quarters.
+    Both,
+    /// The `x` side only: a left and a right half.
+    X,
+    /// The `y` side only: a lower and an upper half.
+    Y,
+}
+
+/// A side of a cell is halved alone when its length in the metric is more than this many
+/// times the other's ([`halve_for`]).
+const LONGER_SIDE: f64 = 2.0;
+
+/// The split that keeps a cell about as wide as long in the metric `q` over it (an
+/// enclosure of the tensors there): the side whose metric length `h_k sqrt(q_kk)` is
+/// more than [`LONGER_SIDE`] times the other's is halved alone, and otherwise both are.
+/// Under a metric stretched along an axis (a boundary layer: sizes 100 times finer
+/// across than along), quarters would make cells that hold a hundred sites' regions
+/// across before they are narrow enough along the fine direction; halves along it
+/// alone follow the regions' shape. It only chooses cells, never what is decided:
+/// every split covers its cell exactly.
+pub(crate) fn halve_for(h: [f64; 2], q: [f64; 2]) -> Halve {
+    let length = [0, 1].map(|k| h[k] * q[k].sqrt());
+    if length[0] > LONGER_SIDE * length[1] {
+        Halve::X
+    } else if length[1] > LONGER_SIDE * length[0] {
+        Halve::Y
+    } else {
+        // comparable, or not comparable (NaN, from a negative or NaN entry, or infinity
+        // on both sides)
+        Halve::Both
     }
 }
 
@@ -267,6 +364,59 @@ mod tests {
     fn per_site(sites: Vec<[f64; 2]>, tensors: Vec<Tensor>, half: f64) -> Diagram {
         let domain = Domain::new([-half, -half], [half, half]).unwrap();
         Diagram::new(Distance::LabelleShewchuk, domain, sites, MetricField::PerSite(tensors)).unwrap()
+    }
+
+    /// A side is halved alone when it is more than twice as long as the other in the
+    /// metric; halves and quarters tile the cell exactly, one level deeper; a side `f64`
+    /// cannot halve is left whole.
+    #[test]
+    fn cells_are_halved_along_the_side_the_metric_makes_longer() {
+        // a boundary layer: 100 times finer across (y) than along (x)
+        assert_eq!(halve_for([0.5, 0.5], [1.0, 1e4]), Halve::Y);
+        assert_eq!(halve_for([0.5, 0.5], [1e4, 1.0]), Halve::X);
+        assert_eq!(halve_for([0.5, 0.5], [1.0, 3.0]), Halve::Both);
+        // a cell 60 times longer than wide in x under that layer's metric is nearly
+        // square in it
+        assert_eq!(halve_for([0.5, 0.008], [1.0, 1e4]), Halve::Both);
+        assert_eq!(halve_for([0.5, 0.001], [1.0, 1e4]), Halve::X);
+        // nothing comparable: quarters
+        assert_eq!(halve_for([0.5, 0.5], [f64::NAN, 1.0]), Halve::Both);
+        assert_eq!(halve_for([f64::INFINITY, f64::INFINITY], [1.0, 1.0]), Halve::Both);
+        let cell = Cell {
+            lo: [0.0, 1.0],
+            hi: [3.0, 2.0],
+            depth: 4,
+        };
+        for halve in [Halve::Both, Halve::X, Halve::Y] {
+            assert_eq!(cell.plan(halve), Some(halve));
+            let parts: Vec<Cell> = cell.split_by(halve).collect();
+            assert_eq!(parts.len(), if halve == Halve::Both { 4 } else { 2 });
+            assert!(parts.iter().all(|p| p.depth == 5));
+            let area: f64 = parts.iter().map(|p| (p.hi[0] - p.lo[0]) * (p.hi[1] - p.lo[1])).sum();
+            assert_eq!(area, 3.0);
+            // every part inside the cell, and no two overlapping in more than a side
+            for (i, p) in parts.iter().enumerate() {
+                assert!((0..2).all(|k| cell.lo[k] <= p.lo[k] && p.hi[k] <= cell.hi[k]));
+                for q in &parts[i + 1..] {
+                    let overlap = (0..2).map(|k| (p.hi[k].min(q.hi[k]) - p.lo[k].max(q.lo[k])).max(0.0));
+                    assert_eq!(overlap.product::<f64>(), 0.0);
+                }
+            }
+        }
+        // y one ulp wide: only x can be halved, whatever is asked
+        let thin = Cell {
+            lo: [0.0, 1.0],
+            hi: [1.0, 1.0f64.next_up()],
+            depth: 0,
+        };
+        assert_eq!(thin.plan(Halve::Y), Some(Halve::X));
+        assert_eq!(thin.plan(Halve::Both), Some(Halve::X));
+        let point = Cell {
+            lo: [1.0, 1.0],
+            hi: [1.0f64.next_up(), 1.0f64.next_up()],
+            depth: 0,
+        };
+        assert_eq!(point.plan(Halve::Both), None);
     }
 
     #[test]

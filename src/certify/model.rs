@@ -42,7 +42,7 @@ impl Model {
 /// `metric::lambda_min_lower` (one input tensor, exact determinant, which saturates at
 /// `f64::MAX` for entries near `1e300`) it takes the model's interval tensors, which
 /// may be interpolated.
-fn enclosed_lambda_min_lower(t: &[Interval; 3]) -> f64 {
+pub(super) fn enclosed_lambda_min_lower(t: &[Interval; 3]) -> f64 {
     let trace = t[0].add(&t[2]);
     // a NaN end fails the comparison too
     if trace.lo().is_nan() || trace.lo() <= 0.0 {

@@ -3,7 +3,7 @@
 
 use super::budget::{Budget, Exhausted};
 use super::candidates::Candidate;
-use super::cell::Cell;
+use super::cell::{halve_for, Cell, Halve};
 use super::cover::{CoverCell, CONSTANT_COVER_DEPTH};
 use super::linear::Local;
 use super::model::{Enclosures, Model};
@@ -170,11 +170,21 @@ pub(super) struct Run<'a> {
 impl Run<'_> {
     /// Whether a cleared cell is still split, only to tighten the cover bound (for the
     /// piecewise-constant Du/Wang model, whose cells are otherwise never refined).
-    fn refine_for_cover(&self, cell: &Cell, kept: &[usize]) -> bool {
+    fn refine_for_cover(&self, cell: &Cell, plan: Option<Halve>, kept: &[usize]) -> bool {
         matches!(self.enc.model, Model::Constant(_))
             && kept.len() > 1
             && cell.depth < self.max_depth.min(CONSTANT_COVER_DEPTH)
-            && cell.splittable()
+            && plan.is_some()
+    }
+
+    /// How `cell` is split, if `f64` can split it: for the mesh models, along the side
+    /// that is longer in the metric over it ([`halve_for`]), else in quarters.
+    fn plan(&self, cell: &Cell, local: &Local) -> Option<Halve> {
+        let halve = match (&self.enc.model, &local.union) {
+            (Model::Linear(_) | Model::Constant(_), Some(u)) => halve_for(cell.centre().1, [u.q[0].hi(), u.q[2].hi()]),
+            _ => Halve::Both,
+        };
+        cell.plan(halve)
     }
 
     /// A witness for either site of `pair` from the cell's centre or corners.
@@ -213,6 +223,7 @@ impl Run<'_> {
             out.deepest = out.deepest.max(cell.depth.min(self.max_depth));
             let (c, h) = cell.centre();
             let local = root_local.take().unwrap_or_else(|| self.enc.local(&cell, c, h));
+            let plan = self.plan(&cell, &local);
             let (kept, u) = self.enc.cell_candidates(&cands, &cell, &local);
             if self.none_recorded(kept.iter().map(|k| k.site)) {
                 // second pass: no recorded site can be nearest here, so nothing here
@@ -222,17 +233,23 @@ impl Run<'_> {
             let settled = allowance.settled || !out.witnesses.is_empty();
             // at the first pass's depth limit, before the verdict is settled, even a
             // crowded cell's pairs are tested: that is where witnesses are looked for
-            let untested = self.record.is_some() || settled || self.may_split(&cell);
+            let untested = self.record.is_some() || settled || self.may_split(&cell, plan);
             let (kept, step) = if untested && self.crowded(&kept, &local) {
-                (kept.iter().map(|k| k.site).collect(), self.crowded_step(&cell, settled))
+                (
+                    kept.iter().map(|k| k.site).collect(),
+                    self.crowded_step(&cell, plan, settled),
+                )
             } else {
                 let tests = self.record.as_ref().map_or(Tests::All, Tests::Focus);
                 let (kept, failing) = self.enc.sift(kept, c, h, &local, scratch, tests);
-                let step = self.step(&cell, &kept, failing, settled, &mut out);
+                let step = self.step(&cell, plan, &kept, failing, settled, &mut out);
                 (kept, step)
             };
             match step {
-                Step::Split => stack.extend(cell.split().map(|child| (child, kept.clone()))),
+                Step::Split => {
+                    let halve = plan.expect("only a cell f64 can split is split");
+                    stack.extend(cell.split_by(halve).map(|child| (child, kept.clone())));
+                }
                 Step::Leaf => self.leaf(&cell, kept, u, &mut out),
                 Step::Hold => out.held.push((cell, kept)),
             }
@@ -294,22 +311,23 @@ impl Run<'_> {
     /// it is held for a deeper pass, or, when `f64` cannot split it, kept final. A final
     /// crowded cell keeps all its candidates, a superset of the sites that can be nearest
     /// in it, which can only join pieces of a region, never cut one off.
-    fn crowded_step(&self, cell: &Cell, settled: bool) -> Step {
+    fn crowded_step(&self, cell: &Cell, plan: Option<Halve>, settled: bool) -> Step {
         if self.record.is_none() && settled {
             return Step::Leaf;
         }
-        if self.may_split(cell) {
+        if self.may_split(cell, plan) {
             Step::Split
-        } else if cell.splittable() {
+        } else if plan.is_some() {
             Step::Hold
         } else {
             Step::Leaf
         }
     }
 
-    /// Whether a cell may be split: above the depth limit, and while `f64` can split it.
-    fn may_split(&self, cell: &Cell) -> bool {
-        cell.depth < self.max_depth && cell.splittable()
+    /// Whether a cell may be split: above the depth limit, and while `f64` can split it
+    /// (`plan`, [`Run::plan`]).
+    fn may_split(&self, cell: &Cell, plan: Option<Halve>) -> bool {
+        cell.depth < self.max_depth && plan.is_some()
     }
 
     /// Whether a cell's candidates are too many for their pair tests ([`CROWDED`],
@@ -326,18 +344,19 @@ impl Run<'_> {
     fn step(
         &self,
         cell: &Cell,
+        plan: Option<Halve>,
         kept: &[usize],
         failing: Option<(usize, usize)>,
         settled: bool,
         out: &mut Partial,
     ) -> Step {
         if let Some(record) = &self.record {
-            return self.second_pass_step(record, cell, kept, failing.is_some());
+            return self.second_pass_step(record, cell, plan, kept, failing.is_some());
         }
         let Some(pair) = failing else {
             // piecewise-constant Du/Wang: nothing to prove inside cells, but shared
             // cells are refined a little to tighten the cover-radius bound
-            return if self.refine_for_cover(cell, kept) {
+            return if self.refine_for_cover(cell, plan, kept) {
                 Step::Split
             } else {
                 Step::Leaf
@@ -350,7 +369,7 @@ impl Run<'_> {
             out.suspects.extend([pair.0, pair.1]);
             return Step::Leaf;
         }
-        if !self.may_split(cell) {
+        if !self.may_split(cell, plan) {
             out.suspects.extend([pair.0, pair.1]);
             match self.witness_in(cell, pair) {
                 Some(w) => out.witnesses.push(w),
@@ -374,12 +393,19 @@ impl Run<'_> {
     /// [`Run::step`] in the second pass: refine only where a recorded site competes, as
     /// deep as the first pass could, so its pieces are separated as finely as possible.
     /// A cell it would have split but for the depth limit is held ([`Partial::held`]).
-    fn second_pass_step(&self, record: &HashSet<usize>, cell: &Cell, kept: &[usize], failing: bool) -> Step {
+    fn second_pass_step(
+        &self,
+        record: &HashSet<usize>,
+        cell: &Cell,
+        plan: Option<Halve>,
+        kept: &[usize],
+        failing: bool,
+    ) -> Step {
         let competes = kept.len() > 1 && kept.iter().any(|s| record.contains(s));
-        let refine = competes && (failing || self.refine_for_cover(cell, kept));
-        if refine && self.may_split(cell) {
+        let refine = competes && (failing || self.refine_for_cover(cell, plan, kept));
+        if refine && self.may_split(cell, plan) {
             Step::Split
-        } else if refine && cell.splittable() {
+        } else if refine && plan.is_some() {
             Step::Hold
         } else {
             Step::Leaf

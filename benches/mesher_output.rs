@@ -10,8 +10,11 @@
 //! background metric is rebuilt here from the same formulas. Meshers' vertex sets are
 //! not nets: most of these are not orphan-free, and the point is how fast that is
 //! proven. Run with `cargo bench --bench mesher_output` (`-- shock`, `layer`, `graded`,
-//! `ls`, `dw` keep those rows; `no-net` leaves the nets out). Each time is the shortest
-//! of three runs.
+//! `ls`, `dw` keep those rows; `no-net` leaves the nets out; `certified-net` replaces the
+//! net of as many sites by the smallest certified one, up to 64 times as many). Each time
+//! is the shortest of three runs. The "no orphan search" columns certify with
+//! `orphan_search(false)`: the negative verdict is then the first pass's, with its
+//! witnesses.
 
 use orphanfree::certify::{certify, Certificate, CertifyOptions};
 use orphanfree::io::medit::read_mesh;
@@ -43,8 +46,8 @@ fn main() {
     let has = |a: &str| args.iter().any(|x| x == a);
     let wanted = |names: &[&str], this: &str| names.iter().all(|n| !has(n)) || has(this);
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/data");
-    println!("| input | distance | sites | verdict | witnesses | orphans | undecided | cells per site | certify (s) | µs per site | net of as many sites (s) | µs per site | ratio |");
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("| input | distance | sites | verdict | witnesses | orphans | undecided | cells per site | certify (s) | µs per site | no orphan search: cells per site | µs per site | net of as many sites (s) | µs per site | ratio |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let inputs: [(&str, SizeField); 3] = [("shock", shock), ("layer", layer), ("graded", graded)];
     for (name, f) in inputs {
         if !wanted(&["shock", "layer", "graded"], name) {
@@ -59,9 +62,10 @@ fn main() {
             let d = Diagram::new(distance, Domain::unit(), sites.clone(), metric.clone()).unwrap();
             let options = CertifyOptions::default().cover_depth(0);
             let (c, seconds) = best_of_three(&d, &options);
+            let (quick, quick_seconds) = best_of_three(&d, &options.clone().orphan_search(false));
             let per_site = |s: f64, n: usize| 1e6 * s / n as f64;
             let row = format!(
-                "| {name} | {dname} | {} | {} | {} | {} | {} | {:.1} | {seconds:.3} | {:.0} |",
+                "| {name} | {dname} | {} | {} | {} | {} | {} | {:.1} | {seconds:.3} | {:.0} | {:.1} | {:.0} |",
                 sites.len(),
                 c.verdict.as_str(),
                 c.witnesses.len(),
@@ -69,9 +73,15 @@ fn main() {
                 c.undecided.len(),
                 c.stats.cells_per_site,
                 per_site(seconds, sites.len()),
+                quick.stats.cells_per_site,
+                per_site(quick_seconds, sites.len()),
             );
             if has("no-net") {
                 println!("{row} | | |");
+                continue;
+            }
+            if has("certified-net") {
+                certified_net(distance, &metric, sites.len(), &options, &row);
                 continue;
             }
             let net = NetBuilder::new(distance, Domain::unit(), &metric)
@@ -88,4 +98,33 @@ fn main() {
             );
         }
     }
+}
+
+/// The smallest greedy net of `metric` with `sites` times a power of two sites (up to
+/// 64 times) whose certificate is `certified`, with its cost per site: what a positive
+/// answer costs under the same metric (a net as small as a mesher's vertex set is not
+/// orphan-free under these metrics).
+fn certified_net(
+    distance: Distance,
+    metric: &orphanfree::MetricField,
+    sites: usize,
+    options: &CertifyOptions<'_>,
+    row: &str,
+) {
+    for k in 1..=6 {
+        let n = sites << k;
+        let net = NetBuilder::new(distance, Domain::unit(), metric)
+            .stop(StopAt::Count(n))
+            .build()
+            .unwrap();
+        let dn = Diagram::new(distance, Domain::unit(), net.sites, metric.clone()).unwrap();
+        let (cn, net_seconds) = best_of_three(&dn, options);
+        eprintln!("  net of {n} sites: {} in {net_seconds:.3} s", cn.verdict.as_str());
+        if cn.verdict.as_str() == "certified" {
+            let micros = 1e6 * net_seconds / n as f64;
+            println!("{row} {net_seconds:.3} (certified, {n} sites) | {micros:.0} | |");
+            return;
+        }
+    }
+    println!("{row} none certified up to {} sites | | |", sites << 6);
 }

@@ -486,6 +486,16 @@ fn a_meshers_shock_and_boundary_layer_are_refuted_in_few_cells_a_site() {
             "{name}: {} cells a site",
             c.stats.cells_per_site
         );
+        // without the orphan search the answer is the first pass's: the same witnesses,
+        // in about as many cells a site as the certified graded set's 2.2
+        let quick = certify(&d, &CertifyOptions::default().cover_depth(0).orphan_search(false));
+        assert_eq!(quick.verdict, Verdict::NotStarShaped, "{name}");
+        assert_eq!(quick.witnesses, c.witnesses, "{name}");
+        assert!(
+            quick.stats.cells_per_site < 2.5,
+            "{name}: {}",
+            quick.stats.cells_per_site
+        );
         if name == "shock" {
             // the shock's witnessed sites have cut-off pieces, found at the first depth
             assert_eq!(c.verdict, Verdict::Orphans);

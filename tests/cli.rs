@@ -555,6 +555,25 @@ fn certify_proves_the_orphan_of_the_crossing_pair_and_its_witnesses_verify() {
     }
 }
 
+/// `--no-orphan-search` stops at the witnesses: the same first pass, no orphans, the
+/// verdict not star-shaped, and fewer cells than with the search.
+#[test]
+fn certify_without_the_orphan_search_reports_the_witnesses_alone() {
+    let (_, full) = certify_json(&example("crossing_ls.json"), &["--max-depth", "8"]);
+    let (code, v) = certify_json(
+        &example("crossing_ls.json"),
+        &["--max-depth", "8", "--no-orphan-search"],
+    );
+    assert_eq!(code, 1);
+    assert_eq!(full["verdict"], "orphans");
+    assert_eq!(v["verdict"], "not_star_shaped");
+    assert!(v["orphans"].as_array().unwrap().is_empty());
+    assert_eq!(v["witnesses"], full["witnesses"]);
+    assert!(v["stats"]["cells"].as_u64() < full["stats"]["cells"].as_u64(), "{v}");
+    let text = run(&["certify", "examples/crossing_ls.json", "--no-orphan-search"]);
+    assert!(text.stdout.contains("verdict: not_star_shaped"), "{}", text.stdout);
+}
+
 #[test]
 fn certify_refutes_the_piecewise_constant_jump_and_rejects_bad_depths() {
     let (code, v) = certify_json(&example("pc_jump_dw.json"), &[]);

@@ -205,6 +205,7 @@ def certify(
     cover_depth: int = 6,
     max_cells: Optional[int] = None,
     time_limit: Optional[float] = None,
+    orphan_search: bool = True,
 ) -> Certificate: ...
 def walk(diagram: Diagram, samples: Optional[_ArrayLike] = None, *, grid: int = 64, seed: int = 1) -> WalkResult: ...
 

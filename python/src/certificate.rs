@@ -394,17 +394,20 @@ pub fn options(
 /// over the whole domain, with exact predicates and rigorous interval enclosures:
 /// ``orphanfree certify``. Returns a :class:`Certificate`.
 ///
-/// - ``max_depth``: how many times a root cell may be split in four (0 to 2100; a cell is split only while f64 can split it);
+/// - ``max_depth``: how many times a root cell may be split, in four or in two across a metric's fine direction (0 to 2100; a cell is split only while f64 can split it);
 /// - ``cover_depth``: extra refinement, only to tighten ``stats["eps_upper"]`` (0 to 8);
 /// - ``max_cells``: the most cells to examine (default 1000 per site plus a million);
 /// - ``time_limit``: the most seconds to spend (default none; the run cannot be
-///   interrupted with Ctrl-C, so use it for an interactive bound).
+///   interrupted with Ctrl-C, so use it for an interactive bound);
+/// - ``orphan_search``: after a witness, look for orphans (default ``True``); with
+///   ``False`` a negative verdict is always ``"not_star_shaped"``, at about the cost of a
+///   positive one.
 ///
 /// When a limit is reached the cells not examined are undecided, witnesses found so far
 /// stand, and ``stats["exhausted"]`` says which limit. Runs on every core with the GIL
 /// released.
 #[pyfunction]
-#[pyo3(signature = (diagram, *, max_depth = 10, cover_depth = 6, max_cells = None, time_limit = None))]
+#[pyo3(signature = (diagram, *, max_depth = 10, cover_depth = 6, max_cells = None, time_limit = None, orphan_search = true))]
 pub fn certify(
     py: Python<'_>,
     diagram: &Bound<'_, Diagram>,
@@ -412,8 +415,9 @@ pub fn certify(
     cover_depth: u32,
     max_cells: Option<u64>,
     time_limit: Option<f64>,
+    orphan_search: bool,
 ) -> PyResult<Certificate> {
-    let options = options(max_depth, cover_depth, max_cells, time_limit)?;
+    let options = options(max_depth, cover_depth, max_cells, time_limit)?.orphan_search(orphan_search);
     let d = &diagram.get().inner;
     let (result, seconds) = py.detach(|| {
         let start = Instant::now();

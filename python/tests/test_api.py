@@ -35,6 +35,15 @@ def test_render_draws_the_dual_and_the_labels(tmp_path):
     assert 0 < svg.count('<text class="label"') <= len(d.sites)
 
 
+def test_certify_without_the_orphan_search_stops_at_the_witness():
+    d = of.Diagram.read(EXAMPLES / "crossing_ls.json")
+    full = of.certify(d)
+    quick = of.certify(d, orphan_search=False)
+    assert full.verdict == "orphans" and len(full.orphans) > 0
+    assert quick.verdict == "not_star_shaped" and len(quick.orphans) == 0
+    assert len(quick.witnesses) > 0
+
+
 def test_theorem_on_a_uniform_net():
     n = of.net(of.Uniform([1, 0, 1]), count=30, candidates=1600)
     t = of.theorem(n.diagram())

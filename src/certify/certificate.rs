@@ -229,7 +229,7 @@ pub(crate) fn certify_work<'a>(
     if run.cover_depth > 0 && run.budget.exhausted().is_none() && !cover.is_empty() {
         certificate.stats.eps_upper = run.enc.refine_cover(cover, run.cover_depth).sqrt().next_up();
     }
-    if !suspects.is_empty() && run.budget.exhausted().is_none() {
+    if options.orphan_search && !suspects.is_empty() && run.budget.exhausted().is_none() {
         find_orphans(&mut run, &roots, &suspects, &mut certificate);
     }
     certificate.stats.cells_per_site = certificate.stats.cells as f64 / diagram.sites().len().max(1) as f64;

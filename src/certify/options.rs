@@ -15,6 +15,7 @@ pub struct CertifyOptions<'a> {
     pub(super) cover_depth: u32,
     max_cells: Option<u64>,
     pub(super) time_limit: Option<Duration>,
+    pub(super) orphan_search: bool,
     progress: Option<Progress<'a>>,
 }
 
@@ -23,13 +24,15 @@ impl Default for CertifyOptions<'_> {
     /// 4^10, about a million, pieces); [`CertifyOptions::DEFAULT_COVER_DEPTH`] extra levels
     /// for the cover bound; a budget of
     /// [`CertifyOptions::DEFAULT_CELLS_PER_SITE`] cells per site plus
-    /// [`CertifyOptions::DEFAULT_CELLS_BASE`]; no time limit; no progress callback.
+    /// [`CertifyOptions::DEFAULT_CELLS_BASE`]; no time limit; the orphan search on; no
+    /// progress callback.
     fn default() -> Self {
         CertifyOptions {
             max_depth: Self::DEFAULT_MAX_DEPTH,
             cover_depth: Self::DEFAULT_COVER_DEPTH,
             max_cells: None,
             time_limit: None,
+            orphan_search: true,
             progress: None,
         }
     }
@@ -42,6 +45,7 @@ impl std::fmt::Debug for CertifyOptions<'_> {
             .field("cover_depth", &self.cover_depth)
             .field("max_cells", &self.max_cells)
             .field("time_limit", &self.time_limit)
+            .field("orphan_search", &self.orphan_search)
             .field("progress", &self.progress.as_ref().map(|_| "Fn(done, total)"))
             .finish()
     }
@@ -51,8 +55,19 @@ impl PartialEq for CertifyOptions<'_> {
     /// Equal limits; the progress callback, which does not affect the result, is not
     /// compared.
     fn eq(&self, other: &Self) -> bool {
-        (self.max_depth, self.cover_depth, self.max_cells, self.time_limit)
-            == (other.max_depth, other.cover_depth, other.max_cells, other.time_limit)
+        (
+            self.max_depth,
+            self.cover_depth,
+            self.max_cells,
+            self.time_limit,
+            self.orphan_search,
+        ) == (
+            other.max_depth,
+            other.cover_depth,
+            other.max_cells,
+            other.time_limit,
+            other.orphan_search,
+        )
     }
 }
 
@@ -73,7 +88,9 @@ impl<'a> CertifyOptions<'a> {
     /// 20,000-site net of a piecewise-linear metric); the verdict does not depend on it.
     pub const DEFAULT_COVER_DEPTH: u32 = 6;
 
-    /// How many times a root cell may be split in four (default 10).
+    /// How many times a root cell may be split (default 10): in four, or for the mesh
+    /// models in two where the metric makes one side of a cell much longer than the
+    /// other.
     pub fn max_depth(mut self, depth: u32) -> Self {
         self.max_depth = depth;
         self
@@ -112,6 +129,32 @@ impl<'a> CertifyOptions<'a> {
     /// by at most one cell's work per thread.
     pub fn time_limit(mut self, limit: Duration) -> Self {
         self.time_limit = Some(limit);
+        self
+    }
+
+    /// Whether a negative verdict is followed by the search for orphans (default
+    /// `true`). The first pass proves a region not star-shaped with a witness; the
+    /// search then refines around the regions concerned to prove some of them
+    /// disconnected, which turns the verdict into [`Verdict::Orphans`](super::Verdict::Orphans).
+    /// Without it a negative verdict is always
+    /// [`Verdict::NotStarShaped`](super::Verdict::NotStarShaped), at about the cost of a
+    /// positive one: what a pipeline that only needs to know whether to refine its
+    /// vertex set wants. The other verdicts do not depend on it.
+    ///
+    /// ```
+    /// use orphanfree::{certify, CertifyOptions, Diagram, Distance, Domain, MetricField, Tensor, Verdict};
+    /// // two sites with crossing anisotropy under Labelle/Shewchuk: a region is cut in two
+    /// let t = |a, c| Tensor::new(a, 0.0, c);
+    /// let metric = MetricField::PerSite(vec![t(1.0, 100.0)?, t(100.0, 1.0)?]);
+    /// let d = Diagram::new(Distance::LabelleShewchuk, Domain::unit(), vec![[0.45, 0.5], [0.55, 0.5]], metric)?;
+    /// assert_eq!(certify(&d, &CertifyOptions::default()).verdict, Verdict::Orphans);
+    /// let quick = certify(&d, &CertifyOptions::default().orphan_search(false));
+    /// assert_eq!(quick.verdict, Verdict::NotStarShaped);
+    /// assert!(quick.orphans.is_empty() && !quick.witnesses.is_empty());
+    /// # Ok::<(), orphanfree::InputError>(())
+    /// ```
+    pub fn orphan_search(mut self, search: bool) -> Self {
+        self.orphan_search = search;
         self
     }
 

@@ -23,13 +23,19 @@ pub struct CertifyArgs {
     /// Print one JSON object on stdout instead of a summary.
     #[arg(long)]
     pub json: bool,
-    /// How many times a root cell may be split in four.
+    /// How many times a root cell may be split (in four, or in two across a metric's
+    /// fine direction).
     #[arg(long, value_name = "D", default_value_t = CertifyOptions::DEFAULT_MAX_DEPTH, value_parser = clap::value_parser!(u32).range(0..=orphanfree::certify::CertifyOptions::MAX_DEPTH as i64))]
     pub max_depth: u32,
     /// Extra refinement of the final cells, only to tighten the cover-radius bound
     /// `eps_upper` (each level costs about 4x their enclosures).
     #[arg(long, value_name = "K", default_value_t = CertifyOptions::DEFAULT_COVER_DEPTH, value_parser = clap::value_parser!(u32).range(0..=8))]
     pub cover_depth: u32,
+    /// Stop at the proof that a region is not star-shaped, without looking for orphans:
+    /// a negative verdict is then always not_star_shaped, at about the cost of a positive
+    /// one.
+    #[arg(long)]
+    pub no_orphan_search: bool,
     /// The most cells to examine before stopping with what is proven so far (default:
     /// 1000 per site plus a million).
     #[arg(long, value_name = "N")]
@@ -100,7 +106,9 @@ pub fn options<'a>(
 fn certify_with_bar(diagram: &Diagram, args: &CertifyArgs) -> (Certificate, f64) {
     let progress = std::sync::Mutex::new(super::Progress::on_terminal_if(!args.json));
     let start = Instant::now();
-    let options = options(args.max_depth, args.max_cells, args.time_limit).cover_depth(args.cover_depth);
+    let options = options(args.max_depth, args.max_cells, args.time_limit)
+        .cover_depth(args.cover_depth)
+        .orphan_search(!args.no_orphan_search);
     let options = options.progress(|done, total| {
         if let Ok(mut p) = progress.lock() {
             p.count("certifying: root cells", done as u64, Some(total as u64));

@@ -28,7 +28,8 @@ pub struct DualArgs {
     /// the vertices), OUT.vtu (VTK) or OUT.json (the --json object).
     #[arg(short = 'o', long = "output", value_name = "OUT")]
     pub output: Option<PathBuf>,
-    /// How many times a root cell of the certificate may be split in four.
+    /// How many times a root cell of the certificate may be split (in four, or in two
+    /// across a metric's fine direction).
     #[arg(long, value_name = "D", default_value_t = orphanfree::certify::CertifyOptions::DEFAULT_MAX_DEPTH, value_parser = clap::value_parser!(u32).range(0..=orphanfree::certify::CertifyOptions::MAX_DEPTH as i64))]
     pub max_depth: u32,
     /// The most cells the certificate may examine (default: 1000 per site plus a

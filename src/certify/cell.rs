@@ -1,4 +1,5 @@
-//! The certificate's cells: closed boxes of the domain, refined into quarters.
+//! The certificate's cells: closed boxes of the domain, refined into quarters, or for the
+//! mesh models into halves across the side the metric makes longer.
 
 use crate::diagram::Diagram;
 use crate::metric::approx_entries;

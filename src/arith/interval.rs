@@ -131,6 +131,18 @@ impl Interval {
         Interval::new(self.lo.min(other.lo), self.hi.max(other.hi))
     }
 
+    /// The overlap of two enclosures of the same values, which encloses them too. True
+    /// enclosures always overlap; should NaN ends make the overlap empty, `self` is
+    /// kept (a NaN end alone is ignored: `f64::max` and `min` skip it).
+    pub fn intersection(&self, other: &Interval) -> Interval {
+        let (lo, hi) = (self.lo.max(other.lo), self.hi.min(other.hi));
+        if lo <= hi {
+            Interval { lo, hi }
+        } else {
+            *self
+        }
+    }
+
     /// [`Scalar::add`] when an end of the sum is not finite.
     #[cold]
     #[inline(never)]

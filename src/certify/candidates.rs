@@ -200,8 +200,7 @@ mod tests {
                 hi: [lo[0] + side, lo[1] + side],
                 depth: 0,
             };
-            let (c, h) = cell.centre();
-            let local = enc.local(&cell, c, h);
+            let local = enc.local(&cell);
             let all: Vec<usize> = (0..d.sites().len()).collect();
             let (kept, _) = enc.cell_candidates(&all, &cell, &local);
             let kept: HashSet<usize> = kept.iter().map(|k| k.site).collect();

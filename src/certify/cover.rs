@@ -26,7 +26,7 @@ impl Enclosures<'_> {
     /// cell is in `kept`, and any one of them bounds the minimum).
     pub fn cover_bound(&self, cell: &Cell, kept: &[usize]) -> f64 {
         let (c, h) = cell.centre();
-        let local = self.local(cell, c, h);
+        let local = self.local(cell);
         kept.iter()
             .map(|&s| self.distance_range(s, c, h, &local).hi())
             .fold(f64::INFINITY, f64::min)

@@ -1,8 +1,11 @@
 //! The certificate's enclosures for Du/Wang with a piecewise-linear metric.
 //!
 //! On a mesh triangle `T` the metric is affine, `Q(p) = Q(c) + δx Qx + δy Qy` with
-//! `p = c + δ`. Over a cell `C` the interval matrix `Q(c) ± |Qx| hx ± |Qy| hy` encloses
-//! `Q_T(p)` for every `p` in `C` (the affine extension of `T`'s field). The certificate
+//! `p = c + δ`, and exact algebra with `Q(c)`, `Qx`, `Qy` gives each polynomial on the
+//! whole cell under `T`'s affine extension. Where an interval tensor stands for the metric
+//! ([`LocalMetric::q`]) it encloses `Q_T(p)` for the points `p` of the cell inside `T`:
+//! the affine range over the cell's part inside `T`'s bounding box, intersected with the
+//! hull of `T`'s corner tensors. The certificate
 //! evaluates every quantity under each triangle that meets the cell and requires the
 //! conditions under all of them. Inside `T` that is exact, and on an edge the one-sided
 //! derivatives of both sides are covered (`docs/certificate.md`, sections 2 and 4).
@@ -31,6 +34,9 @@ fn add2(a: &[Interval; 2], b: &[Interval; 2]) -> [Interval; 2] {
 struct Element {
     corners: [[f64; 2]; 3],
     tensors: [[Interval; 3]; 3],
+    /// Entrywise, the hull of the three corner tensors: at a point of the triangle the
+    /// field is a convex combination of them, so it lies in the hull.
+    hull: [Interval; 3],
     dx: [Interval; 3],
     dy: [Interval; 3],
     lo: [f64; 2],
@@ -40,7 +46,10 @@ struct Element {
 /// The metric under one triangle over one cell.
 #[derive(Clone, Copy)]
 pub(crate) struct LocalMetric {
-    /// Encloses `Q_T(p)` for `p` in the cell.
+    /// Encloses `Q_T(p)` for `p` in the part of the cell inside `T`: every point of the
+    /// cell lies in some triangle meeting it, so the union over those encloses the
+    /// metric at every point of the cell. (The affine extension's range over the whole
+    /// cell, intersected with the hull of `T`'s corner tensors.)
     pub q: [Interval; 3],
     /// Encloses `Q_T(c)` at the cell's centre `c`.
     pub q0: [Interval; 3],
@@ -145,10 +154,12 @@ impl LinearModel {
                 };
                 let lo = [0, 1].map(|k| corners[0][k].min(corners[1][k]).min(corners[2][k]));
                 let hi = [0, 1].map(|k| corners[0][k].max(corners[1][k]).max(corners[2][k]));
+                let hull = [0, 1, 2].map(|k| tensors[0][k].union(&tensors[1][k]).union(&tensors[2][k]));
                 Element {
                     corners,
                     dx: combine(&gx),
                     dy: combine(&gy),
+                    hull,
                     tensors,
                     lo,
                     hi,
@@ -210,10 +221,9 @@ impl LinearModel {
         out
     }
 
-    /// The metric under each triangle meeting the cell `c ± h` (whose box is `[lo, hi]`).
-    pub fn local(&self, lo: [f64; 2], hi: [f64; 2], c: [f64; 2], h: [f64; 2]) -> Local {
+    /// The metric under each triangle meeting the cell `[lo, hi]`, around its centre `c`.
+    pub fn local(&self, lo: [f64; 2], hi: [f64; 2], c: [f64; 2]) -> Local {
         let lc = lift2::<Interval>(c);
-        let (hx, hy) = (Interval::symmetric(h[0]), Interval::symmetric(h[1]));
         let triangles = self
             .meeting(lo, hi)
             .into_iter()
@@ -229,7 +239,25 @@ impl LinearModel {
                         .add(&lambda[2].mul(&e.tensors[2][k]))
                         .div_positive(&den)
                 });
-                let q = [0, 1, 2].map(|k| q0[k].add(&e.dx[k].mul(&hx)).add(&e.dy[k].mul(&hy)));
+                // the part of the cell inside the triangle lies in the part of the cell
+                // inside the triangle's bounding box: the affine field over that box,
+                // whose extension over the whole cell can go far out of the triangle's
+                // range (even negative) when the cell is much larger than the triangle;
+                // the hull of the corners holds there too
+                let offset = |k: usize| {
+                    let (from, to) = (lo[k].max(e.lo[k]), hi[k].min(e.hi[k]));
+                    Interval::new(
+                        Interval::difference(from, c[k]).lo(),
+                        Interval::difference(to, c[k]).hi(),
+                    )
+                };
+                let (ox, oy) = (offset(0), offset(1));
+                let q = [0, 1, 2].map(|k| {
+                    q0[k]
+                        .add(&e.dx[k].mul(&ox))
+                        .add(&e.dy[k].mul(&oy))
+                        .intersection(&e.hull[k])
+                });
                 LocalMetric {
                     q,
                     q0,
@@ -279,4 +307,82 @@ pub(crate) fn gap_form(m: &LocalMetric, a: &[Interval; 2], b: &[Interval; 2], f:
         ],
         [qxf[0].double(), qxf[1].add(&qyf[0]), qyf[1].double()],
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::LinearModel;
+    use crate::arith::{Exact, Interval};
+    use crate::metric::{lift2, Location, Mesh, PiecewiseLinear, Tensor};
+    use crate::test_support::Lcg;
+    use rug::Rational;
+
+    fn contains(i: &Interval, x: &Rational) -> bool {
+        Rational::from_f64(i.lo()).is_some_and(|lo| lo <= *x) && Rational::from_f64(i.hi()).is_some_and(|hi| hi >= *x)
+    }
+
+    /// A field like a shock's: sizes 100 times finer along `x = 0.5`, growing quickly
+    /// away from it, with axes that turn, on a 6 x 6 grid mesh.
+    fn shock_like() -> PiecewiseLinear {
+        let mesh = Mesh::grid([0.0, 0.0], [1.0, 1.0], 6, 6).unwrap();
+        let tensors = mesh
+            .vertices()
+            .iter()
+            .map(|p| {
+                let across = 1e4 * (-30.0 * (p[0] - 0.5).abs()).exp() + 1.0;
+                let (s, c) = (2.0 * p[1]).sin_cos();
+                let (a, b) = (across, 1.0);
+                Tensor::new(a * c * c + b * s * s, (a - b) * c * s, a * s * s + b * c * c).unwrap()
+            })
+            .collect();
+        PiecewiseLinear::new(mesh, tensors).unwrap()
+    }
+
+    /// Each triangle's interval tensor over a cell encloses the exact metric at every
+    /// point of the cell inside that triangle (checked exactly at random points, on
+    /// cells from the whole domain down to 2^-8 of it), and on cells much larger than
+    /// the triangles it stays positive on the diagonal, where the affine extension over
+    /// the whole cell goes negative.
+    #[test]
+    fn a_triangles_tensor_over_a_cell_encloses_the_metric_where_the_triangle_is() {
+        let field = shock_like();
+        let model = LinearModel::new(&field, [0.0, 0.0], [1.0, 1.0]);
+        let mut rng = Lcg(5);
+        let mut checked = 0;
+        for round in 0..200 {
+            let side = 2f64.powi(-(round % 9));
+            let lo = [rng.next_unit() * (1.0 - side), rng.next_unit() * (1.0 - side)];
+            let hi = [lo[0] + side, lo[1] + side];
+            let c = [0.5 * lo[0] + 0.5 * hi[0], 0.5 * lo[1] + 0.5 * hi[1]];
+            let local = model.local(lo, hi, c);
+            let ids = model.meeting(lo, hi);
+            assert_eq!(ids.len(), local.triangles.len());
+            if side == 1.0 {
+                for l in &local.triangles {
+                    assert!(l.q[0].lo() > 0.0 && l.q[2].lo() > 0.0, "{:?}", l.q);
+                }
+            }
+            for _ in 0..20 {
+                let p = [lo[0] + side * rng.next_unit(), lo[1] + side * rng.next_unit()];
+                let holding = match field.mesh().locate(p) {
+                    Location::Triangle(t) => vec![t],
+                    Location::Edge(ts) | Location::Vertex(ts) => ts,
+                    Location::Outside => unreachable!("the mesh covers the square"),
+                };
+                for t in holding {
+                    let k = ids
+                        .binary_search(&t)
+                        .expect("a triangle holding a point of the cell meets it");
+                    let exact = field.at::<Exact>(t, &lift2::<Exact>(p));
+                    let den = exact.den.map_or(Rational::from(1), |d| d.0);
+                    for (entry, q) in exact.n.iter().zip(&local.triangles[k].q) {
+                        let value = Rational::from(&entry.0 / &den);
+                        assert!(contains(q, &value), "{q:?} misses {value} at {p:?} in triangle {t}");
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 10_000, "{checked}");
+    }
 }

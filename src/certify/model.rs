@@ -164,9 +164,9 @@ impl<'a> Enclosures<'a> {
     }
 
     /// The metric under each triangle meeting the cell (piecewise-linear models only).
-    pub fn local(&self, cell: &Cell, c: [f64; 2], h: [f64; 2]) -> Local {
+    pub fn local(&self, cell: &Cell) -> Local {
         match &self.model {
-            Model::Linear(m) | Model::Constant(m) => m.local(cell.lo, cell.hi, c, h),
+            Model::Linear(m) | Model::Constant(m) => m.local(cell.lo, cell.hi, cell.centre().0),
             _ => Local::none(),
         }
     }

@@ -467,7 +467,7 @@ mod tests {
                 depth: 0,
             };
             let (c, h) = cell.centre();
-            let local = enc.local(&cell, c, h);
+            let local = enc.local(&cell);
             let cands = enc.root_candidates(&cell, &local);
             let owners: HashSet<usize> = (0..25)
                 .flat_map(|k| {

@@ -222,7 +222,7 @@ impl Run<'_> {
             // depth limit bounds but which were not refined: the deepest refined level
             out.deepest = out.deepest.max(cell.depth.min(self.max_depth));
             let (c, h) = cell.centre();
-            let local = root_local.take().unwrap_or_else(|| self.enc.local(&cell, c, h));
+            let local = root_local.take().unwrap_or_else(|| self.enc.local(&cell));
             let plan = self.plan(&cell, &local);
             let (kept, u) = self.enc.cell_candidates(&cands, &cell, &local);
             if self.none_recorded(kept.iter().map(|k| k.site)) {
@@ -268,8 +268,7 @@ impl Run<'_> {
         {
             return None;
         }
-        let (c, h) = root.cell.centre();
-        let local = self.enc.local(&root.cell, c, h);
+        let local = self.enc.local(&root.cell);
         let candidates = match &root.candidates {
             Some(known) => known.clone(),
             None => self.enc.root_candidates(&root.cell, &local),

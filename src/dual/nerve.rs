@@ -160,8 +160,7 @@ fn evidence_in(
     scratch: &mut SiftScratch,
 ) -> Found {
     let mut found = Found::default();
-    let (centre, h) = cell.centre();
-    let local = (alive.len() >= 3).then(|| enc.local(cell, centre, h));
+    let local = (alive.len() >= 3).then(|| enc.local(cell));
     if alive.len() >= 3 {
         for (i, &a) in alive.iter().enumerate() {
             for (j, &b) in alive.iter().enumerate().skip(i + 1) {
@@ -222,8 +221,7 @@ fn edge_in(enc: &Enclosures<'_>, probe: &Probe<'_>, cell: &Cell, pair: [usize; 2
     if matches!(enc.model, Model::Constant(_)) {
         // the tensor jumps across element edges: only a cell that meets a single
         // (closed) triangle has one tensor at each of its points, and g continuous
-        let (c, h) = cell.centre();
-        if enc.local(cell, c, h).triangles.len() != 1 {
+        if enc.local(cell).triangles.len() != 1 {
             return None;
         }
     }
@@ -499,7 +497,7 @@ fn drop_excluded(
         enc,
         centre,
         h,
-        local: enc.local(cell, centre, h),
+        local: enc.local(cell),
         memo: Default::default(),
         distances: Default::default(),
     };

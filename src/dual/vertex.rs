@@ -70,9 +70,8 @@ fn linearize(enc: &Enclosures<'_>, t: [usize; 3], p: [f64; 2]) -> Option<([f64; 
     }
     // the affine field of the first triangle holding p, in plain f64
     let cell = Cell { lo: p, hi: p, depth: 0 };
-    let (c, h) = cell.centre();
-    let local = enc.local(&cell, c, h);
-    let m = Affine::of(local.triangles.first()?, c);
+    let local = enc.local(&cell);
+    let m = Affine::of(local.triangles.first()?, cell.centre().0);
     let ((f0, g0), (f1, g1)) = (m.gap(enc, t[0], t[1], p), m.gap(enc, t[0], t[2], p));
     Some(([f0, f1], [g0, g1]))
 }
@@ -272,7 +271,7 @@ pub(crate) fn alive_in(
     let local = match local {
         Some(l) => l,
         None => {
-            owned = enc.local(cell, c, h);
+            owned = enc.local(cell);
             &owned
         }
     };
@@ -350,7 +349,7 @@ pub(crate) fn prove_box(
         }
         let cell = Cell { lo, hi, depth: 0 };
         let (c, h) = cell.centre();
-        let local = enc.local(&cell, c, h);
+        let local = enc.local(&cell);
         if !continuous_on(enc, &local) {
             continue;
         }
@@ -451,8 +450,7 @@ pub(crate) fn exact_vertex(enc: &Enclosures<'_>, t: [usize; 3]) -> Option<Proven
     let lo = [round_down(&p[0]), round_down(&p[1])];
     let hi = [round_up(&p[0]), round_up(&p[1])];
     let cell = Cell { lo, hi, depth: 0 };
-    let (cc, h) = cell.centre();
-    let candidates = enc.root_candidates(&cell, &enc.local(&cell, cc, h));
+    let candidates = enc.root_candidates(&cell, &enc.local(&cell));
     let distances: Vec<(usize, Rational)> = candidates.iter().map(|&s| (s, exact_distance(enc, s, &p))).collect();
     let best = distances.iter().map(|(_, d)| d).min()?.clone();
     let mut sites: Vec<usize> = distances

@@ -758,10 +758,14 @@ pub fn triangle_meets_box(corners: &[[f64; 2]; 3], lo: [f64; 2], hi: [f64; 2]) -
     if !boxes_meet(tmin, tmax, lo, hi) {
         return false;
     }
-    let box_corners = [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]];
+    // every box corner is strictly right of the edge's line iff the one farthest to its
+    // left is: `orient(a, b, p) = (b - a)_x (p - a)_y - (b - a)_y (p - a)_x` is affine in
+    // `p`, so over the box it is largest at the corner picked by the signs of `(b - a)`,
+    // which plain comparisons of the corners give exactly
     (0..3).all(|k| {
         let (a, b) = (corners[k], corners[(k + 1) % 3]);
-        !box_corners.iter().all(|&p| side_of_line(a, b, p) == Side::Right)
+        let leftmost = [if b[1] > a[1] { lo[0] } else { hi[0] }, if b[0] > a[0] { hi[1] } else { lo[1] }];
+        side_of_line(a, b, leftmost) != Side::Right
     })
 }
 
@@ -806,6 +810,49 @@ pub fn proven_farther_on_segment(tensors: &TensorBox, v: [f64; 2], q: [f64; 2], 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// One orientation per edge decides what testing all four box corners decides, on
+    /// random triangles and boxes with few distinct coordinates (so that corners on an
+    /// edge's line, and boxes of zero width, are common) and with arbitrary ones.
+    #[test]
+    fn triangle_meets_box_equals_the_test_of_every_box_corner() {
+        let every_corner = |t: &[[f64; 2]; 3], lo: [f64; 2], hi: [f64; 2]| {
+            let tmin = [0, 1].map(|k| t[0][k].min(t[1][k]).min(t[2][k]));
+            let tmax = [0, 1].map(|k| t[0][k].max(t[1][k]).max(t[2][k]));
+            let box_corners = [lo, [hi[0], lo[1]], hi, [lo[0], hi[1]]];
+            boxes_meet(tmin, tmax, lo, hi)
+                && (0..3).all(|k| {
+                    let (a, b) = (t[k], t[(k + 1) % 3]);
+                    !box_corners.iter().all(|&p| side_of_line(a, b, p) == Side::Right)
+                })
+        };
+        let mut state = 11u64;
+        let (mut met, mut missed) = (0, 0);
+        for round in 0..20_000 {
+            let mut next = || {
+                let r = crate::test_support::lcg_next(&mut state);
+                if round % 2 == 0 {
+                    ((r >> 60) as f64) * 0.25
+                } else {
+                    (r >> 11) as f64 / (1u64 << 53) as f64 * 4.0
+                }
+            };
+            let mut t = [[next(), next()], [next(), next()], [next(), next()]];
+            if orientation(t[0], t[1], t[2]) == Sign::Negative {
+                t.swap(1, 2);
+            }
+            let (x, y) = ([next(), next()], [next(), next()]);
+            let (lo, hi) = ([x[0].min(x[1]), y[0].min(y[1])], [x[0].max(x[1]), y[0].max(y[1])]);
+            let meets = triangle_meets_box(&t, lo, hi);
+            assert_eq!(meets, every_corner(&t, lo, hi), "{t:?} [{lo:?}, {hi:?}]");
+            if meets {
+                met += 1;
+            } else {
+                missed += 1;
+            }
+        }
+        assert!(met > 2_000 && missed > 2_000, "{met} {missed}");
+    }
 
     #[test]
     fn side_of_line_names_the_three_cases_exactly() {

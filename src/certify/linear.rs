@@ -223,22 +223,18 @@ impl LinearModel {
 
     /// The metric under each triangle meeting the cell `[lo, hi]`, around its centre `c`.
     pub fn local(&self, lo: [f64; 2], hi: [f64; 2], c: [f64; 2]) -> Local {
-        let lc = lift2::<Interval>(c);
         let triangles = self
             .meeting(lo, hi)
             .into_iter()
             .map(|t| {
                 let e = &self.elements[t];
-                let [a, b, cc] = e.corners.map(lift2::<Interval>);
-                let den = orient(&a, &b, &cc);
-                let lambda = [orient(&lc, &b, &cc), orient(&a, &lc, &cc), orient(&a, &b, &lc)];
-                let q0 = [0, 1, 2].map(|k| {
-                    lambda[0]
-                        .mul(&e.tensors[0][k])
-                        .add(&lambda[1].mul(&e.tensors[1][k]))
-                        .add(&lambda[2].mul(&e.tensors[2][k]))
-                        .div_positive(&den)
-                });
+                // from the first corner along the field's gradient: Q(c) = Q(a) + Qx (c -
+                // a)_x + Qy (c - a)_y, exactly, with every term enclosed
+                let (ux, uy) = (
+                    Interval::difference(c[0], e.corners[0][0]),
+                    Interval::difference(c[1], e.corners[0][1]),
+                );
+                let q0 = [0, 1, 2].map(|k| e.tensors[0][k].add(&e.dx[k].mul(&ux)).add(&e.dy[k].mul(&uy)));
                 // the part of the cell inside the triangle lies in the part of the cell
                 // inside the triangle's bounding box: the affine field over that box,
                 // whose extension over the whole cell can go far out of the triangle's

@@ -764,7 +764,10 @@ pub fn triangle_meets_box(corners: &[[f64; 2]; 3], lo: [f64; 2], hi: [f64; 2]) -
     // which plain comparisons of the corners give exactly
     (0..3).all(|k| {
         let (a, b) = (corners[k], corners[(k + 1) % 3]);
-        let leftmost = [if b[1] > a[1] { lo[0] } else { hi[0] }, if b[0] > a[0] { hi[1] } else { lo[1] }];
+        let leftmost = [
+            if b[1] > a[1] { lo[0] } else { hi[0] },
+            if b[0] > a[0] { hi[1] } else { lo[1] },
+        ];
         side_of_line(a, b, leftmost) != Side::Right
     })
 }

@@ -461,6 +461,44 @@ fn mesher_vertices(name: &str, field: fields::SizeField, distance: Distance) -> 
     Diagram::new(distance, Domain::unit(), sites, fields::background(field)).unwrap()
 }
 
+/// The boundary layer turned a quarter (at `x = 0` instead of `y = 0`: sites and tensors
+/// transposed) is refuted in as few cells: cells are halved across either axis.
+#[test]
+fn a_boundary_layer_along_either_axis_is_refuted_in_few_cells_a_site() {
+    let d = mesher_vertices("layer", fields::layer, Distance::DuWang);
+    let MetricField::PiecewiseLinear(f) = d.metric() else {
+        unreachable!("the mesher bench's metrics are piecewise linear")
+    };
+    let mesh = orphanfree::metric::Mesh::grid([0.0, 0.0], [1.0, 1.0], 64, 64).unwrap();
+    let tensors = mesh
+        .vertices()
+        .iter()
+        .map(|p| {
+            // the vertex (p_y, p_x) of the same grid, transposed
+            let [a, b, c] = fields::layer([p[1], p[0]]).entries();
+            Tensor::new(c, b, a).unwrap()
+        })
+        .collect();
+    assert_eq!(f.mesh().vertices().len(), mesh.vertices().len());
+    let metric = MetricField::PiecewiseLinear(orphanfree::metric::PiecewiseLinear::new(mesh, tensors).unwrap());
+    let sites = d.sites().iter().map(|p| [p[1], p[0]]).collect();
+    let turned = Diagram::new(Distance::DuWang, Domain::unit(), sites, metric).unwrap();
+    for (name, d) in [("layer", &d), ("turned", &turned)] {
+        let c = certify(d, &CertifyOptions::default().cover_depth(0));
+        assert!(
+            matches!(c.verdict, Verdict::Orphans | Verdict::NotStarShaped),
+            "{name}: {:?}",
+            c.verdict
+        );
+        assert_evidence_verifies(d, &c);
+        assert!(
+            c.stats.cells_per_site < 6.0,
+            "{name}: {} cells a site",
+            c.stats.cells_per_site
+        );
+    }
+}
+
 /// A mesher's vertices around a shock and in a boundary layer (anisotropy 100) are not
 /// star-shaped under Du/Wang. The answer must cost about what a positive one does: once a
 /// witness settles the verdict, the rest of the domain is not refined for more suspects,

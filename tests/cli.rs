@@ -574,6 +574,33 @@ fn certify_without_the_orphan_search_reports_the_witnesses_alone() {
     assert!(text.stdout.contains("verdict: not_star_shaped"), "{}", text.stdout);
 }
 
+/// `--orphan-cells` bounds the orphan search: a search cut short proves nothing, the
+/// verdict stays not star-shaped, and the budget is not reported exhausted.
+#[test]
+fn certify_with_a_small_orphan_allowance_stops_at_the_witnesses() {
+    let (_, first) = certify_json(&example("crossing_ls.json"), &["--no-orphan-search"]);
+    let (code, v) = certify_json(&example("crossing_ls.json"), &["--orphan-cells", "1000"]);
+    assert_eq!(code, 1);
+    assert_eq!(v["verdict"], "not_star_shaped");
+    assert!(v["stats"]["exhausted"].is_null(), "{v}");
+    let first_cells = first["stats"]["cells"].as_u64().unwrap();
+    let cells = v["stats"]["cells"].as_u64().unwrap();
+    assert!(
+        cells > first_cells && cells <= first_cells + 1000,
+        "{first_cells} then {cells}"
+    );
+    let (_, full) = certify_json(&example("crossing_ls.json"), &[]);
+    assert_eq!(full["verdict"], "orphans");
+    let both = run(&[
+        "certify",
+        "examples/crossing_ls.json",
+        "--no-orphan-search",
+        "--orphan-cells",
+        "5",
+    ]);
+    assert_eq!(both.code, 2);
+}
+
 #[test]
 fn certify_refutes_the_piecewise_constant_jump_and_rejects_bad_depths() {
     let (code, v) = certify_json(&example("pc_jump_dw.json"), &[]);

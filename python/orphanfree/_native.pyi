@@ -206,6 +206,7 @@ def certify(
     max_cells: Optional[int] = None,
     time_limit: Optional[float] = None,
     orphan_search: bool = True,
+    orphan_cells: Optional[int] = None,
 ) -> Certificate: ...
 def walk(diagram: Diagram, samples: Optional[_ArrayLike] = None, *, grid: int = 64, seed: int = 1) -> WalkResult: ...
 

@@ -401,13 +401,15 @@ pub fn options(
 ///   interrupted with Ctrl-C, so use it for an interactive bound);
 /// - ``orphan_search``: after a witness, look for orphans (default ``True``); with
 ///   ``False`` a negative verdict is always ``"not_star_shaped"``, at about the cost of a
-///   positive one.
+///   positive one;
+/// - ``orphan_cells``: the most cells the orphan search may examine (default twice the
+///   first pass's plus 25,000; a search cut short leaves ``"not_star_shaped"``).
 ///
 /// When a limit is reached the cells not examined are undecided, witnesses found so far
 /// stand, and ``stats["exhausted"]`` says which limit. Runs on every core with the GIL
 /// released.
 #[pyfunction]
-#[pyo3(signature = (diagram, *, max_depth = 10, cover_depth = 6, max_cells = None, time_limit = None, orphan_search = true))]
+#[pyo3(signature = (diagram, *, max_depth = 10, cover_depth = 6, max_cells = None, time_limit = None, orphan_search = true, orphan_cells = None))]
 pub fn certify(
     py: Python<'_>,
     diagram: &Bound<'_, Diagram>,
@@ -416,8 +418,12 @@ pub fn certify(
     max_cells: Option<u64>,
     time_limit: Option<f64>,
     orphan_search: bool,
+    orphan_cells: Option<u64>,
 ) -> PyResult<Certificate> {
-    let options = options(max_depth, cover_depth, max_cells, time_limit)?.orphan_search(orphan_search);
+    let mut options = options(max_depth, cover_depth, max_cells, time_limit)?.orphan_search(orphan_search);
+    if let Some(n) = orphan_cells {
+        options = options.orphan_cells(n);
+    }
     let d = &diagram.get().inner;
     let (result, seconds) = py.detach(|| {
         let start = Instant::now();

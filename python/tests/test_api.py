@@ -42,6 +42,8 @@ def test_certify_without_the_orphan_search_stops_at_the_witness():
     assert full.verdict == "orphans" and len(full.orphans) > 0
     assert quick.verdict == "not_star_shaped" and len(quick.orphans) == 0
     assert len(quick.witnesses) > 0
+    bounded = of.certify(d, orphan_cells=1000)
+    assert bounded.verdict == "not_star_shaped" and bounded.stats["exhausted"] is None
 
 
 def test_theorem_on_a_uniform_net():

@@ -60,6 +60,30 @@ impl Budget {
         }
     }
 
+    /// A budget for one phase of the run: at most `cells` of the cells left, and the
+    /// same deadline. What the phase spends is charged back with [`Budget::charge`].
+    pub fn part(&self, cells: u64) -> Budget {
+        Budget {
+            left: AtomicU64::new(cells.min(self.left())),
+            deadline: self.deadline,
+            state: AtomicU8::new(NOT_EXHAUSTED),
+        }
+    }
+
+    /// Charges what `part` (made by [`Budget::part`] with `cells`) spent. Its time limit
+    /// is the run's, and so is its cell limit when it was all the run had left; a part
+    /// stopped by its own, smaller allowance leaves the run's budget unexhausted.
+    pub fn charge(&self, part: &Budget, cells: u64) {
+        let given = cells.min(self.left());
+        self.spend(given - part.left());
+        match part.exhausted() {
+            Some(Exhausted::Time) => self.exhaust(Exhausted::Time),
+            // the part had all the run had left, and spent it
+            Some(Exhausted::Cells) if self.left() == 0 => self.exhaust(Exhausted::Cells),
+            _ => {}
+        }
+    }
+
     /// The cells left.
     pub fn left(&self) -> u64 {
         self.left.load(Ordering::Relaxed)
@@ -118,6 +142,30 @@ mod tests {
         b.exhaust(Exhausted::Time);
         assert_eq!(b.exhausted(), Some(Exhausted::Cells));
         assert!(!b.out_of_time());
+    }
+
+    /// A part stopped by its own allowance leaves the run unexhausted; one that had all
+    /// the run had left and spent it exhausts the run; what it spent is charged.
+    #[test]
+    fn a_part_is_charged_and_exhausts_the_run_only_when_it_had_all_of_it() {
+        let run = Budget::new(10, None);
+        let part = run.part(4);
+        assert_eq!(part.left(), 4);
+        part.spend(4);
+        part.exhaust(Exhausted::Cells);
+        run.charge(&part, 4);
+        assert_eq!((run.left(), run.exhausted()), (6, None));
+        let part = run.part(100);
+        assert_eq!(part.left(), 6);
+        part.spend(6);
+        part.exhaust(Exhausted::Cells);
+        run.charge(&part, 100);
+        assert_eq!((run.left(), run.exhausted()), (0, Some(Exhausted::Cells)));
+        let timed = Budget::new(10, Some(Duration::ZERO));
+        let part = timed.part(5);
+        assert!(part.out_of_time());
+        timed.charge(&part, 5);
+        assert_eq!((timed.left(), timed.exhausted()), (10, Some(Exhausted::Time)));
     }
 
     #[test]

@@ -230,7 +230,13 @@ pub(crate) fn certify_work<'a>(
         certificate.stats.eps_upper = run.enc.refine_cover(cover, run.cover_depth).sqrt().next_up();
     }
     if options.orphan_search && !suspects.is_empty() && run.budget.exhausted().is_none() {
+        // the search has an allowance of its own within what the budget leaves
+        let allowance = options.orphan_cells_for(certificate.stats.cells);
+        let part = run.budget.part(allowance);
+        let whole = std::mem::replace(&mut run.budget, part);
         find_orphans(&mut run, &roots, &suspects, &mut certificate);
+        let part = std::mem::replace(&mut run.budget, whole);
+        run.budget.charge(&part, allowance);
     }
     certificate.stats.cells_per_site = certificate.stats.cells as f64 / diagram.sites().len().max(1) as f64;
     certificate.stats.exhausted = run.budget.exhausted();

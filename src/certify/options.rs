@@ -16,6 +16,7 @@ pub struct CertifyOptions<'a> {
     max_cells: Option<u64>,
     pub(super) time_limit: Option<Duration>,
     pub(super) orphan_search: bool,
+    orphan_cells: Option<u64>,
     progress: Option<Progress<'a>>,
 }
 
@@ -33,6 +34,7 @@ impl Default for CertifyOptions<'_> {
             max_cells: None,
             time_limit: None,
             orphan_search: true,
+            orphan_cells: None,
             progress: None,
         }
     }
@@ -46,6 +48,7 @@ impl std::fmt::Debug for CertifyOptions<'_> {
             .field("max_cells", &self.max_cells)
             .field("time_limit", &self.time_limit)
             .field("orphan_search", &self.orphan_search)
+            .field("orphan_cells", &self.orphan_cells)
             .field("progress", &self.progress.as_ref().map(|_| "Fn(done, total)"))
             .finish()
     }
@@ -61,12 +64,14 @@ impl PartialEq for CertifyOptions<'_> {
             self.max_cells,
             self.time_limit,
             self.orphan_search,
+            self.orphan_cells,
         ) == (
             other.max_depth,
             other.cover_depth,
             other.max_cells,
             other.time_limit,
             other.orphan_search,
+            other.orphan_cells,
         )
     }
 }
@@ -156,6 +161,38 @@ impl<'a> CertifyOptions<'a> {
     pub fn orphan_search(mut self, search: bool) -> Self {
         self.orphan_search = search;
         self
+    }
+
+    /// The orphan search's default allowance per cell of the first pass.
+    pub const DEFAULT_ORPHAN_CELLS_PER_CELL: u64 = 2;
+
+    /// The fixed part of the orphan search's default allowance.
+    pub const DEFAULT_ORPHAN_CELLS_BASE: u64 = 25_000;
+
+    /// The most cells the orphan search may examine (default:
+    /// [`DEFAULT_ORPHAN_CELLS_PER_CELL`](Self::DEFAULT_ORPHAN_CELLS_PER_CELL) times the
+    /// first pass's cells plus
+    /// [`DEFAULT_ORPHAN_CELLS_BASE`](Self::DEFAULT_ORPHAN_CELLS_BASE), and never more
+    /// than the cell budget leaves). Proving a region disconnected means refining all
+    /// of it finely enough to separate its pieces, which under a metric that changes
+    /// quickly can take hundreds of cells a site; the default keeps a negative answer
+    /// within about three times the first pass's cells (plus a fixed part, so that small
+    /// diagrams get a full search). A search cut short by it proves nothing, and the
+    /// verdict stays [`Verdict::NotStarShaped`](super::Verdict::NotStarShaped); the
+    /// cell budget is not reported exhausted, since nothing is left unproven. `u64::MAX`
+    /// for no limit but the budget's.
+    pub fn orphan_cells(mut self, cells: u64) -> Self {
+        self.orphan_cells = Some(cells);
+        self
+    }
+
+    /// The orphan search's allowance after a first pass of `first_pass` cells.
+    pub(super) fn orphan_cells_for(&self, first_pass: u64) -> u64 {
+        self.orphan_cells.unwrap_or_else(|| {
+            first_pass
+                .saturating_mul(Self::DEFAULT_ORPHAN_CELLS_PER_CELL)
+                .saturating_add(Self::DEFAULT_ORPHAN_CELLS_BASE)
+        })
     }
 
     /// Calls `progress(done, total)` as root cells finish (default: no callback): `total`

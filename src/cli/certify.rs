@@ -36,6 +36,10 @@ pub struct CertifyArgs {
     /// one.
     #[arg(long)]
     pub no_orphan_search: bool,
+    /// The most cells the orphan search may examine (default: twice the first pass's
+    /// plus 25,000); a search cut short leaves the verdict not_star_shaped.
+    #[arg(long, value_name = "N", conflicts_with = "no_orphan_search")]
+    pub orphan_cells: Option<u64>,
     /// The most cells to examine before stopping with what is proven so far (default:
     /// 1000 per site plus a million).
     #[arg(long, value_name = "N")]
@@ -106,9 +110,12 @@ pub fn options<'a>(
 fn certify_with_bar(diagram: &Diagram, args: &CertifyArgs) -> (Certificate, f64) {
     let progress = std::sync::Mutex::new(super::Progress::on_terminal_if(!args.json));
     let start = Instant::now();
-    let options = options(args.max_depth, args.max_cells, args.time_limit)
+    let mut options = options(args.max_depth, args.max_cells, args.time_limit)
         .cover_depth(args.cover_depth)
         .orphan_search(!args.no_orphan_search);
+    if let Some(n) = args.orphan_cells {
+        options = options.orphan_cells(n);
+    }
     let options = options.progress(|done, total| {
         if let Ok(mut p) = progress.lock() {
             p.count("certifying: root cells", done as u64, Some(total as u64));

@@ -226,7 +226,10 @@ pub(crate) fn certify_work<'a>(
     let suspects: HashSet<usize> = partials.iter().flat_map(|p| p.suspects.iter().copied()).collect();
     let cover: Vec<CoverCell> = partials.iter_mut().flat_map(|p| std::mem::take(&mut p.cover)).collect();
     let mut certificate = assemble(partials, diagram.sites().len(), options.max_depth);
-    if run.cover_depth > 0 && run.budget.exhausted().is_none() && !cover.is_empty() {
+    // the cover bound is tightened for the nets it serves, whose regions are proven
+    // star-shaped; a negative verdict keeps the first pass's bound, still rigorous
+    let negative = !certificate.witnesses.is_empty();
+    if run.cover_depth > 0 && !negative && run.budget.exhausted().is_none() && !cover.is_empty() {
         certificate.stats.eps_upper = run.enc.refine_cover(cover, run.cover_depth).sqrt().next_up();
     }
     if options.orphan_search && !suspects.is_empty() && run.budget.exhausted().is_none() {

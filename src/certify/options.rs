@@ -106,7 +106,10 @@ impl<'a> CertifyOptions<'a> {
     /// The result is the bound that splitting every
     /// final cell that many times would give, but only the cells that hold the maximum
     /// are split (branch and bound), so each level costs little; it typically halves the
-    /// bound's excess.
+    /// bound's excess. Only a verdict without witnesses (certified or undecided) is
+    /// refined so: a negative one keeps the first pass's bound, still rigorous, since a
+    /// cover radius serves nets whose regions are star-shaped, and under a metric that
+    /// changes quickly the refinement can cost several times the first pass.
     pub fn cover_depth(mut self, depth: u32) -> Self {
         self.cover_depth = depth;
         self

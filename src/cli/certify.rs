@@ -28,7 +28,8 @@ pub struct CertifyArgs {
     #[arg(long, value_name = "D", default_value_t = CertifyOptions::DEFAULT_MAX_DEPTH, value_parser = clap::value_parser!(u32).range(0..=orphanfree::certify::CertifyOptions::MAX_DEPTH as i64))]
     pub max_depth: u32,
     /// Extra refinement of the final cells, only to tighten the cover-radius bound
-    /// `eps_upper` (each level costs about 4x their enclosures).
+    /// `eps_upper` (each level costs about 4x their enclosures; not done for a verdict
+    /// with witnesses).
     #[arg(long, value_name = "K", default_value_t = CertifyOptions::DEFAULT_COVER_DEPTH, value_parser = clap::value_parser!(u32).range(0..=8))]
     pub cover_depth: u32,
     /// Stop at the proof that a region is not star-shaped, without looking for orphans:

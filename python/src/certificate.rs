@@ -410,6 +410,8 @@ pub fn options(
 /// released.
 #[pyfunction]
 #[pyo3(signature = (diagram, *, max_depth = 10, cover_depth = 6, max_cells = None, time_limit = None, orphan_search = true, orphan_cells = None))]
+// a Python keyword per option, as the command line has a flag per option
+#[allow(clippy::too_many_arguments)]
 pub fn certify(
     py: Python<'_>,
     diagram: &Bound<'_, Diagram>,

@@ -16,7 +16,7 @@
 //! `orphan_search(false)`: the negative verdict is then the first pass's, with its
 //! witnesses.
 
-use orphanfree::certify::{certify, Certificate, CertifyOptions};
+use orphanfree::certify::{certify, Certificate, CertifyOptions, Verdict};
 use orphanfree::io::medit::read_mesh;
 use orphanfree::net::{NetBuilder, StopAt};
 use orphanfree::{Diagram, Distance, Domain};
@@ -120,7 +120,7 @@ fn certified_net(
         let dn = Diagram::new(distance, Domain::unit(), net.sites, metric.clone()).unwrap();
         let (cn, net_seconds) = best_of_three(&dn, options);
         eprintln!("  net of {n} sites: {} in {net_seconds:.3} s", cn.verdict.as_str());
-        if cn.verdict.as_str() == "certified" {
+        if cn.verdict == Verdict::Certified {
             let micros = 1e6 * net_seconds / n as f64;
             println!("{row} {net_seconds:.3} (certified, {n} sites) | {micros:.0} | |");
             return;

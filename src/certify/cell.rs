@@ -28,8 +28,14 @@ impl Cell {
     /// inside in both coordinates). Refinement goes no deeper than this, whatever the
     /// depth limit.
     pub fn splittable(&self) -> bool {
+        self.halvable() == [true, true]
+    }
+
+    /// Per side, whether `f64` can halve it: the centre lies strictly inside in that
+    /// coordinate.
+    fn halvable(&self) -> [bool; 2] {
         let (c, _) = self.centre();
-        (0..2).all(|k| self.lo[k] < c[k] && c[k] < self.hi[k])
+        [0, 1].map(|k| self.lo[k] < c[k] && c[k] < self.hi[k])
     }
 
     /// Which of its sides `f64` can halve (the centre lies strictly inside in that
@@ -37,8 +43,7 @@ impl Cell {
     /// asked for that cannot be halved is left whole, and when neither asked for can be,
     /// the other one is halved.
     pub fn plan(&self, halve: Halve) -> Option<Halve> {
-        let (c, _) = self.centre();
-        let can = [0, 1].map(|k| self.lo[k] < c[k] && c[k] < self.hi[k]);
+        let can = self.halvable();
         let wants = match halve {
             Halve::Both => [true, true],
             Halve::X => [true, false],

@@ -177,11 +177,12 @@ impl Run<'_> {
             && plan.is_some()
     }
 
-    /// How `cell` is split, if `f64` can split it: for the mesh models, along the side
-    /// that is longer in the metric over it ([`halve_for`]), else in quarters.
-    fn plan(&self, cell: &Cell, local: &Local) -> Option<Halve> {
+    /// How `cell` (of half-widths `h`) is split, if `f64` can split it: for the mesh
+    /// models, along the side that is longer in the metric over it ([`halve_for`]), else
+    /// in quarters.
+    fn plan(&self, cell: &Cell, h: [f64; 2], local: &Local) -> Option<Halve> {
         let halve = match (&self.enc.model, &local.union) {
-            (Model::Linear(_) | Model::Constant(_), Some(u)) => halve_for(cell.centre().1, [u.q[0].hi(), u.q[2].hi()]),
+            (Model::Linear(_) | Model::Constant(_), Some(u)) => halve_for(h, [u.q[0].hi(), u.q[2].hi()]),
             _ => Halve::Both,
         };
         cell.plan(halve)
@@ -223,7 +224,7 @@ impl Run<'_> {
             out.deepest = out.deepest.max(cell.depth.min(self.max_depth));
             let (c, h) = cell.centre();
             let local = root_local.take().unwrap_or_else(|| self.enc.local(&cell));
-            let plan = self.plan(&cell, &local);
+            let plan = self.plan(&cell, h, &local);
             let (kept, u) = self.enc.cell_candidates(&cands, &cell, &local);
             if self.none_recorded(kept.iter().map(|k| k.site)) {
                 // second pass: no recorded site can be nearest here, so nothing here

@@ -24,7 +24,7 @@
 use crate::certify::MAX_DEPTH;
 use crate::diagram::{build_metric, DiagramSpec, MetricSpec, Resolved};
 use crate::exact::{area2, in_triangle, orient_f, overlap_from_shared_end, rpoint, segments_meet, InTriangle, RPoint};
-use crate::regions::distances;
+use crate::regions::Oracle;
 use arbitrary::Arbitrary;
 use orphanfree::certify::CertifyOptions;
 use orphanfree::dual::embed::EmbeddingEvidence;
@@ -184,6 +184,7 @@ fn sides(t: &[usize; 3]) -> [[usize; 2]; 3] {
 /// share); box vertices: boxes in the domain.
 fn check_vertices(d: &Diagram, du: &Dual) {
     let (lo, hi) = (rpoint(d.domain().min()), rpoint(d.domain().max()));
+    let oracle = Oracle::new(d);
     for v in &du.vertices {
         let [b0, b1] = v.bounds;
         assert!(b0[0] <= b1[0] && b0[1] <= b1[1], "a vertex box {:?}", v.bounds);
@@ -203,7 +204,7 @@ fn check_vertices(d: &Diagram, du: &Dual) {
             "the exact vertex lies in its box"
         );
         if d.distance() == Distance::LabelleShewchuk || matches!(d.metric(), MetricField::Uniform(_)) {
-            let views = distances(d, p);
+            let views = oracle.distances(p);
             let (_, ds) = &views[0];
             let min = ds.iter().min().expect("sites");
             let nearest: Vec<usize> = (0..ds.len()).filter(|&s| ds[s] == *min).collect();
@@ -220,9 +221,10 @@ fn check_vertices(d: &Diagram, du: &Dual) {
 /// oracle of [`crate::regions`]). (That no other site is nearest on the segment rests on
 /// the certificate's enclosures and is not re-checked.)
 fn check_edge_proofs(d: &Diagram, du: &Dual) {
-    let sign = |p: [f64; 2], [a, b]: [usize; 2]| {
-        let views = distances(d, &rpoint(p));
-        let signs: BTreeSet<Ordering> = views.iter().map(|(_, ds)| ds[a].cmp(&ds[b])).collect();
+    let oracle = Oracle::new(d);
+    let sign = |p: [f64; 2], pair: [usize; 2]| {
+        let views = oracle.distances_of(&rpoint(p), &pair);
+        let signs: BTreeSet<Ordering> = views.iter().map(|(_, ds)| ds[0].cmp(&ds[1])).collect();
         assert_eq!(
             signs.len(),
             1,

@@ -37,10 +37,23 @@ pub struct View {
     pub tensor: RTensor,
 }
 
+/// Whether the rational `p` lies in the closed bounding box of the `f64` points `c`
+/// (compared exactly, before any corner is made a rational).
+fn in_box(c: &[[f64; 2]; 3], p: &RPoint) -> bool {
+    (0..2).all(|k| {
+        let lo = c.iter().map(|q| q[k]).fold(f64::INFINITY, f64::min);
+        let hi = c.iter().map(|q| q[k]).fold(f64::NEG_INFINITY, f64::max);
+        p[k] >= lo && p[k] <= hi
+    })
+}
+
 /// The closed mesh triangles holding `p`, in increasing order.
 fn holding(mesh: &orphanfree::Mesh, p: &RPoint) -> Vec<usize> {
     (0..mesh.num_triangles())
-        .filter(|&t| in_triangle(&mesh.triangle_corners(t).map(rpoint), p) != InTriangle::Outside)
+        .filter(|&t| {
+            let c = mesh.triangle_corners(t);
+            in_box(&c, p) && in_triangle(&c.map(rpoint), p) != InTriangle::Outside
+        })
         .collect()
 }
 
@@ -110,22 +123,60 @@ pub fn quadratic(m: &RTensor, s: &RPoint, p: &RPoint) -> Rational {
     (&m[0] * x.square()) + (&m[1] * xy) * 2u32 + (&m[2] * y.square())
 }
 
+/// A diagram as the oracle reads it: its sites as rationals and, under
+/// Labelle/Shewchuk, each site's tensor, found once (a check that evaluates many points
+/// of one diagram would otherwise locate every site in the mesh at each point).
+pub struct Oracle<'a> {
+    d: &'a Diagram,
+    sites: Vec<RPoint>,
+    /// Per site under Labelle/Shewchuk; empty under Du/Wang.
+    site_tensors: Vec<RTensor>,
+}
+
+impl<'a> Oracle<'a> {
+    /// The oracle of `d`.
+    pub fn new(d: &'a Diagram) -> Self {
+        let sites = d.sites().iter().map(|&s| rpoint(s)).collect();
+        let site_tensors = match d.distance() {
+            Distance::LabelleShewchuk => (0..d.sites().len()).map(|s| site_tensor(d, s)).collect(),
+            Distance::DuWang => Vec::new(),
+        };
+        Oracle { d, sites, site_tensors }
+    }
+
+    /// The distances of the sites `which` to `p` under each view, in that order
+    /// (Labelle/Shewchuk: one view, each site under its own tensor). Empty when no
+    /// tensor applies at `p`.
+    pub fn distances_of(&self, p: &RPoint, which: &[usize]) -> Vec<(Option<usize>, Vec<Rational>)> {
+        match self.d.distance() {
+            Distance::LabelleShewchuk => {
+                let ds = which
+                    .iter()
+                    .map(|&s| quadratic(&self.site_tensors[s], &self.sites[s], p))
+                    .collect();
+                vec![(None, ds)]
+            }
+            Distance::DuWang => views_at(self.d, p)
+                .into_iter()
+                .map(|v| {
+                    let ds = which.iter().map(|&s| quadratic(&v.tensor, &self.sites[s], p)).collect();
+                    (v.triangle, ds)
+                })
+                .collect(),
+        }
+    }
+
+    /// The distances of every site to `p` under each view.
+    pub fn distances(&self, p: &RPoint) -> Vec<(Option<usize>, Vec<Rational>)> {
+        let all: Vec<usize> = (0..self.sites.len()).collect();
+        self.distances_of(p, &all)
+    }
+}
+
 /// The distances of every site to `p` under each view (Labelle/Shewchuk: one view, each
 /// site under its own tensor). Empty when no tensor applies at `p`.
 pub fn distances(d: &Diagram, p: &RPoint) -> Vec<(Option<usize>, Vec<Rational>)> {
-    let sites: Vec<RPoint> = d.sites().iter().map(|&s| rpoint(s)).collect();
-    match d.distance() {
-        Distance::LabelleShewchuk => {
-            let ds = (0..sites.len())
-                .map(|s| quadratic(&site_tensor(d, s), &sites[s], p))
-                .collect();
-            vec![(None, ds)]
-        }
-        Distance::DuWang => views_at(d, p)
-            .into_iter()
-            .map(|v| (v.triangle, sites.iter().map(|s| quadratic(&v.tensor, s, p)).collect()))
-            .collect(),
-    }
+    Oracle::new(d).distances(p)
 }
 
 /// Whether `q` is a valid query point: finite, in the closed domain and, with a mesh, in

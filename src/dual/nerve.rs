@@ -501,14 +501,18 @@ fn drop_excluded(
         memo: Default::default(),
         distances: Default::default(),
     };
-    let mut excluded_pairs: Vec<Vec<usize>> = Vec::new();
-    // pairs first: a triple with an excluded pair needs no test of its own
+    let mut excluded_pairs: HashSet<[usize; 2]> = HashSet::new();
+    // pairs first: a triple with an excluded pair needs no test of its own (the sets
+    // are sorted, so are their pairs)
     open.sort_by_key(|s| s.len());
     open.retain(|set| {
-        let pair_gone = set.len() == 3 && excluded_pairs.iter().any(|p| p.iter().all(|s| set.contains(s)));
+        let pair_gone = match **set {
+            [a, b, c] => [[a, b], [a, c], [b, c]].iter().any(|p| excluded_pairs.contains(p)),
+            _ => false,
+        };
         let gone = pair_gone || exclusions.excluded(set, alive, scratch);
-        if gone && set.len() == 2 {
-            excluded_pairs.push(set.clone());
+        if let ([a, b], true) = (set.as_slice(), gone) {
+            excluded_pairs.insert([*a, *b]);
         }
         !gone
     });
@@ -526,7 +530,10 @@ fn sub_cell_evidence(
     local_known: &mut Known,
     scratch: &mut SiftScratch,
 ) -> Found {
-    let wanted = |s: &[usize]| open.iter().any(|o| o == s);
+    // evidence_in asks about every triple of `alive`: look the sets up sorted
+    let mut sorted: Vec<&[usize]> = open.iter().map(Vec::as_slice).collect();
+    sorted.sort_unstable();
+    let wanted = |s: &[usize]| sorted.binary_search(&s).is_ok();
     let found = evidence_in(enc, probe, cell, alive, &wanted, scratch);
     for v in &found.vertices {
         local_known.add_vertex(&v.sites);

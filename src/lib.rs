@@ -143,6 +143,9 @@ mod scaling;
 mod site_grid;
 #[cfg(test)]
 mod test_support;
+// the bench data's size fields name this crate as their users do (test_support::fields)
+#[cfg(all(test, feature = "io"))]
+extern crate self as orphanfree;
 mod walk;
 
 pub mod internals {

@@ -4,6 +4,22 @@
 
 use crate::metric::Tensor;
 
+/// The size fields of the mesher bench (shock, boundary layer, graded) and their
+/// piecewise-linear background metric.
+#[cfg(feature = "io")]
+#[path = "../benches/data/fields.rs"]
+#[allow(dead_code)]
+pub(crate) mod fields;
+
+/// The vertices of an MMG2D mesh of `benches/data` (`shock`, `layer`, `graded`) under
+/// the metric it was adapted to.
+#[cfg(feature = "io")]
+pub(crate) fn mesher_vertices(name: &str, field: fields::SizeField, distance: crate::Distance) -> crate::Diagram {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("benches/data/{name}_mmg.mesh"));
+    let sites = crate::io::medit::read_mesh(path).unwrap().vertices().to_vec();
+    crate::Diagram::new(distance, crate::Domain::unit(), sites, fields::background(field)).unwrap()
+}
+
 /// Advances `state` by one step of the generator and returns it.
 pub(crate) fn lcg_next(state: &mut u64) -> u64 {
     *state = state

@@ -45,7 +45,7 @@ use super::cover::CoverCell;
 use super::jumps::check_boundaries;
 use super::model::Enclosures;
 use super::options::CertifyOptions;
-use super::orphans::{orphans_of, Leaf, Orphan};
+use super::orphans::{meet, orphans_of, Bounds, Leaf, Orphan};
 use super::probe::Probe;
 use super::refine::{Partial, Root, Run};
 use crate::diagram::{Diagram, Distance};
@@ -280,6 +280,9 @@ fn find_orphans(run: &mut Run<'_>, roots: &[Root], suspects: &HashSet<usize>, ce
         .filter(|s| suspects.contains(s))
         .collect();
     let others: HashSet<usize> = suspects.difference(&witnessed).copied().collect();
+    if search_windows(run, roots, certificate) {
+        return;
+    }
     let mut groups: Vec<Group> = [witnessed, others]
         .into_iter()
         .filter(|g| !g.is_empty())
@@ -287,6 +290,7 @@ fn find_orphans(run: &mut Run<'_>, roots: &[Root], suspects: &HashSet<usize>, ce
             sites,
             leaves: Vec::new(),
             roots: roots.to_vec(),
+            fence: Vec::new(),
         })
         .collect();
     let max_depth = run.max_depth;
@@ -317,14 +321,134 @@ fn find_orphans(run: &mut Run<'_>, roots: &[Root], suspects: &HashSet<usize>, ce
     }
 }
 
+/// The most witnesses whose windows are searched ([`windows`]).
+const WINDOWS: usize = 8;
+
+/// The windows may examine this many times the first pass's cells, out of the orphan
+/// search's allowance ([`search_windows`]).
+const WINDOW_CELLS_PER_CELL: u64 = 2;
+
+/// Before the groups: each witness's site searched alone in a window around the
+/// witness's point ([`windows`]), at the first depth, within [`WINDOW_CELLS_PER_CELL`]
+/// times the first pass's cells taken from the search's allowance (windows that miss
+/// the pieces cost at most that). Returns whether an orphan was proven; the verdict is
+/// then `Orphans`, with the orphans of the first window that separates one.
+fn search_windows(run: &mut Run<'_>, roots: &[Root], certificate: &mut Certificate) -> bool {
+    let allowance = certificate.stats.cells.saturating_mul(WINDOW_CELLS_PER_CELL);
+    let part = run.budget.part(allowance);
+    let whole = std::mem::replace(&mut run.budget, part);
+    let max_depth = run.max_depth;
+    run.max_depth = max_depth.min(ORPHAN_DEPTH_STEP);
+    let mut found = None;
+    for mut window in windows(&run.probe, roots, &certificate.witnesses) {
+        match window.search(run, certificate) {
+            Search::Found(orphans) => {
+                found = Some(orphans);
+                break;
+            }
+            // the windows' allowance is spent
+            Search::CutShort => break,
+            Search::Deeper | Search::Done => {}
+        }
+    }
+    run.max_depth = max_depth;
+    let part = std::mem::replace(&mut run.budget, whole);
+    run.budget.charge(&part, allowance);
+    match found {
+        Some(orphans) => {
+            certificate.orphans = orphans;
+            certificate.verdict = Verdict::Orphans;
+            true
+        }
+        None => false,
+    }
+}
+
+/// One group per witness (the first [`WINDOWS`], one per site and window): its site `v`
+/// alone, searched in a window of root cells around the witness's point `q` (see
+/// [`window`]: for the square centred at `q` that reaches `v`), fenced by the roots
+/// outside the window that touch it.
+///
+/// The witness's point lies in `R_v` past a point that is not, and is often in a
+/// cut-off piece: the window separates such a piece at the cost of a few root cells,
+/// where the whole group's search refines every searched region.
+fn windows(probe: &Probe<'_>, roots: &[Root], witnesses: &[Witness]) -> Vec<Group> {
+    let sites = probe.work.sites();
+    // per witness: its site around its point, in a box that reaches the site
+    let boxes: Vec<(usize, Bounds)> = witnesses
+        .iter()
+        .take(WINDOWS)
+        .filter_map(|w| {
+            let q = probe.scale.to_work(probe.work, w.point)?;
+            let v = sites[w.site];
+            let r = (0..2).map(|k| (q[k] - v[k]).abs()).fold(0.0, f64::max);
+            Some((w.site, ([q[0] - r, q[1] - r], [q[0] + r, q[1] + r])))
+        })
+        .collect();
+    let bounds: Vec<Bounds> = roots.iter().map(|r| (r.cell.lo, r.cell.hi)).collect();
+    let mut seen: Vec<(usize, Vec<usize>)> = Vec::new();
+    let mut out: Vec<Group> = Vec::new();
+    for (v, b) in boxes {
+        let Some((inside, fence)) = window(&bounds, b) else {
+            continue;
+        };
+        if seen.iter().any(|(s, w)| *s == v && *w == inside) {
+            continue;
+        }
+        out.push(Group {
+            sites: HashSet::from([v]),
+            leaves: Vec::new(),
+            roots: inside.iter().map(|&i| roots[i].clone()).collect(),
+            fence,
+        });
+        seen.push((v, inside));
+    }
+    out
+}
+
+/// The window around the box `q` of the root cells `bounds` (which tile the domain): the
+/// roots meeting `q` and every root touching their box, in order, and the boxes of the
+/// roots outside it that touch one inside (`None` when no root meets `q`).
+fn window(bounds: &[Bounds], q: Bounds) -> Option<(Vec<usize>, Vec<Bounds>)> {
+    let around = |b: &[&Bounds]| {
+        let (mut lo, mut hi) = *b[0];
+        for r in b {
+            for k in 0..2 {
+                lo[k] = lo[k].min(r.0[k]);
+                hi[k] = hi[k].max(r.1[k]);
+            }
+        }
+        (lo, hi)
+    };
+    let holding: Vec<&Bounds> = bounds.iter().filter(|b| meet(b, &q)).collect();
+    if holding.is_empty() {
+        return None;
+    }
+    let core = around(&holding);
+    let inside: Vec<usize> = (0..bounds.len()).filter(|&i| meet(&bounds[i], &core)).collect();
+    let all = around(&inside.iter().map(|&i| &bounds[i]).collect::<Vec<_>>());
+    let fence = (0..bounds.len())
+        .filter(|&i| meet(&bounds[i], &all) && inside.binary_search(&i).is_err())
+        .filter(|&i| inside.iter().any(|&j| meet(&bounds[i], &bounds[j])))
+        .map(|i| bounds[i])
+        .collect();
+    Some((inside, fence))
+}
+
 /// Sites searched for orphans together, and what the passes so far made of them.
 struct Group {
     /// The sites.
     sites: HashSet<usize>,
     /// The final leaves so far where a site of the group is a candidate.
     leaves: Vec<Leaf>,
-    /// What the next pass refines: the root cells, then the cells held back.
+    /// What the next pass refines: the root cells (all of them, or a window's), then the
+    /// cells held back.
     roots: Vec<Root>,
+    /// For a window ([`windows`]): the root cells outside it that touch it. A piece that
+    /// touches none of them is a component of the whole cover (every cell touching it
+    /// lies in a root of the window), one that does could go on outside: it is not
+    /// taken as cut off.
+    fence: Vec<Bounds>,
 }
 
 /// What one pass of the orphan search over one group found.
@@ -370,7 +494,7 @@ impl Group {
         sorted.sort_unstable();
         let orphans: Vec<Orphan> = sorted
             .iter()
-            .flat_map(|&v| orphans_of(&run.probe, v, &self.leaves))
+            .flat_map(|&v| orphans_of(&run.probe, v, &self.leaves, &self.fence))
             .collect();
         self.leaves.truncate(kept_leaves);
         self.roots = held
@@ -461,6 +585,140 @@ mod tests {
         out
     }
 
+    /// The first pass over the root cells of `probe.work` at `depth`: the run, the roots
+    /// with their candidates, the suspects and the certificate.
+    fn first_pass<'a>(
+        enc: &'a Enclosures<'a>,
+        probe: Probe<'a>,
+        depth: u32,
+    ) -> (Run<'a>, Vec<Root>, HashSet<usize>, Certificate) {
+        let mut run = Run {
+            enc,
+            probe,
+            max_depth: depth,
+            cover_depth: 0,
+            record: None,
+            keep_leaves: false,
+            budget: Budget::new(u64::MAX / 2, None),
+        };
+        let mut roots: Vec<Root> = root_cells(probe.work)
+            .into_iter()
+            .map(|cell| Root { cell, candidates: None })
+            .collect();
+        let mut partials = run.all(&roots, &|_, _| {});
+        for (root, p) in roots.iter_mut().zip(partials.iter_mut()) {
+            root.candidates = Some(std::mem::take(&mut p.root_candidates));
+        }
+        let suspects: HashSet<usize> = partials.iter().flat_map(|p| p.suspects.iter().copied()).collect();
+        let certificate = assemble(partials, probe.work.sites().len(), depth);
+        run.max_depth = depth;
+        (run, roots, suspects, certificate)
+    }
+
+    #[test]
+    fn a_window_is_the_roots_around_its_box_and_its_fence_the_ring_outside() {
+        // a 5 x 5 grid of unit roots
+        let bounds: Vec<Bounds> = (0..25)
+            .map(|i| {
+                let (x, y) = ((i % 5) as f64, (i / 5) as f64);
+                ([x, y], [x + 1.0, y + 1.0])
+            })
+            .collect();
+        let at = |x: f64, y: f64| ([x, y], [x, y]);
+        // inside the middle root: it and its 8 neighbours, fenced by the 16 around them
+        let (inside, fence) = window(&bounds, at(2.5, 2.5)).unwrap();
+        assert_eq!(inside, vec![6, 7, 8, 11, 12, 13, 16, 17, 18]);
+        assert_eq!(fence.len(), 16);
+        assert!(fence.iter().all(|f| !inside.iter().any(|&i| bounds[i] == *f)));
+        // on a corner of four roots: those and the 12 touching them, 4 x 4; the fence is
+        // what the grid has of the ring around them (5 + 4 = 9 roots)
+        let (inside, fence) = window(&bounds, at(2.0, 2.0)).unwrap();
+        assert_eq!(inside.len(), 16);
+        assert_eq!(fence.len(), 9);
+        // a box reaching over several roots takes every root meeting it first
+        let (inside, _) = window(&bounds, ([0.5, 0.5], [1.5, 0.5])).unwrap();
+        assert_eq!(inside, vec![0, 1, 2, 5, 6, 7]);
+        // in the domain's corner: no fence beyond the domain
+        let (inside, fence) = window(&bounds, at(0.5, 0.5)).unwrap();
+        assert_eq!(inside, vec![0, 1, 5, 6]);
+        assert_eq!(fence.len(), 5);
+        assert!(window(&bounds, at(7.0, 7.0)).is_none());
+    }
+
+    /// What a window proves, the whole domain's cover proves: the cells a window makes
+    /// for a site are those the whole-domain search of that site alone makes in the
+    /// window's roots (a root's refinement depends on its candidates and the searched
+    /// sites only), so a piece the window takes as cut off must be a piece of the whole
+    /// cover that does not hold the site. Checked on the windows the search uses and on
+    /// tighter ones (the roots around the witness's point alone, which often leave the
+    /// site outside): without the fence those claim pieces that go on outside them.
+    #[test]
+    #[cfg(feature = "io")]
+    fn a_windows_orphans_are_cut_off_in_the_whole_domains_cover() {
+        use crate::test_support::{fields, mesher_vertices};
+        // the mesher's shock under Labelle/Shewchuk: its regions along the shock are
+        // thin and long, and tight windows cut them
+        let d = mesher_vertices("shock", fields::shock, Distance::LabelleShewchuk);
+        on_work_diagram(&d, |probe| {
+            let enc = Enclosures::new(probe.work);
+            let (mut run, roots, _, mut certificate) = first_pass(&enc, probe, 30);
+            // the search's first depth
+            run.max_depth = ORPHAN_DEPTH_STEP;
+            let mut windows = windows(&probe, &roots, &certificate.witnesses);
+            assert!(windows.len() >= 3, "{} windows", windows.len());
+            let bounds: Vec<Bounds> = roots.iter().map(|r| (r.cell.lo, r.cell.hi)).collect();
+            for w in &certificate.witnesses {
+                let q = probe.scale.to_work(probe.work, w.point).expect("a work point");
+                let (inside, fence) = window(&bounds, (q, q)).expect("a root holds q");
+                windows.push(Group {
+                    sites: HashSet::from([w.site]),
+                    leaves: Vec::new(),
+                    roots: inside.iter().map(|&i| roots[i].clone()).collect(),
+                    fence,
+                });
+            }
+            let (mut proven, mut unfenced_false) = (0, 0);
+            for mut window in windows {
+                let v = *window.sites.iter().next().expect("one site");
+                let fence = window.fence.clone();
+                window.search(&mut run, &mut certificate);
+                let mut whole = Group {
+                    sites: window.sites.clone(),
+                    leaves: Vec::new(),
+                    roots: roots.clone(),
+                    fence: Vec::new(),
+                };
+                whole.search(&mut run, &mut certificate);
+                // the whole cover's components of v's cells, and the one holding v
+                let boxes: Vec<Bounds> = whole
+                    .leaves
+                    .iter()
+                    .filter(|l| l.kept.contains(&v))
+                    .map(|l| (l.lo, l.hi))
+                    .collect();
+                let comp = super::super::orphans::components(&boxes);
+                let site = probe.work.sites()[v];
+                let home: HashSet<usize> = (0..boxes.len())
+                    .filter(|&i| meet(&boxes[i], &(site, site)))
+                    .map(|i| comp[i])
+                    .collect();
+                let cut_off = |o: &Orphan| {
+                    let p = probe.scale.to_work(probe.work, o.point).expect("a work point");
+                    let holding: Vec<usize> = (0..boxes.len()).filter(|&i| meet(&boxes[i], &(p, p))).collect();
+                    !holding.is_empty() && holding.iter().all(|&i| !home.contains(&comp[i]))
+                };
+                for o in orphans_of(&run.probe, v, &window.leaves, &fence) {
+                    assert!(cut_off(&o), "window of site {v}: {o:?} is not cut off");
+                    proven += 1;
+                }
+                let unfenced = orphans_of(&run.probe, v, &window.leaves, &[]);
+                unfenced_false += unfenced.iter().filter(|o| !cut_off(o)).count();
+            }
+            assert!(proven > 0, "no window proved an orphan: the test compares nothing");
+            assert!(unfenced_false > 0, "the fence kept out nothing here");
+        });
+    }
+
     /// A deeper orphan pass refines only the cells the one before held back, and must end
     /// with exactly the cells one pass from the root cells to that depth makes.
     #[test]
@@ -492,6 +750,7 @@ mod tests {
                 sites: suspects.clone(),
                 leaves: Vec::new(),
                 roots: roots.clone(),
+                fence: Vec::new(),
             };
             let (mut stepwise, mut direct) = (group(), group());
             let mut last = 0;

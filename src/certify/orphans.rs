@@ -56,6 +56,14 @@ pub(crate) fn components(boxes: &[([f64; 2], [f64; 2])]) -> Vec<usize> {
     (0..boxes.len()).map(|i| find(&mut parent, i)).collect()
 }
 
+/// A closed box.
+pub(crate) type Bounds = ([f64; 2], [f64; 2]);
+
+/// Whether two closed boxes meet (touching at a point counts).
+pub(crate) fn meet(a: &Bounds, b: &Bounds) -> bool {
+    (0..2).all(|k| a.0[k] <= b.1[k] && b.0[k] <= a.1[k])
+}
+
 fn contains(b: &([f64; 2], [f64; 2]), p: [f64; 2]) -> bool {
     (0..2).all(|k| b.0[k] <= p[k] && p[k] <= b.1[k])
 }
@@ -65,9 +73,10 @@ fn area(b: &([f64; 2], [f64; 2])) -> f64 {
 }
 
 /// The orphans of site `v` provable from `leaves`: one per cut-off component with an
-/// exactly verified point. The area counts cells where `v` is the only candidate fully
-/// and shared cells by half (an estimate).
-pub(crate) fn orphans_of(probe: &Probe<'_>, v: usize, leaves: &[Leaf]) -> Vec<Orphan> {
+/// exactly verified point, leaving out the components that touch a box of `fence` (the
+/// cells around a window whose refinement `leaves` does not include). The area counts
+/// cells where `v` is the only candidate fully and shared cells by half (an estimate).
+pub(crate) fn orphans_of(probe: &Probe<'_>, v: usize, leaves: &[Leaf], fence: &[Bounds]) -> Vec<Orphan> {
     let diagram = probe.work;
     let mine: Vec<&Leaf> = leaves.iter().filter(|l| l.kept.contains(&v)).collect();
     let boxes: Vec<([f64; 2], [f64; 2])> = mine.iter().map(|l| (l.lo, l.hi)).collect();
@@ -83,6 +92,9 @@ pub(crate) fn orphans_of(probe: &Probe<'_>, v: usize, leaves: &[Leaf]) -> Vec<Or
     let mut out = Vec::new();
     for root in roots.into_iter().filter(|r| !home.contains(r)) {
         let members: Vec<usize> = (0..boxes.len()).filter(|&i| comp[i] == root).collect();
+        if members.iter().any(|&i| fence.iter().any(|f| meet(&boxes[i], f))) {
+            continue;
+        }
         let estimate: f64 = members
             .iter()
             .map(|&i| {

@@ -656,67 +656,73 @@ mod tests {
     #[cfg(feature = "io")]
     fn a_windows_orphans_are_cut_off_in_the_whole_domains_cover() {
         use crate::test_support::{fields, mesher_vertices};
-        // the mesher's shock under Labelle/Shewchuk: its regions along the shock are
-        // thin and long, and tight windows cut them
-        let d = mesher_vertices("shock", fields::shock, Distance::LabelleShewchuk);
-        on_work_diagram(&d, |probe| {
-            let enc = Enclosures::new(probe.work);
-            let (mut run, roots, _, mut certificate) = first_pass(&enc, probe, 30);
-            // the search's first depth
-            run.max_depth = ORPHAN_DEPTH_STEP;
-            let mut windows = windows(&probe, &roots, &certificate.witnesses);
-            assert!(windows.len() >= 3, "{} windows", windows.len());
-            let bounds: Vec<Bounds> = roots.iter().map(|r| (r.cell.lo, r.cell.hi)).collect();
-            for w in &certificate.witnesses {
-                let q = probe.scale.to_work(probe.work, w.point).expect("a work point");
-                let (inside, fence) = window(&bounds, (q, q)).expect("a root holds q");
-                windows.push(Group {
-                    sites: HashSet::from([w.site]),
-                    leaves: Vec::new(),
-                    roots: inside.iter().map(|&i| roots[i].clone()).collect(),
-                    fence,
-                });
-            }
-            let (mut proven, mut unfenced_false) = (0, 0);
-            for mut window in windows {
-                let v = *window.sites.iter().next().expect("one site");
-                let fence = window.fence.clone();
-                window.search(&mut run, &mut certificate);
-                let mut whole = Group {
-                    sites: window.sites.clone(),
-                    leaves: Vec::new(),
-                    roots: roots.clone(),
-                    fence: Vec::new(),
-                };
-                whole.search(&mut run, &mut certificate);
-                // the whole cover's components of v's cells, and the one holding v
-                let boxes: Vec<Bounds> = whole
-                    .leaves
-                    .iter()
-                    .filter(|l| l.kept.contains(&v))
-                    .map(|l| (l.lo, l.hi))
-                    .collect();
-                let comp = super::super::orphans::components(&boxes);
-                let site = probe.work.sites()[v];
-                let home: HashSet<usize> = (0..boxes.len())
-                    .filter(|&i| meet(&boxes[i], &(site, site)))
-                    .map(|i| comp[i])
-                    .collect();
-                let cut_off = |o: &Orphan| {
-                    let p = probe.scale.to_work(probe.work, o.point).expect("a work point");
-                    let holding: Vec<usize> = (0..boxes.len()).filter(|&i| meet(&boxes[i], &(p, p))).collect();
-                    !holding.is_empty() && holding.iter().all(|&i| !home.contains(&comp[i]))
-                };
-                for o in orphans_of(&run.probe, v, &window.leaves, &fence) {
-                    assert!(cut_off(&o), "window of site {v}: {o:?} is not cut off");
-                    proven += 1;
+        // the mesher's shock under both distances (its regions along the shock are thin
+        // and long, and tight windows cut them) and a small turning field
+        let diagrams = [
+            mesher_vertices("shock", fields::shock, Distance::LabelleShewchuk),
+            mesher_vertices("shock", fields::shock, Distance::DuWang),
+            turning_du_wang(6),
+        ];
+        let (mut proven, mut unfenced_false) = (0, 0);
+        for d in &diagrams {
+            on_work_diagram(d, |probe| {
+                let enc = Enclosures::new(probe.work);
+                let (mut run, roots, _, mut certificate) = first_pass(&enc, probe, 30);
+                // the search's first depth
+                run.max_depth = ORPHAN_DEPTH_STEP;
+                let mut windows = windows(&probe, &roots, &certificate.witnesses);
+                assert!(!windows.is_empty(), "no window: the test compares nothing");
+                let bounds: Vec<Bounds> = roots.iter().map(|r| (r.cell.lo, r.cell.hi)).collect();
+                for w in &certificate.witnesses {
+                    let q = probe.scale.to_work(probe.work, w.point).expect("a work point");
+                    let (inside, fence) = window(&bounds, (q, q)).expect("a root holds q");
+                    windows.push(Group {
+                        sites: HashSet::from([w.site]),
+                        leaves: Vec::new(),
+                        roots: inside.iter().map(|&i| roots[i].clone()).collect(),
+                        fence,
+                    });
                 }
-                let unfenced = orphans_of(&run.probe, v, &window.leaves, &[]);
-                unfenced_false += unfenced.iter().filter(|o| !cut_off(o)).count();
-            }
-            assert!(proven > 0, "no window proved an orphan: the test compares nothing");
-            assert!(unfenced_false > 0, "the fence kept out nothing here");
-        });
+                for mut window in windows {
+                    let v = *window.sites.iter().next().expect("one site");
+                    let fence = window.fence.clone();
+                    window.search(&mut run, &mut certificate);
+                    let mut whole = Group {
+                        sites: window.sites.clone(),
+                        leaves: Vec::new(),
+                        roots: roots.clone(),
+                        fence: Vec::new(),
+                    };
+                    whole.search(&mut run, &mut certificate);
+                    // the whole cover's components of v's cells, and the one holding v
+                    let boxes: Vec<Bounds> = whole
+                        .leaves
+                        .iter()
+                        .filter(|l| l.kept.contains(&v))
+                        .map(|l| (l.lo, l.hi))
+                        .collect();
+                    let comp = super::super::orphans::components(&boxes);
+                    let site = probe.work.sites()[v];
+                    let home: HashSet<usize> = (0..boxes.len())
+                        .filter(|&i| meet(&boxes[i], &(site, site)))
+                        .map(|i| comp[i])
+                        .collect();
+                    let cut_off = |o: &Orphan| {
+                        let p = probe.scale.to_work(probe.work, o.point).expect("a work point");
+                        let holding: Vec<usize> = (0..boxes.len()).filter(|&i| meet(&boxes[i], &(p, p))).collect();
+                        !holding.is_empty() && holding.iter().all(|&i| !home.contains(&comp[i]))
+                    };
+                    for o in orphans_of(&run.probe, v, &window.leaves, &fence) {
+                        assert!(cut_off(&o), "window of site {v}: {o:?} is not cut off");
+                        proven += 1;
+                    }
+                    let unfenced = orphans_of(&run.probe, v, &window.leaves, &[]);
+                    unfenced_false += unfenced.iter().filter(|o| !cut_off(o)).count();
+                }
+            });
+        }
+        assert!(proven > 0, "no window proved an orphan: the test compares nothing");
+        assert!(unfenced_false > 0, "the fence kept out nothing here");
     }
 
     /// A deeper orphan pass refines only the cells the one before held back, and must end

@@ -592,7 +592,7 @@ mod tests {
         probe: Probe<'a>,
         depth: u32,
     ) -> (Run<'a>, Vec<Root>, HashSet<usize>, Certificate) {
-        let mut run = Run {
+        let run = Run {
             enc,
             probe,
             max_depth: depth,
@@ -611,7 +611,6 @@ mod tests {
         }
         let suspects: HashSet<usize> = partials.iter().flat_map(|p| p.suspects.iter().copied()).collect();
         let certificate = assemble(partials, probe.work.sites().len(), depth);
-        run.max_depth = depth;
         (run, roots, suspects, certificate)
     }
 
@@ -732,26 +731,8 @@ mod tests {
         let d = turning_du_wang(6);
         on_work_diagram(&d, |probe| {
             let enc = Enclosures::new(probe.work);
-            let mut run = Run {
-                enc: &enc,
-                probe,
-                max_depth: 10,
-                cover_depth: 0,
-                record: None,
-                keep_leaves: false,
-                budget: Budget::new(u64::MAX / 2, None),
-            };
-            let mut roots: Vec<Root> = root_cells(probe.work)
-                .into_iter()
-                .map(|cell| Root { cell, candidates: None })
-                .collect();
-            let mut partials = run.all(&roots, &|_, _| {});
-            for (root, p) in roots.iter_mut().zip(partials.iter_mut()) {
-                root.candidates = Some(std::mem::take(&mut p.root_candidates));
-            }
-            let suspects: HashSet<usize> = partials.iter().flat_map(|p| p.suspects.iter().copied()).collect();
+            let (mut run, roots, suspects, mut certificate) = first_pass(&enc, probe, 10);
             assert!(suspects.len() > 3, "{suspects:?}");
-            let mut certificate = assemble(partials, d.sites().len(), 10);
             let group = || Group {
                 sites: suspects.clone(),
                 leaves: Vec::new(),

@@ -235,11 +235,7 @@ pub(crate) fn certify_work<'a>(
     if options.orphan_search && !suspects.is_empty() && run.budget.exhausted().is_none() {
         // the search has an allowance of its own within what the budget leaves
         let allowance = options.orphan_cells_for(certificate.stats.cells);
-        let part = run.budget.part(allowance);
-        let whole = std::mem::replace(&mut run.budget, part);
-        find_orphans(&mut run, &roots, &suspects, &mut certificate);
-        let part = std::mem::replace(&mut run.budget, whole);
-        run.budget.charge(&part, allowance);
+        run.within(allowance, |run| find_orphans(run, &roots, &suspects, &mut certificate));
     }
     certificate.stats.cells_per_site = certificate.stats.cells as f64 / diagram.sites().len().max(1) as f64;
     certificate.stats.exhausted = run.budget.exhausted();
@@ -263,7 +259,8 @@ fn next_orphan_depth(depth: u32, max_depth: u32) -> u32 {
 /// The second pass: keeps the leaves of the suspect sites and looks for cut-off pieces
 /// of their regions; proven orphans change the verdict to `Orphans`.
 ///
-/// The suspects fall into two groups: first the sites of the witnesses (each one's site
+/// The witnesses' windows come first ([`search_windows`]); when none proves an orphan,
+/// the suspects fall into two groups: first the sites of the witnesses (each one's site
 /// and competitor), whose regions are already proven not star-shaped, then the others.
 /// At each depth ([`next_orphan_depth`], up to the first pass's depth limit) the groups
 /// are searched in that order, and the search stops at the first group and depth where
@@ -273,6 +270,9 @@ fn next_orphan_depth(depth: u32, max_depth: u32) -> u32 {
 /// none is done. So a negative answer found on a few sites costs a few sites'
 /// refinement, not one of every suspect, and each depth pays only for its new cells.
 fn find_orphans(run: &mut Run<'_>, roots: &[Root], suspects: &HashSet<usize>, certificate: &mut Certificate) {
+    if search_windows(run, roots, certificate) {
+        return;
+    }
     let witnessed: HashSet<usize> = certificate
         .witnesses
         .iter()
@@ -280,9 +280,6 @@ fn find_orphans(run: &mut Run<'_>, roots: &[Root], suspects: &HashSet<usize>, ce
         .filter(|s| suspects.contains(s))
         .collect();
     let others: HashSet<usize> = suspects.difference(&witnessed).copied().collect();
-    if search_windows(run, roots, certificate) {
-        return;
-    }
     let mut groups: Vec<Group> = [witnessed, others]
         .into_iter()
         .filter(|g| !g.is_empty())
@@ -335,25 +332,20 @@ const WINDOW_CELLS_PER_CELL: u64 = 2;
 /// then `Orphans`, with the orphans of the first window that separates one.
 fn search_windows(run: &mut Run<'_>, roots: &[Root], certificate: &mut Certificate) -> bool {
     let allowance = certificate.stats.cells.saturating_mul(WINDOW_CELLS_PER_CELL);
-    let part = run.budget.part(allowance);
-    let whole = std::mem::replace(&mut run.budget, part);
     let max_depth = run.max_depth;
     run.max_depth = max_depth.min(ORPHAN_DEPTH_STEP);
-    let mut found = None;
-    for mut window in windows(&run.probe, roots, &certificate.witnesses) {
-        match window.search(run, certificate) {
-            Search::Found(orphans) => {
-                found = Some(orphans);
-                break;
+    let found = run.within(allowance, |run| {
+        for mut window in windows(&run.probe, roots, &certificate.witnesses) {
+            match window.search(run, certificate) {
+                Search::Found(orphans) => return Some(orphans),
+                // the windows' allowance is spent
+                Search::CutShort => return None,
+                Search::Deeper | Search::Done => {}
             }
-            // the windows' allowance is spent
-            Search::CutShort => break,
-            Search::Deeper | Search::Done => {}
         }
-    }
+        None
+    });
     run.max_depth = max_depth;
-    let part = std::mem::replace(&mut run.budget, whole);
-    run.budget.charge(&part, allowance);
     match found {
         Some(orphans) => {
             certificate.orphans = orphans;

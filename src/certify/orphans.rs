@@ -28,6 +28,9 @@ pub(crate) struct Leaf {
     pub kept: Vec<usize>,
 }
 
+/// A closed box.
+pub(crate) type Bounds = ([f64; 2], [f64; 2]);
+
 fn find(parent: &mut [usize], mut i: usize) -> usize {
     while parent[i] != i {
         parent[i] = parent[parent[i]];
@@ -38,7 +41,7 @@ fn find(parent: &mut [usize], mut i: usize) -> usize {
 
 /// Connected components of closed boxes (touching at a point counts), as a component
 /// index per box.
-pub(crate) fn components(boxes: &[([f64; 2], [f64; 2])]) -> Vec<usize> {
+pub(crate) fn components(boxes: &[Bounds]) -> Vec<usize> {
     let mut parent: Vec<usize> = (0..boxes.len()).collect();
     let mut order: Vec<usize> = (0..boxes.len()).collect();
     order.sort_by(|&a, &b| boxes[a].0[0].total_cmp(&boxes[b].0[0]));
@@ -56,19 +59,16 @@ pub(crate) fn components(boxes: &[([f64; 2], [f64; 2])]) -> Vec<usize> {
     (0..boxes.len()).map(|i| find(&mut parent, i)).collect()
 }
 
-/// A closed box.
-pub(crate) type Bounds = ([f64; 2], [f64; 2]);
-
 /// Whether two closed boxes meet (touching at a point counts).
 pub(crate) fn meet(a: &Bounds, b: &Bounds) -> bool {
     (0..2).all(|k| a.0[k] <= b.1[k] && b.0[k] <= a.1[k])
 }
 
-fn contains(b: &([f64; 2], [f64; 2]), p: [f64; 2]) -> bool {
-    (0..2).all(|k| b.0[k] <= p[k] && p[k] <= b.1[k])
+fn contains(b: &Bounds, p: [f64; 2]) -> bool {
+    meet(b, &(p, p))
 }
 
-fn area(b: &([f64; 2], [f64; 2])) -> f64 {
+fn area(b: &Bounds) -> f64 {
     (b.1[0] - b.0[0]) * (b.1[1] - b.0[1])
 }
 
@@ -79,7 +79,7 @@ fn area(b: &([f64; 2], [f64; 2])) -> f64 {
 pub(crate) fn orphans_of(probe: &Probe<'_>, v: usize, leaves: &[Leaf], fence: &[Bounds]) -> Vec<Orphan> {
     let diagram = probe.work;
     let mine: Vec<&Leaf> = leaves.iter().filter(|l| l.kept.contains(&v)).collect();
-    let boxes: Vec<([f64; 2], [f64; 2])> = mine.iter().map(|l| (l.lo, l.hi)).collect();
+    let boxes: Vec<Bounds> = mine.iter().map(|l| (l.lo, l.hi)).collect();
     let comp = components(&boxes);
     let site = diagram.sites()[v];
     let home: Vec<usize> = (0..boxes.len())

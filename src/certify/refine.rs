@@ -168,6 +168,17 @@ pub(super) struct Run<'a> {
 }
 
 impl Run<'_> {
+    /// Runs `phase` on this run with at most `cells` of its budget (a [`Budget::part`],
+    /// with the same deadline) and charges what the phase spent ([`Budget::charge`]).
+    pub fn within<T>(&mut self, cells: u64, phase: impl FnOnce(&mut Self) -> T) -> T {
+        let part = self.budget.part(cells);
+        let whole = std::mem::replace(&mut self.budget, part);
+        let out = phase(self);
+        let part = std::mem::replace(&mut self.budget, whole);
+        self.budget.charge(&part, cells);
+        out
+    }
+
     /// Whether a cleared cell is still split, only to tighten the cover bound (for the
     /// piecewise-constant Du/Wang model, whose cells are otherwise never refined).
     fn refine_for_cover(&self, cell: &Cell, plan: Option<Halve>, kept: &[usize]) -> bool {
